@@ -1,0 +1,193 @@
+//! The one error type of the crate.
+//!
+//! Every failure a user can cause — a malformed design, a plant that breaks an
+//! assumption, a γ below what is achievable — comes back as an [`Error`] whose message
+//! names the cause and says what to change. Nothing in the crate panics on user input.
+
+use std::fmt;
+
+/// Result alias used throughout the crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// The standard assumptions of the generalised regulator (thesis §6.2.1, §6.3.1, and
+/// their H2 counterparts in §4.2.1, §4.3.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Assumption {
+    /// (A1) (A, B2) is stabilisable.
+    A1,
+    /// (A2) D12'D12 > 0.
+    A2,
+    /// (A3) [A − e^{jθ}I, B2; C1, D12] has full column rank on the unit circle.
+    A3,
+    /// (A4) (A, C2) is detectable.
+    A4,
+    /// (A5) D21 D21' > 0.
+    A5,
+    /// (A6) [A − e^{jθ}I, B1; C2, D21] has full row rank on the unit circle.
+    A6,
+}
+
+impl Assumption {
+    /// The statement of the assumption, as the thesis gives it.
+    pub fn statement(self) -> &'static str {
+        match self {
+            Assumption::A1 => "(A1) (A, B2) stabilisable",
+            Assumption::A2 => "(A2) D12'D12 > 0",
+            Assumption::A3 => "(A3) [A - e^jθ I, B2; C1, D12] full column rank for all θ",
+            Assumption::A4 => "(A4) (A, C2) detectable",
+            Assumption::A5 => "(A5) D21 D21' > 0",
+            Assumption::A6 => "(A6) [A - e^jθ I, B1; C2, D21] full row rank for all θ",
+        }
+    }
+
+    /// What a designer typically changes to satisfy the assumption.
+    pub fn fix(self) -> &'static str {
+        match self {
+            Assumption::A1 => {
+                "make every unstable mode of the plant reachable from u (check B2, or remove uncontrollable unstable weight states)"
+            }
+            Assumption::A2 => "weight every control input in z (add a control weight Wu so that D12 has full column rank)",
+            Assumption::A3 => {
+                "avoid plant zeros on the unit circle between u and z (e.g. do not weight the error with a pure integrator that the plant cannot cancel)"
+            }
+            Assumption::A4 => "make every unstable mode observable from y (add a measurement, or use full information)",
+            Assumption::A5 => "add measurement noise to every measurement (D21 must have full row rank)",
+            Assumption::A6 => "avoid zeros on the unit circle between w and y (add noise on the affected measurements)",
+        }
+    }
+}
+
+impl fmt::Display for Assumption {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.statement())
+    }
+}
+
+/// Why a Riccati (or Lyapunov/Stein) equation has no acceptable solution.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RiccatiFailure {
+    /// The (extended) symplectic pencil has eigenvalues on, or numerically on, the unit
+    /// circle: no stabilising solution exists.
+    UnitCircleEigenvalues { closest_modulus: f64 },
+    /// A solution was found but its closed loop is not stable.
+    NotStabilising { spectral_radius: f64 },
+    /// The iteration produced a singular or non-finite intermediate (the pencil is not
+    /// disconjugate, or R + B'XB is singular).
+    Breakdown { detail: String },
+    /// The iteration did not converge in the allowed number of steps.
+    NotConverged { iterations: usize, residual: f64 },
+    /// The residual of the returned solution is too large to trust, even after scaling.
+    Inaccurate { relative_residual: f64 },
+    /// The data span too many orders of magnitude to be balanced.
+    BadScaling { detail: String },
+    /// The H∞ sign condition ∇ < 0 of eq. (6.4) fails.
+    NotFeasible { max_eigenvalue: f64 },
+    /// The solution is not non-negative, eq. (6.2).
+    NotNonnegative { min_eigenvalue: f64 },
+}
+
+impl fmt::Display for RiccatiFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RiccatiFailure::UnitCircleEigenvalues { closest_modulus } => write!(
+                f,
+                "the symplectic pencil has an eigenvalue on the unit circle (|λ| = {closest_modulus:.12}), so no stabilising solution exists"
+            ),
+            RiccatiFailure::NotStabilising { spectral_radius } => write!(
+                f,
+                "the solution does not stabilise the closed loop (spectral radius {spectral_radius:.6} ≥ 1)"
+            ),
+            RiccatiFailure::Breakdown { detail } => write!(f, "the solver broke down: {detail}"),
+            RiccatiFailure::NotConverged { iterations, residual } => write!(
+                f,
+                "the solver did not converge in {iterations} iterations (last change {residual:.3e})"
+            ),
+            RiccatiFailure::Inaccurate { relative_residual } => write!(
+                f,
+                "the solution is inaccurate (relative residual {relative_residual:.3e})"
+            ),
+            RiccatiFailure::BadScaling { detail } => write!(f, "the data are too badly scaled: {detail}"),
+            RiccatiFailure::NotFeasible { max_eigenvalue } => write!(
+                f,
+                "the feasibility condition ∇ < 0 of eq. (6.4) fails (largest eigenvalue of ∇ is {max_eigenvalue:.6e})"
+            ),
+            RiccatiFailure::NotNonnegative { min_eigenvalue } => write!(
+                f,
+                "the solution is not non-negative (smallest eigenvalue {min_eigenvalue:.6e})"
+            ),
+        }
+    }
+}
+
+/// Every error the crate returns.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A field of the user's design is malformed or out of range.
+    #[error("{field}: {problem}; {fix}")]
+    Input { field: String, problem: String, fix: String },
+
+    /// Matrix dimensions do not agree.
+    #[error("{what}: dimensions do not agree (expected {expected}, found {found}); {fix}")]
+    Dimension { what: String, expected: String, found: String, fix: String },
+
+    /// A matrix holds NaN or ±∞.
+    #[error("{what} contains NaN or infinite entries; replace them with finite numbers")]
+    NonFinite { what: String },
+
+    /// A standard assumption (A1)–(A6) fails for the generalised plant.
+    #[error("assumption {assumption} fails: {detail}; to fix it, {}", assumption.fix())]
+    Assumption { assumption: Assumption, detail: String },
+
+    /// The previewed-signal weight Wr is not outer (square, stable, minimum phase, Dr
+    /// invertible).
+    #[error("Wr is not outer: {detail}; Wr must be square, stable and minimum phase with an invertible D (the controller inverts it)")]
+    NotOuter { detail: String },
+
+    /// A Riccati, Lyapunov or Stein equation could not be solved acceptably.
+    #[error("{equation}: {failure}")]
+    Riccati { equation: String, failure: RiccatiFailure },
+
+    /// The requested H∞ level is below what any controller achieves.
+    #[error("γ = {gamma} is not achievable: {detail}; choose γ above {}", achievable.map_or_else(|| "the optimum (use \"gamma\": null to compute it)".to_string(), |g| format!("{g:.6} (the optimum)")))]
+    GammaTooLow { gamma: f64, achievable: Option<f64>, detail: String },
+
+    /// The problem would need more memory or time than is sensible.
+    #[error("{what} is too large: {detail}; {fix}")]
+    TooLarge { what: String, detail: String, fix: String },
+
+    /// A numerical routine (eigenvalues, SVD, …) failed to converge.
+    #[error("numerical failure in {what}: {detail}")]
+    Numerical { what: String, detail: String },
+}
+
+impl Error {
+    /// A malformed or out-of-range input field.
+    pub fn input(field: impl Into<String>, problem: impl Into<String>, fix: impl Into<String>) -> Self {
+        Error::Input { field: field.into(), problem: problem.into(), fix: fix.into() }
+    }
+
+    /// A dimension mismatch.
+    pub fn dimension(
+        what: impl Into<String>,
+        expected: impl fmt::Display,
+        found: impl fmt::Display,
+        fix: impl Into<String>,
+    ) -> Self {
+        Error::Dimension {
+            what: what.into(),
+            expected: expected.to_string(),
+            found: found.to_string(),
+            fix: fix.into(),
+        }
+    }
+
+    /// A failed matrix equation.
+    pub fn riccati(equation: impl Into<String>, failure: RiccatiFailure) -> Self {
+        Error::Riccati { equation: equation.into(), failure }
+    }
+
+    /// A numerical routine that did not converge.
+    pub fn numerical(what: impl Into<String>, detail: impl Into<String>) -> Self {
+        Error::Numerical { what: what.into(), detail: detail.into() }
+    }
+}

@@ -1,0 +1,8 @@
+//! Preview Lab core.
+
+pub mod error;
+pub mod linalg;
+pub mod lti;
+pub mod riccati;
+
+pub use error::{Error, Result};

@@ -1,0 +1,332 @@
+//! Dense linear algebra on `faer` matrices: construction, block assembly, solves with a
+//! singularity check, and eigenvalues.
+//!
+//! The crate's matrix type is [`Matrix`] (`faer::Mat<f64>`, column-major). Conversions to
+//! `nalgebra`, used by the small hot loops, live in [`convert`] and nowhere else.
+
+pub mod convert;
+
+use crate::error::{Error, Result};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef, Side};
+
+pub use faer::c64;
+
+/// The crate's dense real matrix.
+pub type Matrix = Mat<f64>;
+
+/// An `r × c` matrix of zeros.
+pub fn zeros(r: usize, c: usize) -> Matrix {
+    Mat::zeros(r, c)
+}
+
+/// The `n × n` identity.
+pub fn eye(n: usize) -> Matrix {
+    Mat::identity(n, n)
+}
+
+/// A matrix from rows of equal length. Ragged rows are a caller error reported as
+/// [`Error::Dimension`] naming `what`.
+pub fn from_rows(what: &str, rows: &[Vec<f64>]) -> Result<Matrix> {
+    let ncols = rows.first().map_or(0, Vec::len);
+    if let Some((i, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != ncols) {
+        return Err(Error::dimension(
+            format!("{what}, row {}", i + 1),
+            format!("{ncols} columns like row 1"),
+            format!("{} columns", row.len()),
+            "give every row the same number of entries",
+        ));
+    }
+    Ok(Mat::from_fn(rows.len(), ncols, |i, j| rows[i][j]))
+}
+
+/// A matrix from a row-major slice, for literals in code and tests.
+pub fn from_row_slice(r: usize, c: usize, data: &[f64]) -> Matrix {
+    assert_eq!(data.len(), r * c, "from_row_slice: {r}×{c} needs {} entries", r * c);
+    Mat::from_fn(r, c, |i, j| data[i * c + j])
+}
+
+/// A column vector.
+pub fn column(data: &[f64]) -> Matrix {
+    Mat::from_fn(data.len(), 1, |i, _| data[i])
+}
+
+/// The rows of `m`, for serialisation.
+pub fn to_rows(m: MatRef<'_, f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
+}
+
+/// `m'` as an owned matrix.
+pub fn transpose(m: &Matrix) -> Matrix {
+    m.transpose().to_owned()
+}
+
+/// Assembles a block matrix from a grid of blocks. Every block in a block row must have
+/// the same number of rows and every block in a block column the same number of columns
+/// (zero-sized blocks included), so the layout is unambiguous.
+pub fn block(grid: &[&[&Matrix]]) -> Matrix {
+    let row_heights: Vec<usize> = grid.iter().map(|r| r.first().map_or(0, |b| b.nrows())).collect();
+    let col_widths: Vec<usize> = grid.first().map_or(Vec::new(), |r| r.iter().map(|b| b.ncols()).collect());
+    let mut out = zeros(row_heights.iter().sum(), col_widths.iter().sum());
+    let mut r0 = 0;
+    for (bi, brow) in grid.iter().enumerate() {
+        assert_eq!(brow.len(), col_widths.len(), "block: block row {bi} has the wrong number of blocks");
+        let mut c0 = 0;
+        for (bj, b) in brow.iter().enumerate() {
+            assert!(
+                b.nrows() == row_heights[bi] && b.ncols() == col_widths[bj],
+                "block: block ({bi},{bj}) is {}×{}, expected {}×{}",
+                b.nrows(),
+                b.ncols(),
+                row_heights[bi],
+                col_widths[bj]
+            );
+            out.as_mut().submatrix_mut(r0, c0, b.nrows(), b.ncols()).copy_from(b.as_ref());
+            c0 += col_widths[bj];
+        }
+        r0 += row_heights[bi];
+    }
+    out
+}
+
+/// `[a₁, a₂, …]` side by side (equal row counts).
+pub fn hstack(blocks: &[&Matrix]) -> Matrix {
+    block(&[blocks])
+}
+
+/// `[a₁; a₂; …]` stacked (equal column counts).
+pub fn vstack(blocks: &[&Matrix]) -> Matrix {
+    let rows: Vec<[&Matrix; 1]> = blocks.iter().map(|b| [*b]).collect();
+    let grid: Vec<&[&Matrix]> = rows.iter().map(|r| &r[..]).collect();
+    block(&grid)
+}
+
+/// `diag(a₁, a₂, …)`.
+pub fn block_diag(blocks: &[&Matrix]) -> Matrix {
+    let nr: usize = blocks.iter().map(|b| b.nrows()).sum();
+    let nc: usize = blocks.iter().map(|b| b.ncols()).sum();
+    let mut out = zeros(nr, nc);
+    let (mut r0, mut c0) = (0, 0);
+    for b in blocks {
+        out.as_mut().submatrix_mut(r0, c0, b.nrows(), b.ncols()).copy_from(b.as_ref());
+        r0 += b.nrows();
+        c0 += b.ncols();
+    }
+    out
+}
+
+/// The sub-block of `m` with rows `r0..r0+nr` and columns `c0..c0+nc`, owned.
+pub fn sub(m: &Matrix, r0: usize, c0: usize, nr: usize, nc: usize) -> Matrix {
+    m.as_ref().submatrix(r0, c0, nr, nc).to_owned()
+}
+
+/// `(m + m')/2`, in place.
+pub fn symmetrize(m: &mut Matrix) {
+    let n = m.nrows();
+    for j in 0..n {
+        for i in 0..j {
+            let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+            m[(i, j)] = v;
+            m[(j, i)] = v;
+        }
+    }
+}
+
+/// The largest absolute entry (0 for an empty matrix).
+pub fn max_abs(m: &Matrix) -> f64 {
+    if m.nrows() == 0 || m.ncols() == 0 { 0.0 } else { m.norm_max() }
+}
+
+/// The Frobenius norm.
+pub fn norm_fro(m: &Matrix) -> f64 {
+    m.norm_l2()
+}
+
+/// Whether every entry is finite.
+pub fn is_finite(m: &Matrix) -> bool {
+    (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite()))
+}
+
+/// [`Error::NonFinite`] naming `what` unless every entry of `m` is finite.
+pub fn ensure_finite(m: &Matrix, what: &str) -> Result<()> {
+    if is_finite(m) { Ok(()) } else { Err(Error::NonFinite { what: what.to_string() }) }
+}
+
+/// An LU factorisation that has been checked to be numerically non-singular.
+pub struct Lu {
+    lu: faer::linalg::solvers::PartialPivLu<f64>,
+}
+
+impl Lu {
+    /// Factorises the square matrix `a`; `what` names it in the error when `a` is singular
+    /// to working precision (smallest pivot below `n·ε` times the largest).
+    pub fn new(a: &Matrix, what: &str) -> Result<Self> {
+        assert_eq!(a.nrows(), a.ncols(), "Lu::new: {what} is not square");
+        if !is_finite(a) {
+            return Err(Error::NonFinite { what: what.to_string() });
+        }
+        let lu = a.partial_piv_lu();
+        let u = lu.U();
+        let n = a.nrows();
+        let pivots = (0..n).map(|i| u[(i, i)].abs());
+        let (min, max) = pivots.fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        if n > 0 && !(min > max * (n as f64) * f64::EPSILON) {
+            return Err(Error::numerical(
+                what.to_string(),
+                format!("matrix is singular to working precision (pivot ratio {:.3e})", min / max),
+            ));
+        }
+        Ok(Lu { lu })
+    }
+
+    /// `a⁻¹ b`.
+    pub fn solve(&self, b: &Matrix) -> Matrix {
+        self.lu.solve(b)
+    }
+
+    /// `b a⁻¹`, i.e. `(a'⁻¹ b')'`.
+    pub fn solve_right(&self, b: &Matrix) -> Matrix {
+        self.lu.solve_transpose(b.transpose()).transpose().to_owned()
+    }
+
+    /// `a⁻¹`.
+    pub fn inverse(&self) -> Matrix {
+        self.lu.solve(eye(self.lu.U().nrows()))
+    }
+}
+
+/// `a⁻¹ b`, with [`Error::Numerical`] naming `what` when `a` is singular.
+pub fn solve(a: &Matrix, b: &Matrix, what: &str) -> Result<Matrix> {
+    Ok(Lu::new(a, what)?.solve(b))
+}
+
+/// `a⁻¹`, with [`Error::Numerical`] naming `what` when `a` is singular.
+pub fn inverse(a: &Matrix, what: &str) -> Result<Matrix> {
+    Ok(Lu::new(a, what)?.inverse())
+}
+
+/// The eigenvalues of a square matrix.
+pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
+    if a.nrows() == 0 {
+        return Ok(Vec::new());
+    }
+    if !is_finite(a) {
+        return Err(Error::NonFinite { what: "matrix passed to the eigenvalue solver".into() });
+    }
+    a.eigenvalues().map_err(|e| Error::numerical("eigenvalues", format!("{e:?}")))
+}
+
+/// The spectral radius max |λᵢ(a)| (0 for an empty matrix).
+pub fn spectral_radius(a: &Matrix) -> Result<f64> {
+    Ok(eigenvalues(a)?.iter().map(|l| l.norm()).fold(0.0, f64::max))
+}
+
+/// The eigenvalues of the symmetric part of `a`, ascending.
+pub fn symmetric_eigenvalues(a: &Matrix) -> Result<Vec<f64>> {
+    if a.nrows() == 0 {
+        return Ok(Vec::new());
+    }
+    let mut s = a.clone();
+    symmetrize(&mut s);
+    let mut ev = s
+        .self_adjoint_eigenvalues(Side::Lower)
+        .map_err(|e| Error::numerical("symmetric eigenvalues", format!("{e:?}")))?;
+    ev.sort_by(f64::total_cmp);
+    Ok(ev)
+}
+
+/// A generalised eigenvalue α/β of a pencil, kept as the pair so that infinite
+/// eigenvalues (β = 0) are representable.
+#[derive(Debug, Clone, Copy)]
+pub struct PencilEigenvalue {
+    pub alpha: c64,
+    pub beta: c64,
+}
+
+impl PencilEigenvalue {
+    /// α/β when finite relative to `tol` (|β| > tol·|α|), else `None` (infinite).
+    pub fn finite(&self, tol: f64) -> Option<c64> {
+        (self.beta.norm() > tol * self.alpha.norm()).then(|| self.alpha / self.beta)
+    }
+}
+
+/// The generalised eigenvalues of the pencil `a − λ b` (QZ algorithm).
+pub fn generalized_eigenvalues(a: &Matrix, b: &Matrix) -> Result<Vec<PencilEigenvalue>> {
+    if a.nrows() == 0 {
+        return Ok(Vec::new());
+    }
+    if !is_finite(a) || !is_finite(b) {
+        return Err(Error::NonFinite { what: "pencil passed to the QZ solver".into() });
+    }
+    let ge = a.generalized_eigen(b).map_err(|e| Error::numerical("QZ (generalised eigenvalues)", format!("{e:?}")))?;
+    let (sa, sb) = (ge.S_a(), ge.S_b());
+    Ok((0..a.nrows())
+        .map(|i| PencilEigenvalue { alpha: sa.column_vector()[i], beta: sb.column_vector()[i] })
+        .collect())
+}
+
+/// The singular values of `a`, descending.
+pub fn singular_values(a: &Matrix) -> Result<Vec<f64>> {
+    if a.nrows() == 0 || a.ncols() == 0 {
+        return Ok(Vec::new());
+    }
+    let mut s = a.singular_values().map_err(|e| Error::numerical("singular values", format!("{e:?}")))?;
+    s.sort_by(|x, y| y.total_cmp(x));
+    Ok(s)
+}
+
+/// The numerical rank: singular values above `rtol` times the largest.
+pub fn rank(a: &Matrix, rtol: f64) -> Result<usize> {
+    let s = singular_values(a)?;
+    let top = s.first().copied().unwrap_or(0.0);
+    Ok(s.iter().filter(|&&x| x > rtol * top && x > 0.0).count())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn block_assembles_in_place() {
+        let a = from_row_slice(1, 2, &[1.0, 2.0]);
+        let b = from_row_slice(1, 1, &[3.0]);
+        let c = zeros(2, 2);
+        let d = from_row_slice(2, 1, &[4.0, 5.0]);
+        let m = block(&[&[&a, &b], &[&c, &d]]);
+        assert_eq!(to_rows(m.as_ref()), vec![vec![1.0, 2.0, 3.0], vec![0.0, 0.0, 4.0], vec![0.0, 0.0, 5.0]]);
+    }
+
+    #[test]
+    fn lu_detects_singular_and_solves_regular() {
+        let s = from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]);
+        assert!(Lu::new(&s, "S").is_err());
+        let a = from_row_slice(2, 2, &[4.0, 1.0, 2.0, 3.0]);
+        let lu = Lu::new(&a, "A").unwrap();
+        let x = lu.solve(&eye(2));
+        assert!(norm_fro(&(&a * &x - eye(2))) < 1e-14);
+        let y = lu.solve_right(&eye(2));
+        assert!(norm_fro(&(&y * &a - eye(2))) < 1e-14);
+    }
+
+    #[test]
+    fn eigenvalues_of_rotation() {
+        let a = from_row_slice(2, 2, &[0.0, -2.0, 2.0, 0.0]);
+        assert!((spectral_radius(&a).unwrap() - 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn pencil_with_infinite_eigenvalue() {
+        let a = eye(2);
+        let b = from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
+        let ev = generalized_eigenvalues(&a, &b).unwrap();
+        let finite: Vec<_> = ev.iter().filter_map(|e| e.finite(1e-12)).collect();
+        assert_eq!(finite.len(), 1);
+        assert!((finite[0].re - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn ragged_rows_name_the_row() {
+        let err = from_rows("plant.A", &[vec![1.0, 2.0], vec![3.0]]).unwrap_err();
+        assert!(err.to_string().contains("plant.A, row 2"), "{err}");
+    }
+}
