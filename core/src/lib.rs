@@ -3,6 +3,7 @@
 pub mod error;
 pub mod linalg;
 pub mod lti;
+pub mod preview;
 pub mod riccati;
 
 pub use error::{Error, Result};

@@ -5,6 +5,10 @@
 //! zero-pole-gain forms, discretisation, interconnection, analysis, norms and simulation
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
+mod tf;
+
+pub use tf::TransferFunction;
+
 use crate::error::{Error, Result};
 use crate::linalg::{Matrix, ensure_finite, zeros};
 

@@ -1,0 +1,77 @@
+//! The general preview problem of thesis Fig. 1.5 / eq. (3.1) (restored in DESIGN §1).
+//!
+//! A [`PreviewProblem`] holds the weighted plant G (inputs `[r, w, u]`, outputs `[z, y]`,
+//! with Wz and Ww already absorbed), the outer previewed-signal weight Wr and the preview
+//! length N. The brute-force route assembles the augmented generalised plant P of order
+//! ng + N·lr + nr from it; the efficient routes of chapters 4 and 6 work on the partitions
+//! of G and Wr directly and never form P.
+
+use crate::linalg::{sub, Matrix};
+use crate::lti::StateSpace;
+
+/// Signal dimensions of the preview problem (DESIGN §1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Channels {
+    /// Previewable input r (lr).
+    pub r: usize,
+    /// Non-previewable input w (lw).
+    pub w: usize,
+    /// Control u (m).
+    pub u: usize,
+    /// Regulated output z (p).
+    pub z: usize,
+    /// Measurement y (q); 0 for a feedforward (§4.4, §6.4) or full-information problem.
+    pub y: usize,
+}
+
+/// The preview problem: weighted plant, Wr and N.
+#[derive(Debug, Clone)]
+pub struct PreviewProblem {
+    /// G with Wz and Ww absorbed: inputs `[r, w, u]`, outputs `[z, y]`, discrete.
+    pub g: StateSpace,
+    pub channels: Channels,
+    /// The outer weight Wr (lr × lr): r = Wr·η_r.
+    pub wr: StateSpace,
+    /// The preview length N ≥ 0.
+    pub preview: usize,
+}
+
+/// The partitions of G named as in eq. (3.1).
+#[derive(Debug, Clone)]
+pub struct PlantPartitions {
+    pub ag: Matrix,
+    pub b1gr: Matrix,
+    pub b1gw: Matrix,
+    pub b2g: Matrix,
+    pub c1g: Matrix,
+    pub d11gr: Matrix,
+    pub d11gw: Matrix,
+    pub d12: Matrix,
+    pub c2g: Matrix,
+    pub d21gr: Matrix,
+    pub d21gw: Matrix,
+    pub d22g: Matrix,
+}
+
+impl PreviewProblem {
+    /// The partitions of G, eq. (3.1).
+    pub fn partitions(&self) -> PlantPartitions {
+        let Channels { r, w, u, z, y } = self.channels;
+        let g = &self.g;
+        let n = g.order();
+        PlantPartitions {
+            ag: g.a.clone(),
+            b1gr: sub(&g.b, 0, 0, n, r),
+            b1gw: sub(&g.b, 0, r, n, w),
+            b2g: sub(&g.b, 0, r + w, n, u),
+            c1g: sub(&g.c, 0, 0, z, n),
+            d11gr: sub(&g.d, 0, 0, z, r),
+            d11gw: sub(&g.d, 0, r, z, w),
+            d12: sub(&g.d, 0, r + w, z, u),
+            c2g: sub(&g.c, z, 0, y, n),
+            d21gr: sub(&g.d, z, 0, y, r),
+            d21gw: sub(&g.d, z, r, y, w),
+            d22g: sub(&g.d, z, r + w, y, u),
+        }
+    }
+}
