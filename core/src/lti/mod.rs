@@ -5,6 +5,8 @@
 //! zero-pole-gain forms, discretisation, interconnection, analysis, norms and simulation
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
+mod parse;
+mod poly;
 mod tf;
 
 pub use tf::TransferFunction;
