@@ -5,11 +5,18 @@
 //! zero-pole-gain forms, discretisation, interconnection, analysis, norms and simulation
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
+mod connect;
 mod parse;
 mod poly;
+mod realize;
+#[cfg(test)]
+mod test_support;
 mod tf;
+mod zpk;
 
+pub use connect::{FeedbackSign, append, feedback, lft, parallel, series, stack_inputs, stack_outputs};
 pub use tf::TransferFunction;
+pub use zpk::ZeroPoleGain;
 
 use crate::error::{Error, Result};
 use crate::linalg::{Matrix, ensure_finite, zeros};
