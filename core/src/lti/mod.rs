@@ -6,15 +6,19 @@
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
 mod connect;
+mod discretise;
 mod parse;
 mod poly;
 mod realize;
+mod simulate;
 #[cfg(test)]
 mod test_support;
 mod tf;
 mod zpk;
 
 pub use connect::{FeedbackSign, append, feedback, lft, parallel, series, stack_inputs, stack_outputs};
+pub use discretise::DiscretisationMethod;
+pub use simulate::Simulation;
 pub use tf::TransferFunction;
 pub use zpk::ZeroPoleGain;
 
@@ -77,9 +81,24 @@ impl StateSpace {
                 ))
             }
         };
-        check(a.ncols() == n, "A", format!("square ({n}×{n})"), format!("{}×{}", a.nrows(), a.ncols()))?;
-        check(b.nrows() == n, "B", format!("{n} rows (the order of A)"), format!("{} rows", b.nrows()))?;
-        check(c.ncols() == n, "C", format!("{n} columns (the order of A)"), format!("{} columns", c.ncols()))?;
+        check(
+            a.ncols() == n,
+            "A",
+            format!("square ({n}×{n})"),
+            format!("{}×{}", a.nrows(), a.ncols()),
+        )?;
+        check(
+            b.nrows() == n,
+            "B",
+            format!("{n} rows (the order of A)"),
+            format!("{} rows", b.nrows()),
+        )?;
+        check(
+            c.ncols() == n,
+            "C",
+            format!("{n} columns (the order of A)"),
+            format!("{} columns", c.ncols()),
+        )?;
         check(
             d.nrows() == c.nrows() && d.ncols() == b.ncols(),
             "D",
@@ -104,7 +123,13 @@ impl StateSpace {
     /// A static gain `y = D u` (no states).
     pub fn gain(d: Matrix, domain: TimeDomain) -> Self {
         let (p, m) = (d.nrows(), d.ncols());
-        StateSpace { a: zeros(0, 0), b: zeros(0, m), c: zeros(p, 0), d, domain }
+        StateSpace {
+            a: zeros(0, 0),
+            b: zeros(0, m),
+            c: zeros(p, 0),
+            d,
+            domain,
+        }
     }
 
     /// The number of states.

@@ -9,8 +9,16 @@ use faer::linalg::solvers::Solve;
 pub(crate) fn response(g: &StateSpace, x: c64) -> Mat<c64> {
     let n = g.order();
     let cplx = |m: &Matrix| Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
-    let shifted = Mat::from_fn(n, n, |i, j| if i == j { x } else { c64::new(0.0, 0.0) } - cplx(&g.a)[(i, j)]);
-    let resolvent_b = if n == 0 { Mat::zeros(0, g.inputs()) } else { shifted.partial_piv_lu().solve(&cplx(&g.b)) };
+    let shifted = Mat::from_fn(
+        n,
+        n,
+        |i, j| if i == j { x } else { c64::new(0.0, 0.0) } - cplx(&g.a)[(i, j)],
+    );
+    let resolvent_b = if n == 0 {
+        Mat::zeros(0, g.inputs())
+    } else {
+        shifted.partial_piv_lu().solve(&cplx(&g.b))
+    };
     &cplx(&g.c) * &resolvent_b + cplx(&g.d)
 }
 
@@ -22,7 +30,10 @@ pub(crate) fn inverse(m: &Mat<c64>) -> Mat<c64> {
 /// The largest entry-wise distance between two complex matrices.
 pub(crate) fn distance(a: &Mat<c64>, b: &Mat<c64>) -> f64 {
     assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
-    (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |j| (i, j))).map(|(i, j)| (a[(i, j)] - b[(i, j)]).norm()).fold(0.0, f64::max)
+    (0..a.nrows())
+        .flat_map(|i| (0..a.ncols()).map(move |j| (i, j)))
+        .map(|(i, j)| (a[(i, j)] - b[(i, j)]).norm())
+        .fold(0.0, f64::max)
 }
 
 /// The `1 × 1` matrix `[v]`.
