@@ -34,12 +34,7 @@ fn common_domain(what: &str, systems: &[&StateSpace]) -> Result<TimeDomain> {
         None => Ok(first.domain),
         Some(i) => Err(Error::input(
             what,
-            format!(
-                "system {} is {} but system 1 is {}",
-                i + 1,
-                describe(systems[i].domain),
-                describe(first.domain)
-            ),
+            format!("system {} is {} but system 1 is {}", i + 1, describe(systems[i].domain), describe(first.domain)),
             "discretise the continuous systems with one sample time before connecting them",
         )),
     }
@@ -57,12 +52,7 @@ fn sizes_agree(what: &str, signal: &str, expected: usize, found: usize, fix: &st
     if expected == found {
         Ok(())
     } else {
-        Err(Error::dimension(
-            what,
-            format!("{expected} {signal}"),
-            format!("{found} {signal}"),
-            fix,
-        ))
+        Err(Error::dimension(what, format!("{expected} {signal}"), format!("{found} {signal}"), fix))
     }
 }
 
@@ -80,13 +70,7 @@ pub fn series(g1: &StateSpace, g2: &StateSpace) -> Result<StateSpace> {
     let a = block(&[&[&g1.a, &zeros(g1.order(), g2.order())], &[&(&g2.b * &g1.c), &g2.a]]);
     let b = vstack(&[&g1.b, &(&g2.b * &g1.d)]);
     let c = hstack(&[&(&g2.d * &g1.c), &g2.c]);
-    Ok(StateSpace {
-        a,
-        b,
-        c,
-        d: &g2.d * &g1.d,
-        domain,
-    })
+    Ok(StateSpace { a, b, c, d: &g2.d * &g1.d, domain })
 }
 
 /// `g1 + g2` (same inputs, outputs added): `A = diag(A₁, A₂)`, `B = [B₁; B₂]`,
@@ -109,13 +93,7 @@ pub fn parallel(g1: &StateSpace, g2: &StateSpace) -> Result<StateSpace> {
 pub fn append(systems: &[&StateSpace]) -> Result<StateSpace> {
     let domain = common_domain("append", systems)?;
     let diag = |f: fn(&StateSpace) -> &Matrix| block_diag(&parts(systems, f));
-    Ok(StateSpace {
-        a: diag(|s| &s.a),
-        b: diag(|s| &s.b),
-        c: diag(|s| &s.c),
-        d: diag(|s| &s.d),
-        domain,
-    })
+    Ok(StateSpace { a: diag(|s| &s.a), b: diag(|s| &s.b), c: diag(|s| &s.c), d: diag(|s| &s.d), domain })
 }
 
 /// `[G₁; G₂; …]`: one input vector drives every system, outputs concatenated.
@@ -166,20 +144,8 @@ pub fn stack_inputs(systems: &[&StateSpace]) -> Result<StateSpace> {
 /// lower LFT of `P = [G G; G G]` with `±K` (see [`lft`]).
 pub fn feedback(g: &StateSpace, k: &StateSpace, sign: FeedbackSign) -> Result<StateSpace> {
     let fix = "K must have as many inputs as G has outputs, and as many outputs as G has inputs";
-    sizes_agree(
-        "feedback",
-        "controller inputs (the outputs of G)",
-        g.outputs(),
-        k.inputs(),
-        fix,
-    )?;
-    sizes_agree(
-        "feedback",
-        "controller outputs (the inputs of G)",
-        g.inputs(),
-        k.outputs(),
-        fix,
-    )?;
+    sizes_agree("feedback", "controller inputs (the outputs of G)", g.outputs(), k.inputs(), fix)?;
+    sizes_agree("feedback", "controller outputs (the inputs of G)", g.inputs(), k.outputs(), fix)?;
     let p = StateSpace {
         a: g.a.clone(),
         b: hstack(&[&g.b, &g.b]),
@@ -208,29 +174,13 @@ pub fn lft(p: &StateSpace, k: &StateSpace, ny: usize, nu: usize) -> Result<State
     if ny > p.outputs() || nu > p.inputs() {
         return Err(Error::dimension(
             what,
-            format!(
-                "at most {} measurements and {} controls (the outputs and inputs of P)",
-                p.outputs(),
-                p.inputs()
-            ),
+            format!("at most {} measurements and {} controls (the outputs and inputs of P)", p.outputs(), p.inputs()),
             format!("{ny} measurements and {nu} controls"),
             "choose ny and nu no larger than P's numbers of outputs and inputs",
         ));
     }
-    sizes_agree(
-        what,
-        "controller inputs (measurements ny)",
-        ny,
-        k.inputs(),
-        "K must have ny inputs and nu outputs",
-    )?;
-    sizes_agree(
-        what,
-        "controller outputs (controls nu)",
-        nu,
-        k.outputs(),
-        "K must have ny inputs and nu outputs",
-    )?;
+    sizes_agree(what, "controller inputs (measurements ny)", ny, k.inputs(), "K must have ny inputs and nu outputs")?;
+    sizes_agree(what, "controller outputs (controls nu)", nu, k.outputs(), "K must have ny inputs and nu outputs")?;
     let (n, nk, nw, nz) = (p.order(), k.order(), p.inputs() - nu, p.outputs() - ny);
     let (b1, b2) = (sub(&p.b, 0, 0, n, nw), sub(&p.b, 0, nw, n, nu));
     let (c1, c2) = (sub(&p.c, 0, 0, nz, n), sub(&p.c, nz, 0, ny, n));
@@ -271,11 +221,7 @@ fn parts<'a>(systems: &[&'a StateSpace], f: fn(&StateSpace) -> &Matrix) -> Vec<&
 impl StateSpace {
     /// `k·G`: the outputs scaled by `k` (`C ← kC`, `D ← kD`).
     pub fn scaled(&self, k: f64) -> StateSpace {
-        StateSpace {
-            c: times(k, &self.c),
-            d: times(k, &self.d),
-            ..self.clone()
-        }
+        StateSpace { c: times(k, &self.c), d: times(k, &self.d), ..self.clone() }
     }
 }
 
@@ -364,12 +310,8 @@ mod tests {
         assert_eq!((cl.order(), cl.inputs(), cl.outputs()), (5, 2, 1));
         for x in points() {
             let (hp, hk) = (response(&p, x), response(&k, x));
-            let (p11, p12, p21, p22) = (
-                part(&hp, 0, 0, 1, 2),
-                part(&hp, 0, 2, 1, 1),
-                part(&hp, 1, 0, 2, 2),
-                part(&hp, 1, 2, 2, 1),
-            );
+            let (p11, p12, p21, p22) =
+                (part(&hp, 0, 0, 1, 2), part(&hp, 0, 2, 1, 1), part(&hp, 1, 0, 2, 2), part(&hp, 1, 2, 2, 1));
             // Fl(P, K) = P11 + P12 K (I − P22 K)⁻¹ P21
             let loop_inv = inverse(&(Mat::<c64>::identity(2, 2) - &p22 * &hk));
             let want = &p11 + &p12 * &hk * loop_inv * &p21;
@@ -381,17 +323,12 @@ mod tests {
     #[test]
     fn algebraic_loop_and_domains_are_reported() {
         let p = StateSpace::gain(from_row_slice(2, 2, &[0.0, 1.0, 1.0, 1.0]), TS);
-        let e = lft(&p, &StateSpace::gain(scalar(1.0), TS), 1, 1)
-            .unwrap_err()
-            .to_string();
+        let e = lft(&p, &StateSpace::gain(scalar(1.0), TS), 1, 1).unwrap_err().to_string();
         assert!(e.contains("algebraic loop"), "{e}");
         let c = StateSpace::gain(scalar(1.0), TimeDomain::Continuous);
         let e = series(&system(1, 1, 1, 0.5), &c).unwrap_err().to_string();
         assert!(e.contains("continuous") && e.contains("Ts = 0.1"), "{e}");
-        let other = StateSpace {
-            domain: TimeDomain::Discrete { ts: 0.2 },
-            ..system(1, 1, 1, 0.5)
-        };
+        let other = StateSpace { domain: TimeDomain::Discrete { ts: 0.2 }, ..system(1, 1, 1, 0.5) };
         assert!(parallel(&system(1, 1, 1, 0.5), &other).is_err());
     }
 }

@@ -71,13 +71,7 @@ impl StateSpace {
                 "use a smaller sample time, or stabilise the plant before discretising",
             ));
         }
-        StateSpace::new(
-            sub(&e, 0, 0, n, n),
-            sub(&e, 0, n, n, m),
-            self.c.clone(),
-            self.d.clone(),
-            domain,
-        )
+        StateSpace::new(sub(&e, 0, 0, n, n), sub(&e, 0, n, n, m), self.c.clone(), self.d.clone(), domain)
     }
 
     /// The bilinear map `s = α(z − 1)/(z + 1)`. With `M = I − A/α`:
@@ -128,9 +122,7 @@ mod tests {
     fn zoh_first_order_lag() {
         // ẋ = −a x + a u: A_d = e^{−aT}, B_d = 1 − e^{−aT}.
         let (a, t) = (3.0, 0.2);
-        let g = continuous(&[-a], &[a], &[1.0], 0.0, 1)
-            .discretise(t, DiscretisationMethod::ZeroOrderHold)
-            .unwrap();
+        let g = continuous(&[-a], &[a], &[1.0], 0.0, 1).discretise(t, DiscretisationMethod::ZeroOrderHold).unwrap();
         assert!((g.a[(0, 0)] - (-a * t).exp()).abs() < 1e-15);
         assert!((g.b[(0, 0)] - (1.0 - (-a * t).exp())).abs() < 1e-15);
         assert_eq!(g.domain, TimeDomain::Discrete { ts: t });
@@ -158,9 +150,7 @@ mod tests {
     fn tustin_first_order_matches_substitution() {
         // 1/(s + a) with s = (2/T)(z−1)/(z+1) is T(z + 1)/((2 + aT)z − (2 − aT)).
         let (a, t) = (5.0, 0.1);
-        let g = continuous(&[-a], &[1.0], &[1.0], 0.0, 1)
-            .discretise(t, DiscretisationMethod::Tustin)
-            .unwrap();
+        let g = continuous(&[-a], &[1.0], &[1.0], 0.0, 1).discretise(t, DiscretisationMethod::Tustin).unwrap();
         for z in [c64::new(0.3, 0.8), c64::new(-0.5, 0.1), c64::new(2.0, 0.0)] {
             let want = (z + 1.0) * t / (z * (2.0 + a * t) - (2.0 - a * t));
             assert!((response(&g, z)[(0, 0)] - want).norm() < 1e-14);
@@ -173,11 +163,7 @@ mod tests {
     fn tustin_of_chapter8_plant_matches_bilinear_substitution() {
         let t = 0.001;
         let gc = TransferFunction::parse("101/(s^3+2s^2+101s)", None).unwrap();
-        let gd = gc
-            .to_state_space()
-            .unwrap()
-            .discretise(t, DiscretisationMethod::Tustin)
-            .unwrap();
+        let gd = gc.to_state_space().unwrap().discretise(t, DiscretisationMethod::Tustin).unwrap();
         for theta in [0.001, 0.01, 0.1, 1.0, 3.0] {
             let z = c64::from_polar(1.0, theta);
             let s = (z - 1.0) / (z + 1.0) * (2.0 / t);
@@ -188,10 +174,7 @@ mod tests {
         let poles = crate::linalg::eigenvalues(&gd.a).unwrap();
         for s in [c64::new(0.0, 0.0), c64::new(-1.0, 10.0), c64::new(-1.0, -10.0)] {
             let z = (s * (t / 2.0) + 1.0) / (-s * (t / 2.0) + 1.0);
-            assert!(
-                poles.iter().any(|p| (p - z).norm() < 1e-12),
-                "pole {z} missing from {poles:?}"
-            );
+            assert!(poles.iter().any(|p| (p - z).norm() < 1e-12), "pole {z} missing from {poles:?}");
         }
         // Thesis (8.1) prints the gain 1.26e-8 of 1.26e-8 (Z + 1)³/((Z − 1)(Z² − 1.998Z + 0.998)),
         // which is its direct feedthrough (equal degrees).
@@ -202,15 +185,10 @@ mod tests {
     fn prewarp_matches_at_the_chosen_frequency() {
         let (t, w) = (0.1, 20.0);
         let gc = continuous(&[0.0, 1.0, -400.0, -4.0], &[0.0, 1.0], &[400.0, 0.0], 0.0, 2);
-        let gd = gc
-            .discretise(t, DiscretisationMethod::TustinPrewarp { frequency: w })
-            .unwrap();
+        let gd = gc.discretise(t, DiscretisationMethod::TustinPrewarp { frequency: w }).unwrap();
         let want = response(&gc, c64::new(0.0, w))[(0, 0)];
         assert!((response(&gd, c64::from_polar(1.0, w * t))[(0, 0)] - want).norm() < 1e-12 * want.norm());
-        assert!(
-            gc.discretise(t, DiscretisationMethod::TustinPrewarp { frequency: 40.0 })
-                .is_err()
-        );
+        assert!(gc.discretise(t, DiscretisationMethod::TustinPrewarp { frequency: 40.0 }).is_err());
     }
 
     #[test]
@@ -228,10 +206,7 @@ mod tests {
         assert!(g.discretise(-1.0, DiscretisationMethod::ZeroOrderHold).is_err());
         let fast = continuous(&[1e4], &[1.0], &[1.0], 0.0, 1);
         assert!(
-            fast.discretise(1.0, DiscretisationMethod::ZeroOrderHold)
-                .unwrap_err()
-                .to_string()
-                .contains("overflows")
+            fast.discretise(1.0, DiscretisationMethod::ZeroOrderHold).unwrap_err().to_string().contains("overflows")
         );
     }
 }

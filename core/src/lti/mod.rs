@@ -81,24 +81,9 @@ impl StateSpace {
                 ))
             }
         };
-        check(
-            a.ncols() == n,
-            "A",
-            format!("square ({n}×{n})"),
-            format!("{}×{}", a.nrows(), a.ncols()),
-        )?;
-        check(
-            b.nrows() == n,
-            "B",
-            format!("{n} rows (the order of A)"),
-            format!("{} rows", b.nrows()),
-        )?;
-        check(
-            c.ncols() == n,
-            "C",
-            format!("{n} columns (the order of A)"),
-            format!("{} columns", c.ncols()),
-        )?;
+        check(a.ncols() == n, "A", format!("square ({n}×{n})"), format!("{}×{}", a.nrows(), a.ncols()))?;
+        check(b.nrows() == n, "B", format!("{n} rows (the order of A)"), format!("{} rows", b.nrows()))?;
+        check(c.ncols() == n, "C", format!("{n} columns (the order of A)"), format!("{} columns", c.ncols()))?;
         check(
             d.nrows() == c.nrows() && d.ncols() == b.ncols(),
             "D",
@@ -123,13 +108,7 @@ impl StateSpace {
     /// A static gain `y = D u` (no states).
     pub fn gain(d: Matrix, domain: TimeDomain) -> Self {
         let (p, m) = (d.nrows(), d.ncols());
-        StateSpace {
-            a: zeros(0, 0),
-            b: zeros(0, m),
-            c: zeros(p, 0),
-            d,
-            domain,
-        }
+        StateSpace { a: zeros(0, 0), b: zeros(0, m), c: zeros(p, 0), d, domain }
     }
 
     /// The number of states.

@@ -99,10 +99,7 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>> {
                 continue;
             }
             other => {
-                return Err(syntax(
-                    at,
-                    format!("unexpected character `{other}` (the variable must be s or z)"),
-                ));
+                return Err(syntax(at, format!("unexpected character `{other}` (the variable must be s or z)")));
             }
         };
         tokens.extend(single.map(|t| (t, at)));
@@ -115,11 +112,7 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>> {
 /// Reads the number starting at `chars[start]`: digits with at most one point, then an
 /// optional exponent `e±digits`. Returns the value and the index after it.
 fn number(chars: &[char], start: usize) -> Result<(f64, usize)> {
-    let digits_from = |i: usize| {
-        (i..chars.len())
-            .find(|&k| !chars[k].is_ascii_digit())
-            .unwrap_or(chars.len())
-    };
+    let digits_from = |i: usize| (i..chars.len()).find(|&k| !chars[k].is_ascii_digit()).unwrap_or(chars.len());
     let mut end = digits_from(start);
     if chars.get(end) == Some(&'.') {
         end = digits_from(end + 1);
@@ -128,10 +121,7 @@ fn number(chars: &[char], start: usize) -> Result<(f64, usize)> {
         let sign = usize::from(matches!(chars.get(end + 1), Some('+' | '-')));
         let exp_end = digits_from(end + 1 + sign);
         if exp_end == end + 1 + sign {
-            return Err(syntax(
-                end + 1,
-                "expected the digits of an exponent after `e` (as in 1e-3)",
-            ));
+            return Err(syntax(end + 1, "expected the digits of an exponent after `e` (as in 1e-3)"));
         }
         end = exp_end;
     }
@@ -152,10 +142,7 @@ struct Rational {
 
 impl Rational {
     fn constant(c: f64) -> Self {
-        Rational {
-            num: vec![c],
-            den: vec![1.0],
-        }
+        Rational { num: vec![c], den: vec![1.0] }
     }
 
     fn checked(self, position: usize) -> Result<Self> {
@@ -171,10 +158,7 @@ impl Rational {
 
     fn add(self, other: Rational, position: usize) -> Result<Self> {
         let r = if self.den == other.den {
-            Rational {
-                num: poly::add(&self.num, &other.num),
-                den: self.den,
-            }
+            Rational { num: poly::add(&self.num, &other.num), den: self.den }
         } else {
             Rational {
                 num: poly::add(&poly::mul(&self.num, &other.den), &poly::mul(&other.num, &self.den)),
@@ -185,28 +169,18 @@ impl Rational {
     }
 
     fn negate(self) -> Self {
-        Rational {
-            num: poly::scale(&self.num, -1.0),
-            den: self.den,
-        }
+        Rational { num: poly::scale(&self.num, -1.0), den: self.den }
     }
 
     fn mul(self, other: Rational, position: usize) -> Result<Self> {
-        Rational {
-            num: poly::mul(&self.num, &other.num),
-            den: poly::mul(&self.den, &other.den),
-        }
-        .checked(position)
+        Rational { num: poly::mul(&self.num, &other.num), den: poly::mul(&self.den, &other.den) }.checked(position)
     }
 
     fn invert(self, position: usize) -> Result<Self> {
         if poly::is_zero(&self.num) {
             return Err(syntax(position, "division by zero"));
         }
-        Ok(Rational {
-            num: self.den,
-            den: self.num,
-        })
+        Ok(Rational { num: self.den, den: self.num })
     }
 
     fn pow(self, k: i64, position: usize) -> Result<Self> {
@@ -214,16 +188,10 @@ impl Rational {
         let k = k.unsigned_abs();
         let degree = poly::degree(&base.num).max(poly::degree(&base.den)) as u64 * k;
         if degree > MAX_DEGREE as u64 {
-            return Err(syntax(
-                position,
-                format!("the power reaches degree {degree}, above the limit {MAX_DEGREE}"),
-            ));
+            return Err(syntax(position, format!("the power reaches degree {degree}, above the limit {MAX_DEGREE}")));
         }
         let k = k as u32;
-        Ok(Rational {
-            num: poly::pow(&base.num, k),
-            den: poly::pow(&base.den, k),
-        })
+        Ok(Rational { num: poly::pow(&base.num, k), den: poly::pow(&base.den, k) })
     }
 
     /// Cancels the common factor `xᵏ` (trailing zero coefficients of both).
@@ -350,10 +318,7 @@ impl Parser {
             return self.unexpected("an integer exponent");
         };
         if v.fract() != 0.0 || v > MAX_DEGREE as f64 {
-            return Err(syntax(
-                at,
-                format!("the exponent {v} is not an integer between 0 and {MAX_DEGREE}"),
-            ));
+            return Err(syntax(at, format!("the exponent {v} is not an integer between 0 and {MAX_DEGREE}")));
         }
         self.advance();
         if parenthesised {
@@ -381,10 +346,7 @@ impl Parser {
             Token::Variable(c) => {
                 self.see_variable(c, at)?;
                 self.advance();
-                Ok(Rational {
-                    num: vec![1.0, 0.0],
-                    den: vec![1.0],
-                })
+                Ok(Rational { num: vec![1.0, 0.0], den: vec![1.0] })
             }
             Token::Open => {
                 self.advance();
@@ -423,11 +385,7 @@ impl TransferFunction {
     /// given, continuous otherwise. Improper results (deg num > deg den) are accepted
     /// here and rejected by the conversion to state space.
     pub fn parse(text: &str, ts: Option<f64>) -> Result<TransferFunction> {
-        let mut parser = Parser {
-            tokens: tokenize(text)?,
-            next: 0,
-            variable: None,
-        };
+        let mut parser = Parser { tokens: tokenize(text)?, next: 0, variable: None };
         if parser.peek().0 == Token::End {
             return Err(syntax(1, "the expression is empty"));
         }
@@ -471,16 +429,10 @@ mod tests {
 
     #[test]
     fn reads_the_examples() {
-        assert_eq!(
-            coefficients("101/(s^3+2s^2+101s)"),
-            (vec![101.0], vec![1.0, 2.0, 101.0, 0.0])
-        );
+        assert_eq!(coefficients("101/(s^3+2s^2+101s)"), (vec![101.0], vec![1.0, 2.0, 101.0, 0.0]));
         let (num, den) = coefficients("100*(z-0.5)/(z^2-1.8*z+0.81)");
         assert_eq!((num, den), (vec![100.0, -50.0], vec![1.0, -1.8, 0.81]));
-        assert_eq!(
-            coefficients("(s+1)^2/(s*(s+3))"),
-            (vec![1.0, 2.0, 1.0], vec![1.0, 3.0, 0.0])
-        );
+        assert_eq!(coefficients("(s+1)^2/(s*(s+3))"), (vec![1.0, 2.0, 1.0], vec![1.0, 3.0, 0.0]));
         assert_eq!(coefficients("1e-3 z/(z-1)"), (vec![1e-3, 0.0], vec![1.0, -1.0]));
         assert_eq!(coefficients("0.5"), (vec![0.5], vec![1.0]));
         assert_eq!(coefficients("1/(1-z^-1)"), (vec![1.0, 0.0], vec![1.0, -1.0]));
@@ -492,10 +444,7 @@ mod tests {
         assert_eq!(parse("1/(s+1)").domain, TimeDomain::Continuous);
         assert_eq!(parse("1/(z+1)").domain, TimeDomain::Discrete { ts: 0.001 });
         assert_eq!(parse("2").domain, TimeDomain::Discrete { ts: 0.001 });
-        assert_eq!(
-            TransferFunction::parse("2", None).unwrap().domain,
-            TimeDomain::Continuous
-        );
+        assert_eq!(TransferFunction::parse("2", None).unwrap().domain, TimeDomain::Continuous);
         let e = TransferFunction::parse("1/(z-1)", None).unwrap_err().to_string();
         assert!(e.contains("no sample time") && e.contains("Ts"), "{e}");
         assert!(TransferFunction::parse("1/(z-1)", Some(-1.0)).is_err());
@@ -542,13 +491,7 @@ mod tests {
 
     #[test]
     fn display_reads_back() {
-        for text in [
-            "101/(s^3+2s^2+101s)",
-            "-3e-9 (z+0.25)/(z^2-1.999 z+0.999)",
-            "0.5",
-            "-z/(z-1)",
-            "s^2 - 1/7",
-        ] {
+        for text in ["101/(s^3+2s^2+101s)", "-3e-9 (z+0.25)/(z^2-1.999 z+0.999)", "0.5", "-z/(z-1)", "s^2 - 1/7"] {
             let g = parse(text);
             let again = TransferFunction::parse(&g.to_string(), g.domain.sample_time()).unwrap();
             assert_eq!(again, g, "{text} → {g}");

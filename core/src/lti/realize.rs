@@ -24,9 +24,7 @@ impl TransferFunction {
             ));
         }
         let n = g.den.len() - 1;
-        let b: Vec<f64> = std::iter::repeat_n(0.0, n + 1 - g.num.len())
-            .chain(g.num.iter().copied())
-            .collect();
+        let b: Vec<f64> = std::iter::repeat_n(0.0, n + 1 - g.num.len()).chain(g.num.iter().copied()).collect();
         let mut a = zeros(n, n);
         for j in 0..n {
             a[(0, j)] = -g.den[j + 1];
@@ -56,11 +54,7 @@ impl StateSpace {
         let field = "transfer matrix";
         let cols = entries.first().map_or(0, Vec::len);
         if cols == 0 {
-            return Err(Error::input(
-                field,
-                "it has no entries",
-                "give at least one row with one transfer function",
-            ));
+            return Err(Error::input(field, "it has no entries", "give at least one row with one transfer function"));
         }
         if let Some(i) = entries.iter().position(|row| row.len() != cols) {
             return Err(Error::dimension(
@@ -71,24 +65,13 @@ impl StateSpace {
             ));
         }
         let is_static = |g: &TransferFunction| poly::degree(&g.num) == 0 && poly::degree(&g.den) == 0;
-        let domain = entries
-            .iter()
-            .flatten()
-            .find(|g| !is_static(g))
-            .unwrap_or(&entries[0][0])
-            .domain;
+        let domain = entries.iter().flatten().find(|g| !is_static(g)).unwrap_or(&entries[0][0]).domain;
         let realise = |g: &TransferFunction| {
-            let g = if is_static(g) {
-                TransferFunction { domain, ..g.clone() }
-            } else {
-                g.clone()
-            };
+            let g = if is_static(g) { TransferFunction { domain, ..g.clone() } } else { g.clone() };
             g.to_state_space()
         };
-        let realised: Vec<Vec<StateSpace>> = entries
-            .iter()
-            .map(|row| row.iter().map(realise).collect())
-            .collect::<Result<_>>()?;
+        let realised: Vec<Vec<StateSpace>> =
+            entries.iter().map(|row| row.iter().map(realise).collect()).collect::<Result<_>>()?;
         let columns: Vec<StateSpace> = (0..cols)
             .map(|j| connect::stack_outputs(&realised.iter().map(|row| &row[j]).collect::<Vec<_>>()))
             .collect::<Result<_>>()?;
@@ -109,12 +92,7 @@ mod tests {
     }
 
     fn points() -> Vec<c64> {
-        vec![
-            c64::new(0.3, 0.7),
-            c64::new(-2.0, 5.0),
-            c64::new(0.0, 0.1),
-            c64::new(4.0, -1.0),
-        ]
+        vec![c64::new(0.3, 0.7), c64::new(-2.0, 5.0), c64::new(0.0, 0.1), c64::new(4.0, -1.0)]
     }
 
     #[test]
@@ -131,10 +109,7 @@ mod tests {
             assert_eq!(ss.order(), poly::degree(&g.den));
             for x in points() {
                 let (h, want) = (response(&ss, x)[(0, 0)], g.evaluate(x));
-                assert!(
-                    (h - want).norm() < 1e-12 * want.norm().max(1.0),
-                    "{text} at {x}: {h} vs {want}"
-                );
+                assert!((h - want).norm() < 1e-12 * want.norm().max(1.0), "{text} at {x}: {h} vs {want}");
             }
         }
     }
@@ -142,18 +117,13 @@ mod tests {
     #[test]
     fn improper_is_rejected_with_the_degrees() {
         let e = tf("s^2/(s+1)").to_state_space().unwrap_err().to_string();
-        assert!(
-            e.contains("improper") && e.contains("degree 2 > denominator degree 1"),
-            "{e}"
-        );
+        assert!(e.contains("improper") && e.contains("degree 2 > denominator degree 1"), "{e}");
     }
 
     #[test]
     fn transfer_matrix_channels() {
-        let entries = vec![
-            vec![tf("1/(s+1)"), tf("2/(s^2+s+1)"), tf("3")],
-            vec![tf("(s-1)/(s+4)"), tf("0"), tf("s/(s+2)")],
-        ];
+        let entries =
+            vec![vec![tf("1/(s+1)"), tf("2/(s^2+s+1)"), tf("3")], vec![tf("(s-1)/(s+4)"), tf("0"), tf("s/(s+2)")]];
         let ss = StateSpace::from_transfer_matrix(&entries).unwrap();
         assert_eq!((ss.outputs(), ss.inputs(), ss.order()), (2, 3, 5));
         for x in points() {
@@ -168,22 +138,9 @@ mod tests {
         let with_gain = StateSpace::from_transfer_matrix(&[vec![tf("1/(s+1)"), gain]]).unwrap();
         assert_eq!(with_gain.domain, TimeDomain::Continuous);
         let mixed = vec![vec![tf("1/(s+1)"), tf("1/(z+1)")]];
-        assert!(
-            StateSpace::from_transfer_matrix(&mixed)
-                .unwrap_err()
-                .to_string()
-                .contains("discretise")
-        );
+        assert!(StateSpace::from_transfer_matrix(&mixed).unwrap_err().to_string().contains("discretise"));
         let ragged = vec![vec![tf("1")], vec![tf("1"), tf("2")]];
-        assert!(
-            StateSpace::from_transfer_matrix(&ragged)
-                .unwrap_err()
-                .to_string()
-                .contains("row 2")
-        );
-        assert_eq!(
-            tf("3").to_state_space().unwrap(),
-            StateSpace::gain(scalar(3.0), TimeDomain::Continuous)
-        );
+        assert!(StateSpace::from_transfer_matrix(&ragged).unwrap_err().to_string().contains("row 2"));
+        assert_eq!(tf("3").to_state_space().unwrap(), StateSpace::gain(scalar(3.0), TimeDomain::Continuous));
     }
 }

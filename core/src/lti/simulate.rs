@@ -78,12 +78,7 @@ impl StateSpace {
     fn per_input(&self, steps: usize, signal: fn(usize) -> f64) -> Result<Vec<Simulation>> {
         let m = self.inputs();
         (0..m)
-            .map(|j| {
-                self.simulate(
-                    &Matrix::from_fn(steps, m, |k, i| if i == j { signal(k) } else { 0.0 }),
-                    None,
-                )
-            })
+            .map(|j| self.simulate(&Matrix::from_fn(steps, m, |k, i| if i == j { signal(k) } else { 0.0 }), None))
             .collect()
     }
 
@@ -161,10 +156,7 @@ mod tests {
         let g = StateSpace::new(scalar(0.5), scalar(1.0), scalar(1.0), scalar(0.0), TS).unwrap();
         assert!(g.simulate(&zeros(5, 2), None).is_err());
         assert!(g.simulate(&zeros(5, 1), Some(&column(&[1.0, 2.0]))).is_err());
-        let cont = StateSpace {
-            domain: TimeDomain::Continuous,
-            ..g.clone()
-        };
+        let cont = StateSpace { domain: TimeDomain::Continuous, ..g.clone() };
         assert!(cont.step(3).unwrap_err().to_string().contains("discretise it first"));
         let mut u = zeros(3, 1);
         u[(1, 0)] = f64::NAN;

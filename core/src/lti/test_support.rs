@@ -9,16 +9,8 @@ use faer::linalg::solvers::Solve;
 pub(crate) fn response(g: &StateSpace, x: c64) -> Mat<c64> {
     let n = g.order();
     let cplx = |m: &Matrix| Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
-    let shifted = Mat::from_fn(
-        n,
-        n,
-        |i, j| if i == j { x } else { c64::new(0.0, 0.0) } - cplx(&g.a)[(i, j)],
-    );
-    let resolvent_b = if n == 0 {
-        Mat::zeros(0, g.inputs())
-    } else {
-        shifted.partial_piv_lu().solve(&cplx(&g.b))
-    };
+    let shifted = Mat::from_fn(n, n, |i, j| if i == j { x } else { c64::new(0.0, 0.0) } - cplx(&g.a)[(i, j)]);
+    let resolvent_b = if n == 0 { Mat::zeros(0, g.inputs()) } else { shifted.partial_piv_lu().solve(&cplx(&g.b)) };
     &cplx(&g.c) * &resolvent_b + cplx(&g.d)
 }
 

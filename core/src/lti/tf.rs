@@ -24,9 +24,7 @@ impl TransferFunction {
     pub fn new(num: Vec<f64>, den: Vec<f64>, domain: TimeDomain) -> Result<Self> {
         let field = "transfer function";
         if num.iter().chain(&den).any(|c| !c.is_finite()) {
-            return Err(Error::NonFinite {
-                what: format!("{field} coefficients"),
-            });
+            return Err(Error::NonFinite { what: format!("{field} coefficients") });
         }
         if poly::is_zero(&den) {
             return Err(Error::input(
@@ -40,11 +38,7 @@ impl TransferFunction {
         }
         let den = poly::trim(&den);
         let lead = den[0];
-        Ok(TransferFunction {
-            num: poly::scale(&num, 1.0 / lead),
-            den: poly::scale(&den, 1.0 / lead),
-            domain,
-        })
+        Ok(TransferFunction { num: poly::scale(&num, 1.0 / lead), den: poly::scale(&den, 1.0 / lead), domain })
     }
 
     /// The variable's name: `s` (continuous) or `z` (discrete).
@@ -80,10 +74,7 @@ impl TransferFunction {
         if den == 0.0 {
             return Err(Error::input(
                 "transfer function",
-                format!(
-                    "it has a pole at {} = {point} (an integrator), so its DC gain is infinite",
-                    self.variable()
-                ),
+                format!("it has a pole at {} = {point} (an integrator), so its DC gain is infinite", self.variable()),
                 "remove the integrator, or look at the gain of the rest of the system",
             ));
         }
@@ -108,11 +99,7 @@ pub(crate) fn check_sample_time(ts: f64) -> Result<()> {
 /// moderate magnitudes, exponent notation (`1e-8`) otherwise.
 fn number(c: f64) -> String {
     let a = c.abs();
-    if a == 0.0 || (1e-4..1e6).contains(&a) {
-        format!("{c}")
-    } else {
-        format!("{c:e}")
-    }
+    if a == 0.0 || (1e-4..1e6).contains(&a) { format!("{c}") } else { format!("{c:e}") }
 }
 
 /// A polynomial as `2 s^2 - s + 0.5`, highest power first, zero terms omitted.
@@ -145,11 +132,7 @@ fn polynomial(p: &[f64], x: char) -> String {
 /// Parenthesised when it has more than one term.
 fn factor(p: &[f64], x: char) -> String {
     let text = polynomial(p, x);
-    if p.iter().filter(|c| **c != 0.0).count() > 1 {
-        format!("({text})")
-    } else {
-        text
-    }
+    if p.iter().filter(|c| **c != 0.0).count() > 1 { format!("({text})") } else { text }
 }
 
 impl fmt::Display for TransferFunction {
@@ -194,12 +177,8 @@ mod tests {
 
     #[test]
     fn display_is_readable() {
-        let g = TransferFunction::new(
-            vec![100.0, -50.0],
-            vec![1.0, -1.8, 0.81],
-            TimeDomain::Discrete { ts: 1.0 },
-        )
-        .unwrap();
+        let g =
+            TransferFunction::new(vec![100.0, -50.0], vec![1.0, -1.8, 0.81], TimeDomain::Discrete { ts: 1.0 }).unwrap();
         assert_eq!(g.to_string(), "(100 z - 50)/(z^2 - 1.8 z + 0.81)");
         let g = TransferFunction::new(vec![-1e-8, 0.0], vec![1.0], TimeDomain::Continuous).unwrap();
         assert_eq!(g.to_string(), "-1e-8 s");

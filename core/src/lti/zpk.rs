@@ -23,12 +23,7 @@ impl ZeroPoleGain {
     /// Checks that every value is finite, that complex zeros and poles come in conjugate
     /// pairs and that a discrete sample time is positive.
     pub fn new(zeros: Vec<c64>, poles: Vec<c64>, gain: f64, domain: TimeDomain) -> Result<Self> {
-        let g = ZeroPoleGain {
-            zeros,
-            poles,
-            gain,
-            domain,
-        };
+        let g = ZeroPoleGain { zeros, poles, gain, domain };
         g.to_transfer_function()?;
         Ok(g)
     }
@@ -37,9 +32,7 @@ impl ZeroPoleGain {
     /// multiplied out as the real quadratic `x² − 2Re(λ)x + |λ|²`.
     pub fn to_transfer_function(&self) -> Result<TransferFunction> {
         if !self.gain.is_finite() {
-            return Err(Error::NonFinite {
-                what: "zero-pole-gain gain".into(),
-            });
+            return Err(Error::NonFinite { what: "zero-pole-gain gain".into() });
         }
         if let TimeDomain::Discrete { ts } = self.domain {
             check_sample_time(ts)?;
@@ -54,12 +47,7 @@ impl TransferFunction {
     /// `lead(num)/lead(den)`. A zero transfer function has no zeros and gain 0.
     pub fn to_zero_pole_gain(&self) -> Result<ZeroPoleGain> {
         let g = TransferFunction::new(self.num.clone(), self.den.clone(), self.domain)?;
-        Ok(ZeroPoleGain {
-            zeros: g.zeros()?,
-            poles: g.poles()?,
-            gain: g.num[0],
-            domain: g.domain,
-        })
+        Ok(ZeroPoleGain { zeros: g.zeros()?, poles: g.poles()?, gain: g.num[0], domain: g.domain })
     }
 }
 
@@ -127,11 +115,7 @@ mod tests {
         assert_eq!(g.gain, 100.0);
         assert!((g.zeros[0] - c(0.5, 0.0)).norm() < 1e-15);
         // Poles 0.9 ± 0.3j.
-        assert!(
-            g.poles
-                .iter()
-                .all(|p| (p.re - 0.9).abs() < 1e-14 && (p.im.abs() - 0.3).abs() < 1e-14)
-        );
+        assert!(g.poles.iter().all(|p| (p.re - 0.9).abs() < 1e-14 && (p.im.abs() - 0.3).abs() < 1e-14));
         let back = g.to_transfer_function().unwrap();
         for (a, b) in back.num.iter().chain(&back.den).zip(tf.num.iter().chain(&tf.den)) {
             assert!((a - b).abs() < 1e-13, "{back} vs {tf}");
@@ -144,10 +128,7 @@ mod tests {
     #[test]
     fn unpaired_complex_root_is_an_error() {
         let e = ZeroPoleGain::new(vec![], vec![c(-1.0, 2.0), c(-1.0, 2.0)], 1.0, TimeDomain::Continuous).unwrap_err();
-        assert!(
-            e.to_string().contains("zero-pole-gain poles") && e.to_string().contains("conjugate"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("zero-pole-gain poles") && e.to_string().contains("conjugate"), "{e}");
         assert!(ZeroPoleGain::new(vec![c(f64::NAN, 0.0)], vec![], 1.0, TimeDomain::Continuous).is_err());
     }
 }
