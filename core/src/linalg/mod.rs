@@ -251,18 +251,51 @@ impl PencilEigenvalue {
 }
 
 /// The generalised eigenvalues of the pencil `a − λ b` (QZ algorithm).
+///
+/// Eigenvalues only: faer 0.24.4's eigenvector back-substitution panics on 1×1 pencils
+/// (its scratch space is sized too small), and eigenvectors are not needed here.
 pub fn generalized_eigenvalues(a: &Matrix, b: &Matrix) -> Result<Vec<PencilEigenvalue>> {
-    if a.nrows() == 0 {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::{evd::ComputeEigenvectors, gevd};
+    let n = a.nrows();
+    if n == 0 {
         return Ok(Vec::new());
     }
     if !is_finite(a) || !is_finite(b) {
         return Err(Error::NonFinite { what: "pencil passed to the QZ solver".into() });
     }
-    let ge = a.generalized_eigen(b).map_err(|e| Error::numerical("QZ (generalised eigenvalues)", format!("{e:?}")))?;
-    let (sa, sb) = (ge.S_a(), ge.S_b());
-    Ok((0..a.nrows())
-        .map(|i| PencilEigenvalue { alpha: sa.column_vector()[i], beta: sb.column_vector()[i] })
-        .collect())
+    let par = faer::get_global_parallelism();
+    let (mut re, mut im, mut beta) = (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
+    let no = ComputeEigenvectors::No;
+    let mut buffer = MemBuffer::new(gevd::gevd_scratch::<f64>(n, no, no, par, Default::default()));
+    let (mut a, mut b) = (a.clone(), b.clone());
+    gevd::gevd_real(
+        a.as_mut(),
+        b.as_mut(),
+        re.as_mut(),
+        im.as_mut(),
+        beta.as_mut(),
+        None,
+        None,
+        par,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    )
+    .map_err(|e| Error::numerical("QZ (generalised eigenvalues)", format!("{e:?}")))?;
+    // A complex pair occupies (j, j+1) with im[j] > 0. faer's QZ keeps entry j consistent
+    // but may scale alpha[j+1] and beta[j+1] differently (its 2×2 deflation), so the
+    // partner is taken as the conjugate of entry j, as faer's own `GeneralizedEigen` does.
+    let (re, im, beta) = (re.column_vector(), im.column_vector(), beta.column_vector());
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let j = out.len();
+        let first = PencilEigenvalue { alpha: c64::new(re[j], im[j]), beta: c64::new(beta[j], 0.0) };
+        out.push(first);
+        if im[j] != 0.0 && j + 1 < n {
+            out.push(PencilEigenvalue { alpha: first.alpha.conj(), beta: first.beta });
+        }
+    }
+    Ok(out)
 }
 
 /// The singular values of `a`, descending.
@@ -322,6 +355,25 @@ mod tests {
         let finite: Vec<_> = ev.iter().filter_map(|e| e.finite(1e-12)).collect();
         assert_eq!(finite.len(), 1);
         assert!((finite[0].re - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn complex_pencil_eigenvalues_come_in_conjugate_pairs() {
+        // det([0 −2; 1 0] − λ[2 0.5; 0 1]) = 2λ² + 0.5λ + 2, plus a real eigenvalue 3.
+        let a = from_row_slice(3, 3, &[0.0, -2.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 3.0]);
+        let b = from_row_slice(3, 3, &[2.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+        let mut ev: Vec<c64> = generalized_eigenvalues(&a, &b).unwrap().iter().map(|e| e.finite(1e-12).unwrap()).collect();
+        ev.sort_by(|x, y| x.im.total_cmp(&y.im));
+        let disc = (0.25f64 - 16.0).abs().sqrt();
+        assert!((ev[0] - c64::new(-0.125, -disc / 4.0)).norm() < 1e-14, "{ev:?}");
+        assert!((ev[2] - c64::new(-0.125, disc / 4.0)).norm() < 1e-14, "{ev:?}");
+        assert!((ev[1] - c64::new(3.0, 0.0)).norm() < 1e-14, "{ev:?}");
+    }
+
+    #[test]
+    fn one_by_one_pencil() {
+        let ev = generalized_eigenvalues(&from_row_slice(1, 1, &[3.0]), &from_row_slice(1, 1, &[2.0])).unwrap();
+        assert!((ev[0].finite(1e-12).unwrap().re - 1.5).abs() < 1e-15);
     }
 
     #[test]

@@ -5,8 +5,10 @@
 //! zero-pole-gain forms, discretisation, interconnection, analysis, norms and simulation
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
+mod analysis;
 mod tf;
 
+pub use analysis::{Bode, BodeChannel, STABILITY_MARGIN, log_frequency_grid};
 pub use tf::TransferFunction;
 
 use crate::error::{Error, Result};
