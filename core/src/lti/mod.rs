@@ -5,6 +5,7 @@
 //! zero-pole-gain forms, discretisation, interconnection, analysis, norms and simulation
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
+mod analysis;
 mod connect;
 mod discretise;
 mod parse;
@@ -16,6 +17,7 @@ mod test_support;
 mod tf;
 mod zpk;
 
+pub use analysis::{Bode, BodeChannel, STABILITY_MARGIN, log_frequency_grid};
 pub use connect::{FeedbackSign, append, feedback, lft, parallel, series, stack_inputs, stack_outputs};
 pub use discretise::DiscretisationMethod;
 pub use simulate::Simulation;
