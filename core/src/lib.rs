@@ -4,6 +4,7 @@ pub mod error;
 pub mod linalg;
 pub mod lti;
 pub mod preview;
+pub mod regulator;
 pub mod riccati;
 
 pub use error::{Error, Result};

@@ -1,0 +1,130 @@
+//! The optimal H∞ level by bisection on the existence tests of §6.2.1 (full
+//! information) and §6.3.1 (output feedback).
+//!
+//! The bracket starts at a Parrott-type lower bound: the closed loop's feedthrough
+//! Fl(P, K)(∞) = D11 + D12 D̂ D21 for some D̂ (D21 = I for full information), and since the
+//! H∞ norm bounds the value at Z = ∞, γ_opt ≥ min_D̂ σ̄(D11 + D12 D̂ D21) =
+//! max(σ̄((I − P12)D11), σ̄(D11(I − P21))) with P12, P21 the orthogonal projectors onto
+//! the range of D12 and the row space of D21 (Parrott's theorem). The upper end doubles
+//! from a start until the existence test passes. Feasibility is monotone in γ, so
+//! bisection then closes the bracket to [`GAMMA_RELATIVE_TOLERANCE`].
+
+use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
+use super::hinf::{full_information_at, output_feedback_at};
+use super::{GeneralizedPlant, HinfFullInformation, HinfOutputFeedback, Infeasibility};
+use crate::error::{Error, Result};
+use crate::linalg::{Lu, Matrix, max_abs, norm_fro, singular_values};
+
+/// The bisection stops when (γ_feasible − γ_infeasible) ≤ this × γ_feasible.
+pub const GAMMA_RELATIVE_TOLERANCE: f64 = 1e-4;
+
+/// Doublings of the upper end before giving up.
+const MAX_DOUBLINGS: usize = 60;
+
+/// The result of a γ search.
+#[derive(Debug, Clone)]
+pub struct GammaOptimum<T> {
+    /// The smallest level found feasible: the returned design achieves ‖Fl(P, K)‖∞ < γ.
+    pub gamma: f64,
+    /// The largest level known infeasible (or the lower bound): γ_opt ∈ [lower, gamma].
+    pub lower: f64,
+    /// The design at `gamma`.
+    pub design: T,
+    /// The existence tests run.
+    pub trials: usize,
+}
+
+/// The Parrott-type lower bound σ̄((I − P12)D11) on the full-information γ_opt.
+pub fn gamma_lower_bound_full_information(p: &GeneralizedPlant) -> Result<f64> {
+    check_assumptions(p, &FULL_INFORMATION_ASSUMPTIONS)?;
+    let d11 = p.d11();
+    let residual = &d11 - column_projector(&p.d12())? * &d11;
+    largest_singular_value(&residual)
+}
+
+/// The Parrott lower bound max(σ̄((I − P12)D11), σ̄(D11(I − P21))) on the output-feedback
+/// γ_opt.
+pub fn gamma_lower_bound_output_feedback(p: &GeneralizedPlant) -> Result<f64> {
+    check_assumptions(p, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
+    let d11 = p.d11();
+    let left = &d11 - column_projector(&p.d12())? * &d11;
+    let d21t = p.d21().transpose().to_owned();
+    let right = &d11 - &d11 * column_projector(&d21t)?;
+    Ok(largest_singular_value(&left)?.max(largest_singular_value(&right)?))
+}
+
+/// The H∞-optimal full-information controller (thesis §6.2.1), γ_opt to a relative
+/// [`GAMMA_RELATIVE_TOLERANCE`].
+pub fn optimal_hinf_full_information(p: &GeneralizedPlant) -> Result<GammaOptimum<HinfFullInformation>> {
+    let lower = gamma_lower_bound_full_information(p)?;
+    bisect(lower, start(p, lower), |g| full_information_at(p, g))
+}
+
+/// The H∞-optimal output-feedback central controller (thesis §6.3.1), γ_opt to a
+/// relative [`GAMMA_RELATIVE_TOLERANCE`].
+pub fn optimal_hinf_output_feedback(p: &GeneralizedPlant) -> Result<GammaOptimum<HinfOutputFeedback>> {
+    let lower = gamma_lower_bound_output_feedback(p)?;
+    bisect(lower, start(p, lower), |g| output_feedback_at(p, g))
+}
+
+/// The first trial level: above the lower bound, on the scale of the plant's data.
+fn start(p: &GeneralizedPlant, lower: f64) -> f64 {
+    let s = p.system();
+    let scale = norm_fro(&s.c) + norm_fro(&s.d) + norm_fro(&s.b) + max_abs(&s.a);
+    (2.0 * lower).max(scale).max(f64::MIN_POSITIVE.sqrt())
+}
+
+/// Bisection of the existence test `trial` between an infeasible `lower` and a first
+/// level `first`, doubled until feasible.
+fn bisect<T>(
+    lower: f64,
+    first: f64,
+    mut trial: impl FnMut(f64) -> Result<Result<T, Infeasibility>>,
+) -> Result<GammaOptimum<T>> {
+    let mut trials = 0;
+    let mut lo = lower;
+    let mut hi = first;
+    let mut design = loop {
+        trials += 1;
+        match trial(hi)? {
+            Ok(d) => break d,
+            Err(why) if trials > MAX_DOUBLINGS => {
+                return Err(Error::numerical(
+                    "γ search",
+                    format!("no feasible γ up to {hi:.3e} ({why}); the problem data may be badly scaled"),
+                ));
+            }
+            Err(_) => {
+                lo = lo.max(hi);
+                hi *= 2.0;
+            }
+        }
+    };
+    let floor = f64::EPSILON * hi;
+    while hi - lo > GAMMA_RELATIVE_TOLERANCE * hi && hi > floor {
+        let mid = 0.5 * (lo + hi);
+        trials += 1;
+        match trial(mid)? {
+            Ok(d) => {
+                design = d;
+                hi = mid;
+            }
+            Err(_) => lo = mid,
+        }
+    }
+    Ok(GammaOptimum { gamma: hi, lower: lo, design, trials })
+}
+
+/// The orthogonal projector d(d'd)⁻¹d' onto the range of `d` (full column rank).
+fn column_projector(d: &Matrix) -> Result<Matrix> {
+    if d.ncols() == 0 {
+        return Ok(crate::linalg::zeros(d.nrows(), d.nrows()));
+    }
+    let dtd = Lu::new(&(d.transpose() * d), "D'D in the γ lower bound")?;
+    Ok(d * dtd.solve(&d.transpose().to_owned()))
+}
+
+/// σ̄(m) (0 for an empty matrix).
+fn largest_singular_value(m: &Matrix) -> Result<f64> {
+    Ok(singular_values(m)?.first().copied().unwrap_or(0.0))
+}
