@@ -1,0 +1,9 @@
+//! Tests of the brute-force generalised regulator (`preview_core::regulator`) against
+//! independent values: closed forms derived in the test docs, the H2 norm of the closed
+//! loop by a Stein equation, local optimality under perturbation, frequency sweeps of
+//! the closed loop, and the thesis' §1.2 closed forms.
+
+mod common;
+mod h2;
+mod hinf;
+mod plant;
