@@ -88,7 +88,10 @@ impl Region {
 /// PBH: every eigenvalue λ of `a` in `region` must give `[a − λI, b]` rank n.
 fn pbh(a: &Matrix, b: &Matrix, assumption: Assumption, region: Region, what: &str) -> Result<()> {
     let n = a.nrows();
-    for lambda in eigenvalues(a)?.into_iter().filter(|&l| region.contains(l)) {
+    // A conjugate pair has conjugate PBH matrices of equal rank: test the upper member.
+    for lambda in
+        eigenvalues(a)?.into_iter().filter(|&l| l.im >= -f64::EPSILON * l.norm().max(1.0) && region.contains(l))
+    {
         let re = hstack(&[&(a - scaled(&eye(n), lambda.re)), b]);
         let im = hstack(&[&scaled(&eye(n), -lambda.im), &zeros(n, b.ncols())]);
         let r = complex_rank(&re, &im)?;

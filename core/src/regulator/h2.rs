@@ -113,15 +113,7 @@ pub fn h2_output_feedback(p: &GeneralizedPlant) -> Result<H2OutputFeedback> {
     let e2 = &l0 * &c2 - f2;
     let extra = trace(&(&fi.r_bar * (&e0 * e0.transpose() + &e2 * &y * e2.transpose())));
     let norm = non_negative_sqrt(fi.norm * fi.norm + extra, "H2 output-feedback norm")?;
-    Ok(H2OutputFeedback {
-        controller,
-        full_information: fi,
-        y,
-        l2,
-        l0,
-        norm,
-        estimation_riccati: est.diagnostics,
-    })
+    Ok(H2OutputFeedback { controller, full_information: fi, y, l2, l0, norm, estimation_riccati: est.diagnostics })
 }
 
 /// The trace of a square matrix.

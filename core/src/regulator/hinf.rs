@@ -193,7 +193,10 @@ pub fn hinf_output_feedback(p: &GeneralizedPlant, gamma: f64) -> Result<Result<H
 }
 
 /// [`hinf_output_feedback`] once γ and the assumptions are known to be valid.
-pub(super) fn output_feedback_at(p: &GeneralizedPlant, gamma: f64) -> Result<Result<HinfOutputFeedback, Infeasibility>> {
+pub(super) fn output_feedback_at(
+    p: &GeneralizedPlant,
+    gamma: f64,
+) -> Result<Result<HinfOutputFeedback, Infeasibility>> {
     let fi = match full_information_at(p, gamma)? {
         Ok(fi) => fi,
         Err(why) => return Ok(Err(why)),
@@ -254,10 +257,7 @@ fn central_controller(p: &GeneralizedPlant, fi: &HinfFullInformation, y: &Matrix
     let ct1 = &v12 * r3_lu.solve(&(&l2 - &r2 * &nabla_inv_l));
     let ct2 = &c2 - &d21 * &nabla_inv_l;
     let ct = vstack(&[&ct1, &ct2]);
-    let dt = block(&[
-        &[&(&v12 * r3_lu.solve(&r2) * &v21_inv), &eye(m)],
-        &[&(&d21 * &v21_inv), &zeros(q, m)],
-    ]);
+    let dt = block(&[&[&(&v12 * r3_lu.solve(&r2) * &v21_inv), &eye(m)], &[&(&d21 * &v21_inv), &zeros(q, m)]]);
     let j = block_diag(&[&eye(l), &(Scale(-gamma * gamma) * eye(m))]);
     let z = y * inverse(&(eye(n) - Scale(1.0 / (gamma * gamma)) * &fi.x * y), "I − γ⁻²XY")?;
     let mt = &bt * &j * dt.transpose() + &at * &z * ct.transpose();
@@ -308,6 +308,10 @@ pub(super) fn validate_gamma(gamma: f64) -> Result<()> {
     if gamma.is_finite() && gamma > 0.0 {
         Ok(())
     } else {
-        Err(Error::input("gamma", format!("γ = {gamma} is not a positive number"), "give a level γ > 0, or null for the optimum"))
+        Err(Error::input(
+            "gamma",
+            format!("γ = {gamma} is not a positive number"),
+            "give a level γ > 0, or null for the optimum",
+        ))
     }
 }

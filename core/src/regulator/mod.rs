@@ -30,8 +30,8 @@ mod h2;
 mod hinf;
 
 pub use assumptions::{
-    FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, RANK_TOLERANCE, UNIT_CIRCLE_TOLERANCE,
-    check_assumption, check_assumptions,
+    FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, RANK_TOLERANCE, UNIT_CIRCLE_TOLERANCE, check_assumption,
+    check_assumptions,
 };
 pub use connect::{closed_loop, closed_loop_full_information};
 pub use gamma::{

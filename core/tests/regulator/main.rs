@@ -7,3 +7,4 @@ mod common;
 mod h2;
 mod hinf;
 mod plant;
+mod timing;
