@@ -170,3 +170,46 @@ fn bad_gamma_and_assumptions_are_errors() {
     let err = why.into_error(0.5);
     assert!(matches!(err, Error::GammaTooLow { .. }) && err.to_string().contains("∇ < 0"), "{err}");
 }
+
+/// Output estimation: x⁺ = w1, y = x + ρw2, z = x + u. With an impulse pair
+/// w1(k−1) = a, w2(k) = b every linear causal controller outputs u(k) = −h0(a + ρb) and
+/// nothing else reaches z, so ‖T‖∞² ≥ min_h0 ‖[1 − h0, −ρh0]‖² = ρ²/(1 + ρ²), attained by
+/// u = −y/(1 + ρ²): γ_opt = ρ/√(1 + ρ²). Full information would reach 0 (u = −x), so
+/// the output-feedback level is set by the filtering DARE (6.74), which here is the dual
+/// of [`one_step`]'s control DARE: its feasibility quantity is ρ²/(1 + ρ²) − γ².
+#[test]
+fn output_estimation_closed_form() {
+    let rho = 0.5f64;
+    let p = GeneralizedPlant::from_blocks(
+        zeros(1, 1),
+        from_row_slice(1, 2, &[1.0, 0.0]),
+        zeros(1, 1),
+        from_row_slice(1, 1, &[1.0]),
+        from_row_slice(1, 1, &[1.0]),
+        zeros(1, 2),
+        from_row_slice(1, 1, &[1.0]),
+        from_row_slice(1, 2, &[0.0, rho]),
+        zeros(1, 1),
+        TS,
+    )
+    .unwrap();
+    let opt = rho / (1.0 + rho * rho).sqrt();
+    assert!(!feasible_of(&p, opt * (1.0 - 1e-3)) && feasible_of(&p, opt * (1.0 + 1e-3)));
+    assert!(feasible_fi(&p, 0.1 * opt));
+    // The FI search runs towards γ_opt = 0 until the existence test fails numerically.
+    let fi = optimal_hinf_full_information(&p).unwrap();
+    assert!(fi.gamma < 1e-4 * opt, "FI γ {}", fi.gamma);
+    assert!(peak_gain(&closed_loop_full_information(&p, &fi.design.gain).unwrap(), SWEEP) < fi.gamma);
+    let gamma = 0.9 * opt;
+    match hinf_output_feedback(&p, gamma).unwrap() {
+        Err(Infeasibility::FilterNotFeasible { max_eigenvalue }) => {
+            let expected = rho * rho / (1.0 + rho * rho) - gamma * gamma;
+            assert!((max_eigenvalue - expected).abs() < 1e-12, "{max_eigenvalue} vs {expected}");
+        }
+        other => panic!("expected the filter feasibility test to fail, got {other:?}"),
+    }
+    let best = optimal_hinf_output_feedback(&p).unwrap();
+    assert!(best.gamma >= opt && best.gamma <= opt * (1.0 + GAMMA_RELATIVE_TOLERANCE), "{} vs {opt}", best.gamma);
+    assert!((best.design.controller.d[(0, 0)] + 1.0 / (1.0 + rho * rho)).abs() < 1e-2);
+    assert!(peak_gain(&closed_loop(&p, &best.design.controller).unwrap(), SWEEP) < best.gamma);
+}
