@@ -6,7 +6,14 @@
 //! ng + N·lr + nr from it; the efficient routes of chapters 4 and 6 work on the partitions
 //! of G and Wr directly and never form P.
 
-use crate::linalg::{sub, Matrix};
+mod assemble;
+mod weights;
+
+pub use assemble::{AugmentedDims, AugmentedPlant, MAX_BRUTE_FORCE_ORDER};
+pub use weights::{absorb, check_outer, Weights};
+
+use crate::error::{Error, Result};
+use crate::linalg::{ensure_finite, eye, sub, Matrix};
 use crate::lti::StateSpace;
 
 /// Signal dimensions of the preview problem (DESIGN §1).
@@ -54,6 +61,25 @@ pub struct PlantPartitions {
 }
 
 impl PreviewProblem {
+    /// A preview problem from an already weighted plant `g` (inputs `[r, w, u]`, outputs
+    /// `[z, y]`), the outer weight `wr` and the preview length N, after checking that `g`
+    /// is discrete with finite entries, its dimensions match `channels`, r, u and z are
+    /// not empty, and Wr is `lr × lr` and outer ([`check_outer`]).
+    pub fn new(g: StateSpace, channels: Channels, wr: StateSpace, preview: usize) -> Result<Self> {
+        check_plant(&g, channels)?;
+        check_outer(&wr, channels.r, g.domain)?;
+        Ok(PreviewProblem { g, channels, wr, preview })
+    }
+
+    /// A preview problem from the unweighted plant and its [`Weights`]: Wz and Ww are
+    /// absorbed into G ([`absorb`]); a missing Wr is the identity.
+    pub fn weighted(g: StateSpace, channels: Channels, weights: &Weights, preview: usize) -> Result<Self> {
+        check_plant(&g, channels)?;
+        let g = absorb(&g, channels, weights.wz.as_ref(), weights.ww.as_ref())?;
+        let wr = weights.wr.clone().unwrap_or_else(|| StateSpace::gain(eye(channels.r), g.domain));
+        Self::new(g, channels, wr, preview)
+    }
+
     /// The partitions of G, eq. (3.1).
     pub fn partitions(&self) -> PlantPartitions {
         let Channels { r, w, u, z, y } = self.channels;
@@ -74,4 +100,46 @@ impl PreviewProblem {
             d22g: sub(&g.d, z, r + w, y, u),
         }
     }
+}
+
+/// The checks on the plant shared by [`PreviewProblem::new`] and
+/// [`PreviewProblem::weighted`].
+fn check_plant(g: &StateSpace, channels: Channels) -> Result<()> {
+    let Channels { r, w, u, z, y } = channels;
+    if !g.domain.is_discrete() {
+        return Err(Error::input(
+            "plant",
+            "the plant is continuous-time",
+            "discretise it first (zero-order hold or Tustin) and give its sample time Ts",
+        ));
+    }
+    for (m, field) in [(&g.a, "plant.A"), (&g.b, "plant.B"), (&g.c, "plant.C"), (&g.d, "plant.D")] {
+        ensure_finite(m, field)?;
+    }
+    for (size, field, what) in [
+        (r, "plant.inputs.r", "a previewable input r"),
+        (u, "plant.inputs.u", "a control input u"),
+        (z, "plant.outputs.z", "a regulated output z"),
+    ] {
+        if size == 0 {
+            return Err(Error::input(field, format!("is 0, but a preview problem needs {what}"), format!("set {field} to at least 1")));
+        }
+    }
+    if g.inputs() != r + w + u {
+        return Err(Error::dimension(
+            "plant.inputs",
+            format!("r + w + u = {} columns of B and D", r + w + u),
+            format!("{} columns", g.inputs()),
+            "make plant.inputs {r, w, u} add up to the number of columns of B and D, ordered [r, w, u]",
+        ));
+    }
+    if g.outputs() != z + y {
+        return Err(Error::dimension(
+            "plant.outputs",
+            format!("z + y = {} rows of C and D", z + y),
+            format!("{} rows", g.outputs()),
+            "make plant.outputs {z, y} add up to the number of rows of C and D, ordered [z, y]",
+        ));
+    }
+    Ok(())
 }
