@@ -1,5 +1,6 @@
 //! Preview Lab core.
 
+pub mod design;
 pub mod error;
 pub mod linalg;
 pub mod lti;

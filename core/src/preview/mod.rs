@@ -31,6 +31,23 @@ pub struct Channels {
     pub y: usize,
 }
 
+impl Channels {
+    /// Checks that r, u and z are not empty: a preview problem needs a previewable input,
+    /// a control and a regulated output.
+    pub fn validate(&self) -> Result<()> {
+        for (size, field, what) in [
+            (self.r, "plant.inputs.r", "a previewable input r"),
+            (self.u, "plant.inputs.u", "a control input u"),
+            (self.z, "plant.outputs.z", "a regulated output z"),
+        ] {
+            if size == 0 {
+                return Err(Error::input(field, format!("is 0, but a preview problem needs {what}"), format!("set {field} to at least 1")));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The preview problem: weighted plant, Wr and N.
 #[derive(Debug, Clone)]
 pub struct PreviewProblem {
@@ -116,15 +133,7 @@ fn check_plant(g: &StateSpace, channels: Channels) -> Result<()> {
     for (m, field) in [(&g.a, "plant.A"), (&g.b, "plant.B"), (&g.c, "plant.C"), (&g.d, "plant.D")] {
         ensure_finite(m, field)?;
     }
-    for (size, field, what) in [
-        (r, "plant.inputs.r", "a previewable input r"),
-        (u, "plant.inputs.u", "a control input u"),
-        (z, "plant.outputs.z", "a regulated output z"),
-    ] {
-        if size == 0 {
-            return Err(Error::input(field, format!("is 0, but a preview problem needs {what}"), format!("set {field} to at least 1")));
-        }
-    }
+    channels.validate()?;
     if g.inputs() != r + w + u {
         return Err(Error::dimension(
             "plant.inputs",

@@ -1,0 +1,325 @@
+//! The JSON design of the `preview` command line and the page (DESIGN §5): its schema,
+//! its validation with errors that name the JSON field and the fix, its conversion to a
+//! [`PreviewProblem`], and the JSON result.
+//!
+//! ```text
+//! { "Ts": 0.001,
+//!   "plant": { "A": [[..]], "B": [[..]], "C": [[..]], "D": [[..]],
+//!              "inputs": {"r": 1, "w": 1, "u": 1}, "outputs": {"z": 2, "y": 1} },
+//!   "weights": { "Wz": .., "Wr": .., "Ww": .. },  // each optional: a matrix or {"A","B","C","D"}
+//!   "preview": 30, "norm": "h2" | "hinf", "information": "output" | "full",
+//!   "gamma": null, "method": "efficient" | "brute-force" }
+//! ```
+
+mod output;
+mod parse;
+
+pub use output::{Controller, H2Summary, HinfSummary, SignalBlock, SynthesisResult};
+
+use crate::error::{Error, Result};
+use crate::linalg::{zeros, Matrix};
+use crate::lti::{StateSpace, TimeDomain};
+use crate::preview::{Channels, PreviewProblem, Weights};
+use parse::{choice, count, join, matrix, number, Object};
+use serde::{Deserialize, Deserializer, Serialize};
+use serde_json::Value;
+
+/// A matrix as rows, the JSON form.
+pub type Rows = Vec<Vec<f64>>;
+
+/// The largest preview length a design may ask for (10⁶ samples).
+pub const MAX_PREVIEW: u64 = 1_000_000;
+
+/// A preview design (DESIGN §5).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Design {
+    /// Sample time in seconds.
+    #[serde(rename = "Ts")]
+    pub ts: f64,
+    pub plant: Plant,
+    pub weights: DesignWeights,
+    /// The preview length N ≥ 0 in samples.
+    pub preview: usize,
+    pub norm: Norm,
+    pub information: Information,
+    /// H∞ only: the level to design for, or `None` for the optimum.
+    pub gamma: Option<f64>,
+    pub method: Method,
+}
+
+/// The plant G: `(A, B, C, D)` with inputs `[r, w, u]` and outputs `[z, y]`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Plant {
+    #[serde(rename = "A")]
+    pub a: Rows,
+    #[serde(rename = "B")]
+    pub b: Rows,
+    #[serde(rename = "C")]
+    pub c: Rows,
+    #[serde(rename = "D")]
+    pub d: Rows,
+    pub inputs: Inputs,
+    pub outputs: Outputs,
+}
+
+/// The sizes of the plant's input channels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Inputs {
+    pub r: usize,
+    pub w: usize,
+    pub u: usize,
+}
+
+/// The sizes of the plant's output channels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Outputs {
+    pub z: usize,
+    pub y: usize,
+}
+
+/// The optional weights; `None` is the identity.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct DesignWeights {
+    #[serde(rename = "Wz", skip_serializing_if = "Option::is_none")]
+    pub wz: Option<Weight>,
+    #[serde(rename = "Wr", skip_serializing_if = "Option::is_none")]
+    pub wr: Option<Weight>,
+    #[serde(rename = "Ww", skip_serializing_if = "Option::is_none")]
+    pub ww: Option<Weight>,
+}
+
+/// A weight: a static gain matrix, or a discrete state space with the plant's Ts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Weight {
+    Gain(Rows),
+    StateSpace {
+        #[serde(rename = "A")]
+        a: Rows,
+        #[serde(rename = "B")]
+        b: Rows,
+        #[serde(rename = "C")]
+        c: Rows,
+        #[serde(rename = "D")]
+        d: Rows,
+    },
+}
+
+/// The closed-loop norm to minimise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Norm {
+    #[serde(rename = "h2")]
+    H2,
+    #[serde(rename = "hinf")]
+    Hinf,
+}
+
+/// What the controller measures: `[y; r(k)]` (output) or the full state and exogenous
+/// input `[x; η_r; w]` (full).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Information {
+    #[serde(rename = "output")]
+    Output,
+    #[serde(rename = "full")]
+    Full,
+}
+
+/// How to synthesise: the efficient algorithms of chapters 4 and 6, or the brute-force
+/// generalised regulator on the augmented plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Method {
+    #[serde(rename = "efficient")]
+    Efficient,
+    #[serde(rename = "brute-force")]
+    BruteForce,
+}
+
+const TOP_KEYS: [&str; 8] = ["Ts", "plant", "weights", "preview", "norm", "information", "gamma", "method"];
+const PLANT_KEYS: [&str; 6] = ["A", "B", "C", "D", "inputs", "outputs"];
+const SS_KEYS: [&str; 4] = ["A", "B", "C", "D"];
+
+impl Design {
+    /// Parses and checks a design. Malformed JSON is reported with its line and column;
+    /// every other error names the JSON field.
+    pub fn from_json(text: &str) -> Result<Design> {
+        let value: Value = serde_json::from_str(text).map_err(|e| {
+            Error::input(
+                "design",
+                format!("is not valid JSON ({e})"),
+                "fix the JSON syntax at that line and column (quotes around keys, commas between entries, no trailing commas)",
+            )
+        })?;
+        Design::from_value(&value)
+    }
+
+    /// Reads a design from a parsed JSON value (see [`Design::from_json`]).
+    pub fn from_value(v: &Value) -> Result<Design> {
+        let top = Object::new(v, "", &TOP_KEYS)?;
+        let ts = number(top.required("Ts", "the sample time in seconds, e.g. \"Ts\": 0.001")?, "Ts")?;
+        if ts <= 0.0 {
+            return Err(Error::input("Ts", format!("{ts} is not positive"), "give the sample time in seconds, e.g. 0.001"));
+        }
+        let plant = read_plant(top.required("plant", "the plant {\"A\", \"B\", \"C\", \"D\", \"inputs\", \"outputs\"}")?)?;
+        let weights = match top.optional("weights") {
+            Some(w) => read_weights(w)?,
+            None => DesignWeights::default(),
+        };
+        let preview = count(top.required("preview", "the preview length N in samples, e.g. \"preview\": 30")?, "preview", MAX_PREVIEW)?;
+        let norm = match choice(top.required("norm", "\"norm\": \"h2\" or \"hinf\"")?, "norm", &["h2", "hinf"])? {
+            "h2" => Norm::H2,
+            _ => Norm::Hinf,
+        };
+        let information =
+            match choice(top.required("information", "\"information\": \"output\" or \"full\"")?, "information", &["output", "full"])? {
+                "output" => Information::Output,
+                _ => Information::Full,
+            };
+        let gamma = top.optional("gamma").map(|g| read_gamma(g, norm)).transpose()?;
+        let method = match top.optional("method") {
+            None => Method::Efficient,
+            Some(m) => match choice(m, "method", &["efficient", "brute-force"])? {
+                "efficient" => Method::Efficient,
+                _ => Method::BruteForce,
+            },
+        };
+        Ok(Design { ts, plant, weights, preview, norm, information, gamma, method })
+    }
+
+    /// The discrete time domain of the design.
+    pub fn domain(&self) -> TimeDomain {
+        TimeDomain::Discrete { ts: self.ts }
+    }
+
+    /// The signal dimensions.
+    pub fn channels(&self) -> Channels {
+        let (i, o) = (self.plant.inputs, self.plant.outputs);
+        Channels { r: i.r, w: i.w, u: i.u, z: o.z, y: o.y }
+    }
+
+    /// The preview problem: the plant and weights with their dimensions checked (errors
+    /// name `plant.B`, `weights.Wr.C`, …), Wz and Ww absorbed, Wr checked to be outer.
+    pub fn to_problem(&self) -> Result<PreviewProblem> {
+        self.to_problem_with_preview(self.preview)
+    }
+
+    /// As [`Design::to_problem`] with another preview length (e.g. N = 0 for the
+    /// zero-preview reference cost).
+    pub fn to_problem_with_preview(&self, preview: usize) -> Result<PreviewProblem> {
+        let ch = self.channels();
+        ch.validate()?;
+        let domain = self.domain();
+        let p = &self.plant;
+        let (m, q) = (ch.r + ch.w + ch.u, ch.z + ch.y);
+        let n = p.a.len();
+        let ins = format!("r + w + u = {} + {} + {} from plant.inputs", ch.r, ch.w, ch.u);
+        let outs = format!("z + y = {} + {} from plant.outputs", ch.z, ch.y);
+        let g = StateSpace::named(
+            "plant",
+            shaped(&p.a, "plant.A", n, n, "n × n, n = the number of rows of A")?,
+            shaped(&p.b, "plant.B", n, m, &format!("n × ({ins})"))?,
+            shaped(&p.c, "plant.C", q, n, &format!("({outs}) × n"))?,
+            shaped(&p.d, "plant.D", q, m, &format!("({outs}) × ({ins})"))?,
+            domain,
+        )?;
+        let weight = |w: &Option<Weight>, field: &str, dim: usize| w.as_ref().map(|w| w.to_state_space(field, dim, domain)).transpose();
+        let weights = Weights {
+            wz: weight(&self.weights.wz, "weights.Wz", ch.z)?,
+            wr: weight(&self.weights.wr, "weights.Wr", ch.r)?,
+            ww: weight(&self.weights.ww, "weights.Ww", ch.w)?,
+        };
+        PreviewProblem::weighted(g, ch, &weights, preview)
+    }
+}
+
+impl Weight {
+    /// The weight as a `dim × dim` state space in `domain`; `field` names it in errors.
+    fn to_state_space(&self, field: &str, dim: usize, domain: TimeDomain) -> Result<StateSpace> {
+        match self {
+            Weight::Gain(d) => Ok(StateSpace::gain(shaped(d, field, dim, dim, "square, one row and column per channel")?, domain)),
+            Weight::StateSpace { a, b, c, d } => {
+                let n = a.len();
+                StateSpace::named(
+                    field,
+                    shaped(a, &join(field, "A"), n, n, "n × n")?,
+                    shaped(b, &join(field, "B"), n, dim, "n × (channels)")?,
+                    shaped(c, &join(field, "C"), dim, n, "(channels) × n")?,
+                    shaped(d, &join(field, "D"), dim, dim, "square, one row and column per channel")?,
+                    domain,
+                )
+            }
+        }
+    }
+}
+
+/// `rows` as a `nr × nc` matrix, or a [`Error::Dimension`] naming `field`. An empty
+/// array `[]` stands for any matrix with no rows or no columns.
+fn shaped(rows: &Rows, field: &str, nr: usize, nc: usize, rule: &str) -> Result<Matrix> {
+    if rows.is_empty() && (nr == 0 || nc == 0) {
+        return Ok(zeros(nr, nc));
+    }
+    let found_cols = rows.first().map_or(0, Vec::len);
+    if rows.len() != nr || found_cols != nc {
+        return Err(Error::dimension(
+            field,
+            format!("{nr}×{nc} ({rule})"),
+            format!("{}×{}", rows.len(), found_cols),
+            format!("give {field} {nr} rows of {nc} entries"),
+        ));
+    }
+    Ok(Matrix::from_fn(nr, nc, |i, j| rows[i][j]))
+}
+
+fn read_plant(v: &Value) -> Result<Plant> {
+    let o = Object::new(v, "plant", &PLANT_KEYS)?;
+    let mat = |key: &str| matrix(o.required(key, "a matrix as an array of rows")?, &o.path(key), false);
+    let (a, b, c, d) = (mat("A")?, mat("B")?, mat("C")?, mat("D")?);
+    let ins = Object::new(o.required("inputs", "\"inputs\": {\"r\": 1, \"w\": 0, \"u\": 1}")?, "plant.inputs", &["r", "w", "u"])?;
+    let outs = Object::new(o.required("outputs", "\"outputs\": {\"z\": 2, \"y\": 1}")?, "plant.outputs", &["z", "y"])?;
+    let size = |obj: &Object, key: &str| -> Result<usize> {
+        match obj.optional(key) {
+            Some(v) => count(v, &obj.path(key), 10_000),
+            None => Err(Error::input(obj.path(key), "is missing", "add the number of channels (0 if there are none)")),
+        }
+    };
+    let inputs = Inputs { r: size(&ins, "r")?, w: size(&ins, "w")?, u: size(&ins, "u")? };
+    let outputs = Outputs { z: size(&outs, "z")?, y: size(&outs, "y")? };
+    Ok(Plant { a, b, c, d, inputs, outputs })
+}
+
+fn read_weights(v: &Value) -> Result<DesignWeights> {
+    let o = Object::new(v, "weights", &["Wz", "Wr", "Ww"])?;
+    let read = |key: &str| o.optional(key).map(|w| read_weight(w, &o.path(key))).transpose();
+    Ok(DesignWeights { wz: read("Wz")?, wr: read("Wr")?, ww: read("Ww")? })
+}
+
+fn read_weight(v: &Value, path: &str) -> Result<Weight> {
+    if v.is_object() {
+        let o = Object::new(v, path, &SS_KEYS)?;
+        let mat = |key: &str| matrix(o.required(key, "a matrix as an array of rows")?, &o.path(key), false);
+        return Ok(Weight::StateSpace { a: mat("A")?, b: mat("B")?, c: mat("C")?, d: mat("D")? });
+    }
+    Ok(Weight::Gain(matrix(v, path, true)?))
+}
+
+fn read_gamma(v: &Value, norm: Norm) -> Result<f64> {
+    let gamma = number(v, "gamma")?;
+    if norm == Norm::H2 {
+        return Err(Error::input("gamma", "is only used with \"norm\": \"hinf\"", "remove it or set it to null for an H2 design"));
+    }
+    if gamma <= 0.0 {
+        return Err(Error::input("gamma", format!("{gamma} is not positive"), "give a positive H∞ level, or null for the optimum"));
+    }
+    Ok(gamma)
+}
+
+impl<'de> Deserialize<'de> for Design {
+    /// Deserialises through [`Design::from_value`], so every format (JSON text, a
+    /// JavaScript object via serde-wasm-bindgen) gets the same checks and messages.
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
+        let value = Value::deserialize(deserializer)?;
+        Design::from_value(&value).map_err(serde::de::Error::custom)
+    }
+}
+
+#[cfg(test)]
+mod tests;

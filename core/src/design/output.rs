@@ -1,0 +1,108 @@
+//! The JSON result of `preview synth` (DESIGN §5).
+
+use super::Rows;
+use crate::linalg::{to_rows, Matrix};
+use crate::lti::StateSpace;
+use serde::{Deserialize, Serialize};
+
+/// What `preview synth` prints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SynthesisResult {
+    /// h2: the optimal ‖T[η_r; w]→z‖₂; hinf: the level γ the returned controller achieves
+    /// (‖T[η_r; w]→z‖∞ < γ).
+    pub closed_loop_norm: f64,
+    /// The H2 cost analysis of §4.5 (h2 designs only).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub h2: Option<H2Summary>,
+    /// The H∞ levels (hinf designs only).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub hinf: Option<HinfSummary>,
+    pub controller: Controller,
+    /// Synthesis time in seconds.
+    pub seconds: f64,
+    /// Why a field is `null`, and other remarks a user should read with the numbers.
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub notes: Vec<String>,
+}
+
+/// The H2 cost for N = 0, for N → ∞, and the share of the possible reduction that N
+/// achieves (§4.5, eqs. (4.48), (4.49); DESIGN §3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct H2Summary {
+    /// The optimal H2 norm with N = 0 (same plant, weights and information).
+    pub zero_preview: f64,
+    /// The limit N → ∞ (4.48); `None` when the method used does not compute it.
+    pub infinite_preview: Option<f64>,
+    /// γ%,imp (4.49); `None` when the method used does not compute it.
+    pub gamma_imp_percent: Option<f64>,
+}
+
+/// The H∞ level achieved and the lower bound γ_low of §7.2.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HinfSummary {
+    pub gamma: f64,
+    /// γ_low of Lemma 7.5; `None` when the method used does not compute it.
+    pub gamma_low: Option<f64>,
+}
+
+/// A named block of a controller's input vector.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SignalBlock {
+    pub signal: String,
+    pub size: usize,
+}
+
+impl SignalBlock {
+    pub fn new(signal: &str, size: usize) -> Self {
+        SignalBlock { signal: signal.to_string(), size }
+    }
+}
+
+/// The synthesised controller; `inputs` lists the blocks of its input vector in order,
+/// and its output is the control u.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind")]
+pub enum Controller {
+    /// u = D·[x_g; x_p; x_r; η_r; w].
+    #[serde(rename = "full-information")]
+    FullInformation {
+        #[serde(rename = "D")]
+        d: Rows,
+        inputs: Vec<SignalBlock>,
+    },
+    /// x_K(k+1) = A x_K + B v, u = C x_K + D v, with v the stacked `inputs`
+    /// (`[y; r(k)]` for the full-order brute-force controller, `[y; r(k−N); …; r(k)]` for
+    /// the low-order K̄ of (4.42)).
+    #[serde(rename = "output-feedback")]
+    OutputFeedback {
+        #[serde(rename = "A")]
+        a: Rows,
+        #[serde(rename = "B")]
+        b: Rows,
+        #[serde(rename = "C")]
+        c: Rows,
+        #[serde(rename = "D")]
+        d: Rows,
+        order: usize,
+        inputs: Vec<SignalBlock>,
+    },
+}
+
+impl Controller {
+    /// A full-information gain acting on the listed input blocks.
+    pub fn full_information(gain: &Matrix, inputs: Vec<SignalBlock>) -> Self {
+        Controller::FullInformation { d: to_rows(gain.as_ref()), inputs }
+    }
+
+    /// A dynamic controller fed by the listed input blocks.
+    pub fn output_feedback(k: &StateSpace, inputs: Vec<SignalBlock>) -> Self {
+        Controller::OutputFeedback {
+            a: to_rows(k.a.as_ref()),
+            b: to_rows(k.b.as_ref()),
+            c: to_rows(k.c.as_ref()),
+            d: to_rows(k.d.as_ref()),
+            order: k.order(),
+            inputs,
+        }
+    }
+}
