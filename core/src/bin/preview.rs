@@ -1,1 +1,101 @@
-fn main(){}
+//! The `preview` command line (DESIGN §5): `preview synth DESIGN.json` prints one JSON
+//! object with the synthesised controller and its norms. Bad input gives one line on
+//! stderr naming the field and the fix, and exit status 2.
+
+use preview_core::design::{synthesize, Design};
+use std::io::Read;
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str = "\
+preview — discrete-time optimal preview controller synthesis (H2 and H∞)
+
+Usage:
+  preview synth DESIGN.json   synthesise the design in DESIGN.json and print the result as JSON
+  preview synth -             read the design from standard input
+  preview --help              print this help
+  preview --version           print the version
+
+DESIGN.json:
+  { \"Ts\": 0.001,
+    \"plant\": { \"A\": [[..]], \"B\": [[..]], \"C\": [[..]], \"D\": [[..]],
+               \"inputs\": {\"r\": 1, \"w\": 1, \"u\": 1}, \"outputs\": {\"z\": 2, \"y\": 1} },
+    \"weights\": { \"Wz\": .., \"Wr\": .., \"Ww\": .. },   each optional: a matrix, or {\"A\",\"B\",\"C\",\"D\"}
+    \"preview\": 30,
+    \"norm\": \"h2\" | \"hinf\",
+    \"information\": \"output\" | \"full\",
+    \"gamma\": null,                                 hinf: a level, or null for the optimum
+    \"method\": \"efficient\" | \"brute-force\" }        default efficient
+
+The plant's inputs are ordered [r, w, u] and its outputs [z, y]; r is previewed N = preview
+samples ahead. The result holds closed_loop_norm, the h2 or hinf block, the controller and
+seconds. Bad input exits with status 2 and one line on stderr naming the field to fix.";
+
+/// Exit status for bad input or a design that cannot be synthesised.
+const BAD_INPUT: u8 = 2;
+/// Exit status for an internal failure (a bug: please report it).
+const INTERNAL: u8 = 3;
+
+fn main() -> ExitCode {
+    // A panic is a bug, never the user's fault: report it in one line, not a backtrace.
+    std::panic::set_hook(Box::new(|_| {}));
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match std::panic::catch_unwind(|| run(&args)) {
+        Ok(Ok(output)) => {
+            println!("{output}");
+            ExitCode::SUCCESS
+        }
+        Ok(Err(message)) => {
+            eprintln!("preview: {}", one_line(&message));
+            ExitCode::from(BAD_INPUT)
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            eprintln!("preview: internal error ({}); please report it with the design", one_line(&what));
+            ExitCode::from(INTERNAL)
+        }
+    }
+}
+
+/// The message with its line breaks folded, so that errors are exactly one line.
+fn one_line(message: &str) -> String {
+    message.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Runs the command line; `Ok` is what to print on stdout, `Err` the error message.
+fn run(args: &[String]) -> Result<String, String> {
+    match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+        ["--help" | "-h" | "help"] => Ok(USAGE.to_string()),
+        ["--version" | "-V"] => Ok(format!("preview {}", env!("CARGO_PKG_VERSION"))),
+        ["synth", path] => synth(path),
+        ["synth"] => Err("synth: missing the design file; run `preview synth DESIGN.json` (or `-` for stdin)".into()),
+        [] => Err("missing a command; run `preview synth DESIGN.json`, or `preview --help`".into()),
+        [command, ..] => Err(format!("unknown command or arguments starting at \"{command}\"; run `preview synth DESIGN.json`, or `preview --help`")),
+    }
+}
+
+/// `preview synth PATH`: read, synthesise, print.
+fn synth(path: &str) -> Result<String, String> {
+    let text = read_design(path)?;
+    let design = Design::from_json(&text).map_err(|e| e.to_string())?;
+    let origin = Instant::now();
+    let clock = || origin.elapsed().as_secs_f64();
+    let result = synthesize(&design, &clock).map_err(|e| e.to_string())?;
+    serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))
+}
+
+/// The design text from a file, or from stdin for `-`.
+fn read_design(path: &str) -> Result<String, String> {
+    let mut text = String::new();
+    let read = if path == "-" {
+        std::io::stdin().read_to_string(&mut text).map(|_| ())
+    } else {
+        std::fs::read_to_string(path).map(|t| text = t)
+    };
+    read.map_err(|e| format!("{path}: cannot read the design ({e}); give the path of a readable JSON file, or - for stdin"))?;
+    Ok(text)
+}

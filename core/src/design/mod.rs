@@ -13,8 +13,10 @@
 
 mod output;
 mod parse;
+mod synth;
 
 pub use output::{Controller, H2Summary, HinfSummary, SignalBlock, SynthesisResult};
+pub use synth::synthesize;
 
 use crate::error::{Error, Result};
 use crate::linalg::{zeros, Matrix};

@@ -20,6 +20,7 @@ use super::PreviewProblem;
 use crate::error::{Error, Result};
 use crate::linalg::{block, zeros, Matrix};
 use crate::lti::{StateSpace, TimeDomain};
+use crate::regulator::GeneralizedPlant;
 
 /// Largest augmented order the brute-force route accepts. The dense regulator works on
 /// n×n matrices (and 2n×2n pencils) with O(n³) work per iteration: at n = 1200 that is
@@ -87,6 +88,24 @@ pub struct AugmentedPlant {
 }
 
 impl AugmentedPlant {
+    /// P as the regulator's [`GeneralizedPlant`] with exogenous input `[η_r; w]`,
+    /// control u, regulated output z and measurement `[y; r(k)]`, ready for the
+    /// brute-force syntheses of [`crate::regulator`].
+    pub fn generalized_plant(&self) -> Result<GeneralizedPlant> {
+        GeneralizedPlant::from_blocks(
+            self.a.clone(),
+            self.b1.clone(),
+            self.b2.clone(),
+            self.c1.clone(),
+            self.c2.clone(),
+            self.d11.clone(),
+            self.d12.clone(),
+            self.d21.clone(),
+            self.d22.clone(),
+            self.domain,
+        )
+    }
+
     /// P as one state space with inputs `[η_r; w; u]` and outputs `[z; y; r(k)]`.
     pub fn state_space(&self) -> StateSpace {
         StateSpace {
