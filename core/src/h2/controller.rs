@@ -1,0 +1,256 @@
+//! The low-order H2 preview controller (Lemma 4.9, eq. 4.42; §4.4 for feedforward) and
+//! its runnable form (Fig. 4.1: an IIR part of order ng + nr and an FIR part of N taps).
+//!
+//! The controller is held in observer form. Its state is ξ = [x̂g; x̂r]; the shift
+//! register x_p = [r(k−N); …; r(k−1)] is not a state of K̄ but part of its input
+//! r̄ = [r(k−N); …; r(k)]. The FIR part computes v = F2p x_p once per step; the IIR part
+//! is a small system driven by ζ = [y; r(k−N); r(k); v]:
+//!
+//! ```text
+//! η̂   = Dr⁻¹(r(k) − Cr x̂r)
+//! e_y = y − C2g x̂g − D21gr r(k−N) − D22g u
+//! u   = F2g x̂g + F2r x̂r + v + F0r η̂ + L0y e_y
+//! x̂g⁺ = Ag x̂g + B1gr r(k−N) + B2g u − L2g e_y
+//! x̂r⁺ = Ar x̂r + Br η̂
+//! ```
+//!
+//! which is (4.33)–(4.37) with Y = diag(Yg, 0), L2 = diag(L2g, −Bd Dr⁻¹) and
+//! L0 = [L0y, F0r Dr⁻¹] (Lemmas 4.8, 4.9). Multiplying it out gives the blocks AKgg, AKgp,
+//! AKgr, BKgy, BKgr, CKg, CKp, CKr of (4.41)–(4.42); [`PreviewController::state_space`]
+//! returns K̄ in exactly that form. For N = 0, r(k−N) = r(k).
+
+use super::OuterWeight;
+use super::full_information::FullInformation;
+use super::output_feedback::Estimator;
+use crate::error::{Error, Result};
+use crate::linalg::{Lu, Matrix, eye, hstack, sub, vstack, zeros};
+use crate::lti::{StateSpace, TimeDomain};
+use crate::preview::PlantPartitions;
+
+/// The low-order preview controller K̄ of (4.42) in the compact form described in the
+/// module documentation.
+#[derive(Debug, Clone)]
+pub struct PreviewController {
+    /// State matrix of the IIR part ((ng + nr) square).
+    pub a: Matrix,
+    /// Input matrix on ζ = [y; r(k−N); r(k); v].
+    pub b: Matrix,
+    /// Output matrix of u.
+    pub c: Matrix,
+    /// Feedthrough from ζ to u.
+    pub d: Matrix,
+    /// F2p (m × N·lr): the FIR taps, v = Σ_j F2p,j r(k − N + j).
+    pub fir: Matrix,
+    /// Number of measurements q.
+    pub measurements: usize,
+    /// Dimension lr of the previewed signal.
+    pub previewed: usize,
+    /// Preview length N.
+    pub preview: usize,
+    /// Sample time of the plant.
+    pub domain: TimeDomain,
+}
+
+impl PreviewController {
+    /// Builds K̄ from the full-information gains, the estimator and L0y; the plant's
+    /// D22g is removed by the usual loop shift (u = (I + L0y D22g)⁻¹ …).
+    pub fn new(
+        fi: &FullInformation,
+        est: &Estimator,
+        l0y: &Matrix,
+        p: &PlantPartitions,
+        wr: &OuterWeight,
+        domain: TimeDomain,
+    ) -> Result<Self> {
+        let (ng, nr) = (p.ag.nrows(), wr.order());
+        let (q, lr, m) = (p.c2g.nrows(), p.b1gr.ncols(), p.b2g.ncols());
+        // η̂ = Dr⁻¹ r(k) − Dr⁻¹Cr x̂r, as rows on ξ and on ζ.
+        let eta_x = hstack(&[&zeros(lr, ng), &-(&wr.dr_inv * &wr.cr)]);
+        let eta_z = hstack(&[&zeros(lr, q), &zeros(lr, lr), &wr.dr_inv, &zeros(lr, m)]);
+        // e_y (without the D22g u term, which the loop shift below adds).
+        let ey_x = hstack(&[&-&p.c2g, &zeros(q, nr)]);
+        let ey_z = hstack(&[&eye(q), &-&p.d21gr, &zeros(q, lr), &zeros(q, m)]);
+        let u_x = hstack(&[&fi.f2g, &fi.f2r]) + &fi.f0r * &eta_x + l0y * &ey_x;
+        let u_z = hstack(&[&zeros(m, q), &zeros(m, lr), &zeros(m, lr), &eye(m)]) + &fi.f0r * &eta_z + l0y * &ey_z;
+        let xg_x = hstack(&[&p.ag, &zeros(ng, nr)]) + &p.b2g * &u_x - &est.l2g * &ey_x;
+        let xg_z = hstack(&[&zeros(ng, q), &p.b1gr, &zeros(ng, lr), &zeros(ng, m)]) + &p.b2g * &u_z
+            - &est.l2g * &ey_z;
+        let xr_x = hstack(&[&zeros(nr, ng), &wr.ar]) + &wr.br * &eta_x;
+        let xr_z = &wr.br * &eta_z;
+        let mut k = PreviewController {
+            a: vstack(&[&xg_x, &xr_x]),
+            b: vstack(&[&xg_z, &xr_z]),
+            c: u_x,
+            d: u_z,
+            fir: fi.f2p.clone(),
+            measurements: q,
+            previewed: lr,
+            preview: fi.preview,
+            domain,
+        };
+        k.shift_loop(&p.d22g)?;
+        Ok(k)
+    }
+
+    /// Closes the D22 loop: the controller above is designed for ỹ = y − D22 u; with
+    /// M = (I + Dy D22)⁻¹ it becomes u = M(Cξ + Dζ), ξ⁺ = Aξ + Bζ − By D22 u.
+    fn shift_loop(&mut self, d22: &Matrix) -> Result<()> {
+        if self.measurements == 0 || crate::linalg::max_abs(d22) == 0.0 {
+            return Ok(());
+        }
+        let (q, m) = (self.measurements, self.c.nrows());
+        let by = sub(&self.b, 0, 0, self.b.nrows(), q);
+        let dy = sub(&self.d, 0, 0, m, q);
+        let lu = Lu::new(&(eye(m) + &dy * d22), "I + L0y·D22g (the controller loop through D22)")
+            .map_err(|_| {
+                Error::input(
+                    "plant.D (y ← u block, D22)",
+                    "the loop through D22 is ill-posed: I + L0y·D22 is singular",
+                    "make the measurement y not depend directly on u (set D22 to zero) or change it slightly",
+                )
+            })?;
+        self.c = lu.solve(&self.c);
+        self.d = lu.solve(&self.d);
+        let byd = &by * d22;
+        self.a = &self.a - &byd * &self.c;
+        self.b = &self.b - &byd * &self.d;
+        Ok(())
+    }
+
+    /// The order ng + nr of the IIR part.
+    pub fn order(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// K̄ of (4.42) as a state-space system with inputs [y; r(k−N); …; r(k)] and output u.
+    pub fn state_space(&self) -> StateSpace {
+        let (q, lr, n) = (self.measurements, self.previewed, self.preview);
+        let expand = |mat: &Matrix| {
+            let rows = mat.nrows();
+            let col = |c0: usize, w: usize| sub(mat, 0, c0, rows, w);
+            let (y, r_old, r_new) = (col(0, q), col(q, lr), col(q + lr, lr));
+            let v = col(q + 2 * lr, mat.ncols() - q - 2 * lr);
+            let mut taps = hstack(&[&(&v * &self.fir), &zeros(rows, lr)]);
+            for (tap, blk) in [(0, &r_old), (n, &r_new)] {
+                let mut dst = taps.as_mut().submatrix_mut(0, tap * lr, rows, lr);
+                dst += blk.as_ref();
+            }
+            hstack(&[&y, &taps])
+        };
+        StateSpace { a: self.a.clone(), b: expand(&self.b), c: self.c.clone(), d: expand(&self.d), domain: self.domain }
+    }
+
+    /// A runnable instance with zero initial state.
+    pub fn runtime(&self) -> ControllerRuntime {
+        ControllerRuntime::new(self)
+    }
+}
+
+/// The controller as a running object (Fig. 4.1): IIR state ξ plus a ring buffer holding
+/// r(k−N) … r(k−1). [`ControllerRuntime::step`] allocates nothing and costs
+/// O((ng + nr)·(ng + nr + q + 2lr + m) + N·lr·m).
+#[derive(Debug, Clone)]
+pub struct ControllerRuntime {
+    n_state: usize,
+    n_zeta: usize,
+    m: usize,
+    q: usize,
+    lr: usize,
+    taps: usize,
+    /// [A, B; C, D] row-major, (nξ + m) × (nξ + nζ).
+    abcd: Vec<f64>,
+    /// FIR taps, tap-major, each m × lr block row-major.
+    fir: Vec<f64>,
+    ring: Vec<f64>,
+    head: usize,
+    /// [ξ; ζ] scratch.
+    xz: Vec<f64>,
+    next: Vec<f64>,
+}
+
+impl ControllerRuntime {
+    fn new(k: &PreviewController) -> Self {
+        let (n_state, m) = (k.a.nrows(), k.c.nrows());
+        let n_zeta = k.b.ncols();
+        let top = hstack(&[&k.a, &k.b]);
+        let bottom = hstack(&[&k.c, &k.d]);
+        let abcd_m = vstack(&[&top, &bottom]);
+        let cols = n_state + n_zeta;
+        let abcd = (0..n_state + m).flat_map(|i| (0..cols).map(move |j| (i, j))).map(|(i, j)| abcd_m[(i, j)]).collect();
+        let (lr, taps) = (k.previewed, k.preview);
+        let fir = (0..taps)
+            .flat_map(|t| (0..m).flat_map(move |a| (0..lr).map(move |i| (t, a, i))))
+            .map(|(t, a, i)| k.fir[(a, t * lr + i)])
+            .collect();
+        ControllerRuntime {
+            n_state,
+            n_zeta,
+            m,
+            q: k.measurements,
+            lr,
+            taps,
+            abcd,
+            fir,
+            ring: vec![0.0; taps * lr],
+            head: 0,
+            xz: vec![0.0; cols],
+            next: vec![0.0; n_state + m],
+        }
+    }
+
+    /// Returns to the zero initial state (IIR state and shift register).
+    pub fn reset(&mut self) {
+        self.ring.fill(0.0);
+        self.xz.fill(0.0);
+        self.head = 0;
+    }
+
+    /// One sample: reads the measurement `y` (q values) and the newest previewed value
+    /// `r_newest` = r(k) (lr values), writes the control u(k) into `u` (m values) and
+    /// advances the state. No allocation.
+    pub fn step(&mut self, y: &[f64], r_newest: &[f64], u: &mut [f64]) -> Result<()> {
+        let (q, lr, m, ns) = (self.q, self.lr, self.m, self.n_state);
+        for (name, got, want) in [("y", y.len(), q), ("r", r_newest.len(), lr), ("u", u.len(), m)] {
+            if got != want {
+                return Err(Error::dimension(
+                    format!("controller step: {name}"),
+                    format!("{want} values"),
+                    format!("{got} values"),
+                    "pass one value per channel",
+                ));
+            }
+        }
+        // ζ = [y; r(k−N); r(k); v] after ξ in `xz`.
+        let (zy, rest) = self.xz[ns..].split_at_mut(q);
+        zy.copy_from_slice(y);
+        let (z_old, rest) = rest.split_at_mut(lr);
+        let (z_new, z_v) = rest.split_at_mut(lr);
+        z_new.copy_from_slice(r_newest);
+        if self.taps == 0 {
+            z_old.copy_from_slice(r_newest);
+        } else {
+            z_old.copy_from_slice(&self.ring[self.head * lr..(self.head + 1) * lr]);
+        }
+        z_v.fill(0.0);
+        let block = m * lr;
+        let order = (self.head..self.taps).chain(0..self.head);
+        for (t, slot) in order.enumerate() {
+            let r = &self.ring[slot * lr..(slot + 1) * lr];
+            let f = &self.fir[t * block..(t + 1) * block];
+            for (a, va) in z_v.iter_mut().enumerate() {
+                *va += f[a * lr..(a + 1) * lr].iter().zip(r).map(|(x, y)| x * y).sum::<f64>();
+            }
+        }
+        let cols = ns + self.n_zeta;
+        for (i, out) in self.next.iter_mut().enumerate() {
+            *out = self.abcd[i * cols..(i + 1) * cols].iter().zip(&self.xz).map(|(x, y)| x * y).sum();
+        }
+        u.copy_from_slice(&self.next[ns..]);
+        self.xz[..ns].copy_from_slice(&self.next[..ns]);
+        if self.taps > 0 {
+            self.ring[self.head * lr..(self.head + 1) * lr].copy_from_slice(r_newest);
+            self.head = (self.head + 1) % self.taps;
+        }
+        Ok(())
+    }
+}
