@@ -67,8 +67,9 @@ impl Shape {
         // known solver limitation reported to the riccati branch).
         let u = rng.int(1, 2);
         let z = rng.int(u + 1, 3);
-        let y = if measured { rng.int(1, 3) } else { 0 };
-        let w = if measured { rng.int(y, 3) } else { rng.int(0, 2) };
+        // Likewise w has more channels than y (D21gw not square).
+        let y = if measured { rng.int(1, 2) } else { 0 };
+        let w = if measured { rng.int(y + 1, 3) } else { rng.int(0, 2) };
         let ch = Channels { r: rng.int(1, 3), w, u, z, y };
         Shape {
             ng: rng.int(1, 4),
