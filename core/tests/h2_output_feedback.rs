@@ -53,8 +53,7 @@ struct OfCheck {
 fn of_errors(pr: &PreviewProblem, rng: &mut Rng) -> OfCheck {
     let design = h2::synthesize(pr, Information::Output).unwrap();
     let aug = augmented(pr);
-    let fi = brute_fi(&aug);
-    let of = brute_of(&aug, &fi);
+    let of = brute_of(&aug);
     let (q, lr, n) = (pr.channels.y, pr.channels.r, pr.preview);
     let inputs = random_inputs(rng, q, lr, 3 * n + 40);
     let want = simulate(&of.k, &inputs);
@@ -88,7 +87,7 @@ fn estimation_riccati_solution_is_block_diagonal() {
     shape.nr = 2;
     let pr = random_problem(&mut rng, shape, 5);
     let aug = augmented(&pr);
-    let of = brute_of(&aug, &brute_fi(&aug));
+    let of = brute_of(&aug);
     let design = h2::synthesize(&pr, Information::Output).unwrap();
     let yg = &design.output_feedback.unwrap().estimator.yg;
     let ng = yg.nrows();
@@ -150,7 +149,7 @@ fn closed_loop_response_equals_brute_force() {
     shape.d22 = false;
     let pr = random_problem(&mut rng, shape, 6);
     let aug = augmented(&pr);
-    let brute = brute_of(&aug, &brute_fi(&aug));
+    let brute = brute_of(&aug);
     let design = h2::synthesize(&pr, Information::Output).unwrap();
     let mut rt = design.output_feedback.as_ref().unwrap().controller.runtime();
     let (ch, steps) = (pr.channels, 80);

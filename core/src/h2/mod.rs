@@ -28,9 +28,10 @@ pub use controller::{ControllerRuntime, PreviewController};
 pub use full_information::{ControlRiccati, FullInformation};
 pub use output_feedback::{Estimator, OutputFeedback};
 
-use crate::error::{Assumption, Error, Result};
-use crate::linalg::{Lu, Matrix, spectral_radius, symmetric_eigenvalues, transpose};
-use crate::preview::{PlantPartitions, PreviewProblem};
+use crate::error::{Assumption, Result};
+use crate::linalg::{Lu, Matrix};
+use crate::preview::{PlantPartitions, PreviewProblem, check_outer};
+use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, GeneralizedPlant, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
 
 /// Which measurements the controller has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,7 +68,7 @@ impl H2Design {
 /// structure without forming the augmented plant: one ng-sized control DARE (4.8), the
 /// sum (4.21), and for output feedback one ng-sized estimation DARE (4.38).
 pub fn synthesize(problem: &PreviewProblem, information: Information) -> Result<H2Design> {
-    let parts = checked_partitions(problem)?;
+    let parts = checked_partitions(problem, information)?;
     let wr = OuterWeight::new(problem)?;
     let ctl = ControlRiccati::solve(&parts)?;
     let fi = FullInformation::new(&ctl, &parts, &wr, problem.preview)?;
@@ -95,34 +96,11 @@ pub struct OuterWeight {
 }
 
 impl OuterWeight {
-    /// Reads Wr from the problem and checks that it is outer: square lr × lr, Dr
-    /// invertible, Ar stable and Ar − Br Dr⁻¹ Cr stable (the zeros of Wr, eq. 4.40).
+    /// Reads Wr from the problem after checking that it is outer ([`check_outer`]).
     pub fn new(problem: &PreviewProblem) -> Result<Self> {
         let wr = &problem.wr;
-        let lr = problem.channels.r;
-        if wr.inputs() != lr || wr.outputs() != lr {
-            return Err(Error::NotOuter {
-                detail: format!(
-                    "Wr is {}×{} but the previewed signal r has {lr} channels (Wr must be {lr}×{lr})",
-                    wr.outputs(),
-                    wr.inputs()
-                ),
-            });
-        }
-        let dr_inv = Lu::new(&wr.d, "Wr.D")
-            .map_err(|_| Error::NotOuter { detail: "its D matrix is singular".into() })?
-            .inverse();
-        let rho = spectral_radius(&wr.a)?;
-        if rho >= 1.0 {
-            return Err(Error::NotOuter { detail: format!("it is not stable (pole of modulus {rho:.6})") });
-        }
-        let zeros = &wr.a - &wr.b * &dr_inv * &wr.c;
-        let rho_zero = spectral_radius(&zeros)?;
-        if rho_zero >= 1.0 {
-            return Err(Error::NotOuter {
-                detail: format!("it is not minimum phase (zero of modulus {rho_zero:.6})"),
-            });
-        }
+        check_outer(wr, problem.channels.r, problem.g.domain)?;
+        let dr_inv = Lu::new(&wr.d, "weights.Wr.D")?.inverse();
         Ok(OuterWeight { ar: wr.a.clone(), br: wr.b.clone(), cr: wr.c.clone(), dr: wr.d.clone(), dr_inv })
     }
 
@@ -132,40 +110,30 @@ impl OuterWeight {
     }
 }
 
-/// The partitions of G after checking the channel dimensions and (A2g) D12'D12 > 0.
-pub(crate) fn checked_partitions(problem: &PreviewProblem) -> Result<PlantPartitions> {
-    let ch = problem.channels;
-    let g = &problem.g;
-    if g.inputs() != ch.r + ch.w + ch.u || g.outputs() != ch.z + ch.y {
-        return Err(Error::dimension(
-            "plant",
-            format!("{} inputs [r, w, u] and {} outputs [z, y]", ch.r + ch.w + ch.u, ch.z + ch.y),
-            format!("{} inputs and {} outputs", g.inputs(), g.outputs()),
-            "make plant.inputs and plant.outputs add up to the columns of B and the rows of C",
-        ));
-    }
-    if ch.u == 0 {
-        return Err(Error::input(
-            "plant.inputs.u",
-            "the plant has no control input",
-            "give at least one control input u",
-        ));
-    }
-    let parts = problem.partitions();
-    ensure_positive_definite(&(transpose(&parts.d12) * &parts.d12), Assumption::A2, "D12'D12")?;
-    Ok(parts)
-}
-
-/// [`Error::Assumption`] unless the symmetric matrix `m` is positive definite
-/// (smallest eigenvalue above 1e-12 times the largest).
-pub(crate) fn ensure_positive_definite(m: &Matrix, assumption: Assumption, what: &str) -> Result<()> {
-    let ev = symmetric_eigenvalues(m)?;
-    let (lo, hi) = (ev.first().copied().unwrap_or(1.0), ev.last().copied().unwrap_or(1.0));
-    if lo > 1e-12 * hi.abs() && lo > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::Assumption { assumption, detail: format!("{what} is singular (smallest eigenvalue {lo:.3e})") })
-    }
+/// The partitions of G after the checks of [`PreviewProblem::new`] (discrete, finite,
+/// dimensions, outer Wr) and the plant-level assumptions the efficient route needs:
+/// (A1g)–(A3g) for the control DARE (4.8) and, with output feedback and a measurement,
+/// (A4g)–(A6g) for the estimation DARE (4.38) (§4.2.2, proof of Lemma 4.8). They are
+/// checked on G with w as its disturbance; the failing one is named in the error.
+pub(crate) fn checked_partitions(problem: &PreviewProblem, information: Information) -> Result<PlantPartitions> {
+    PreviewProblem::new(problem.g.clone(), problem.channels, problem.wr.clone(), problem.preview)?;
+    let p = problem.partitions();
+    let g = GeneralizedPlant::from_blocks(
+        p.ag.clone(),
+        p.b1gw.clone(),
+        p.b2g.clone(),
+        p.c1g.clone(),
+        p.c2g.clone(),
+        p.d11gw.clone(),
+        p.d12.clone(),
+        p.d21gw.clone(),
+        p.d22g.clone(),
+        problem.g.domain,
+    )?;
+    let measured = information == Information::Output && problem.channels.y > 0;
+    let list: &[Assumption] = if measured { &OUTPUT_FEEDBACK_ASSUMPTIONS } else { &FULL_INFORMATION_ASSUMPTIONS };
+    check_assumptions(&g, list)?;
+    Ok(p)
 }
 
 /// Tr(m) of a square matrix.

@@ -10,7 +10,7 @@
 
 use super::controller::PreviewController;
 use super::full_information::{ControlRiccati, FullInformation};
-use super::{OuterWeight, ensure_positive_definite, trace};
+use super::{OuterWeight, trace};
 use crate::error::{Assumption, Error, Result};
 use crate::linalg::{Lu, Matrix, spectral_radius, transpose, zeros};
 use crate::lti::TimeDomain;
@@ -48,7 +48,6 @@ impl Estimator {
             return Ok(Estimator { yg, s_bar_g: zeros(0, 0), l2g: zeros(ng, 0) });
         }
         let d21t = transpose(&p.d21gw);
-        ensure_positive_definite(&(&p.d21gw * &d21t), Assumption::A5, "D21gw D21gw'")?;
         let (at, ct) = (transpose(&p.ag), transpose(&p.c2g));
         let r = &p.d21gw * &d21t;
         let l = &p.d21gw * transpose(&p.b1gw);

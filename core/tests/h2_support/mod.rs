@@ -1,14 +1,14 @@
-//! Shared test support for the efficient H2 tests: random preview problems, the
-//! augmented plant P of DESIGN §1 and the brute-force H2 generalised regulator on it
-//! (thesis §4.2.1, §4.3.1, Zhou et al.), which is the oracle the efficient results are
-//! checked against.
+//! Shared test support for the efficient H2 tests: random preview problems, and the
+//! brute-force H2 generalised regulator (thesis §4.2.1, §4.3.1; the `regulator` module)
+//! on the augmented plant P of DESIGN §1 (the `preview` module): the oracle the
+//! efficient results are checked against.
 
 #![allow(dead_code)]
 
-use preview_core::linalg::{Lu, Matrix, block, eye, hstack, spectral_radius, sub, transpose, vstack, zeros};
+use preview_core::linalg::{Lu, Matrix, spectral_radius, sub, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
-use preview_core::preview::{Channels, PreviewProblem};
-use preview_core::riccati::Dare;
+use preview_core::preview::{AugmentedPlant, Channels, PreviewProblem};
+use preview_core::regulator::{GeneralizedPlant, h2_full_information, h2_output_feedback};
 
 /// xorshift64* — deterministic, dependency-free.
 pub struct Rng(u64);
@@ -128,112 +128,52 @@ pub fn random_outer(rng: &mut Rng, lr: usize, nr: usize) -> StateSpace {
     }
 }
 
-/// The augmented generalised plant P of DESIGN §1 (state [x_g; x_p; x_r], exogenous
-/// input [η_r; w], measurement [y; r(k)]).
-pub struct Augmented {
-    pub a: Matrix,
-    pub b1: Matrix,
-    pub b2: Matrix,
-    pub c1: Matrix,
-    pub d11: Matrix,
-    pub d12: Matrix,
-    pub c2: Matrix,
-    pub d21: Matrix,
-    pub d22: Matrix,
+/// The augmented generalised plant P of DESIGN §1, assembled by the `preview` module.
+pub fn augmented(pr: &PreviewProblem) -> AugmentedPlant {
+    pr.augmented().unwrap()
 }
 
-pub fn augmented(pr: &PreviewProblem) -> Augmented {
-    let p = pr.partitions();
-    let (ng, lr, n) = (p.ag.nrows(), pr.channels.r, pr.preview);
-    let wr = &pr.wr;
-    let nr = wr.order();
-    let np = n * lr;
-    let (lw, m) = (pr.channels.w, pr.channels.u);
-    // x_d = [x_p; x_r]: r_d = Cd1 x_d + Dd1 η.
-    let (ad, bd, cd1, dd1, cd2) = if n == 0 {
-        (wr.a.clone(), wr.b.clone(), wr.c.clone(), wr.d.clone(), wr.c.clone())
-    } else {
-        let ap = Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
-        let bp = Matrix::from_fn(np, lr, |i, j| if i == np - lr + j { 1.0 } else { 0.0 });
-        let cp = Matrix::from_fn(lr, np, |i, j| if i == j { 1.0 } else { 0.0 });
-        let ad = block(&[&[&ap, &(&bp * &wr.c)], &[&zeros(nr, np), &wr.a]]);
-        let bd = vstack(&[&(&bp * &wr.d), &wr.b]);
-        (ad, bd, hstack(&[&cp, &zeros(lr, nr)]), zeros(lr, lr), hstack(&[&zeros(lr, np), &wr.c]))
-    };
-    let nd = ad.nrows();
-    Augmented {
-        a: block(&[&[&p.ag, &(&p.b1gr * &cd1)], &[&zeros(nd, ng), &ad]]),
-        b1: block(&[&[&(&p.b1gr * &dd1), &p.b1gw], &[&bd, &zeros(nd, lw)]]),
-        b2: vstack(&[&p.b2g, &zeros(nd, m)]),
-        c1: hstack(&[&p.c1g, &(&p.d11gr * &cd1)]),
-        d11: hstack(&[&(&p.d11gr * &dd1), &p.d11gw]),
-        d12: p.d12.clone(),
-        c2: block(&[&[&p.c2g, &(&p.d21gr * &cd1)], &[&zeros(lr, ng), &cd2]]),
-        d21: block(&[&[&(&p.d21gr * &dd1), &p.d21gw], &[&wr.d, &zeros(lr, lw)]]),
-        d22: vstack(&[&p.d22g, &zeros(lr, m)]),
-    }
+fn regulator_plant(p: &AugmentedPlant) -> GeneralizedPlant {
+    GeneralizedPlant::from_blocks(
+        p.a.clone(),
+        p.b1.clone(),
+        p.b2.clone(),
+        p.c1.clone(),
+        p.c2.clone(),
+        p.d11.clone(),
+        p.d12.clone(),
+        p.d21.clone(),
+        p.d22.clone(),
+        p.domain,
+    )
+    .unwrap()
 }
 
-fn tr(m: &Matrix) -> f64 {
-    (0..m.nrows()).map(|i| m[(i, i)]).sum()
-}
-
-/// Brute-force full information: X of (4.4), F2, F0 and the optimal norm.
+/// Brute-force full information on P (the `regulator` module): X of (4.4), F2, F0 and
+/// the optimal norm.
 pub struct BruteFi {
     pub x: Matrix,
-    pub r_bar: Matrix,
     pub f2: Matrix,
     pub f0: Matrix,
     pub norm: f64,
 }
 
-pub fn brute_fi(p: &Augmented) -> BruteFi {
-    let q = transpose(&p.c1) * &p.c1;
-    let r = transpose(&p.d12) * &p.d12;
-    let l = transpose(&p.d12) * &p.c1;
-    let sol = Dare { a: &p.a, b: &p.b2, q: &q, r: &r, l: &l }.solve("brute-force FI DARE (4.4)").unwrap();
-    let lu = Lu::new(&sol.r_bar, "R̄").unwrap();
-    let f2 = -sol.gain;
-    let f0 = -lu.solve(&(transpose(&p.b2) * &sol.x * &p.b1 + transpose(&p.d12) * &p.d11));
-    let d = &p.d11 + &p.d12 * &f0;
-    let b = &p.b1 + &p.b2 * &f0;
-    let norm = (tr(&(transpose(&d) * &d)) + tr(&(transpose(&b) * &sol.x * &b))).sqrt();
-    BruteFi { x: sol.x, r_bar: sol.r_bar, f2, f0, norm }
+pub fn brute_fi(p: &AugmentedPlant) -> BruteFi {
+    let fi = h2_full_information(&regulator_plant(p)).unwrap();
+    BruteFi { x: fi.x, f2: fi.gain.fx, f0: fi.gain.fw, norm: fi.norm }
 }
 
-/// Brute-force output feedback: the full-order controller (4.33)–(4.37) (with the D22
-/// loop shift) and the optimal norm.
+/// Brute-force output feedback on P (the `regulator` module): the full-order
+/// controller (4.33)–(4.37) with inputs [y; r(k)], Y of (4.32) and the optimal norm.
 pub struct BruteOf {
     pub y: Matrix,
     pub k: StateSpace,
     pub norm: f64,
 }
 
-pub fn brute_of(p: &Augmented, fi: &BruteFi) -> BruteOf {
-    let (at, ct) = (transpose(&p.a), transpose(&p.c2));
-    let q = &p.b1 * transpose(&p.b1);
-    let r = &p.d21 * transpose(&p.d21);
-    let l = &p.d21 * transpose(&p.b1);
-    let sol = Dare { a: &at, b: &ct, q: &q, r: &r, l: &l }.solve("brute-force estimation DARE (4.32)").unwrap();
-    let y = sol.x;
-    let l2 = -transpose(&sol.gain);
-    let l0 = Lu::new(&sol.r_bar, "S̄").unwrap().solve_right(&(&fi.f2 * &y * &ct + &fi.f0 * transpose(&p.d21)));
-    let mut ak = &p.a + &p.b2 * &fi.f2 + &l2 * &p.c2 - &p.b2 * &l0 * &p.c2;
-    let mut bk = -(&l2 - &p.b2 * &l0);
-    let mut ck = &fi.f2 - &l0 * &p.c2;
-    let mut dk = l0.clone();
-    // u = CK x + DK (y − D22 u).
-    let m = ck.nrows();
-    let lu = Lu::new(&(eye(m) + &dk * &p.d22), "I + DK D22").unwrap();
-    ck = lu.solve(&ck);
-    dk = lu.solve(&dk);
-    ak = &ak - &bk * &p.d22 * &ck;
-    bk = &bk - &bk * &p.d22 * &dk;
-    let e1 = &l0 * &p.d21 - &fi.f0;
-    let e2 = &l0 * &p.c2 - &fi.f2;
-    let extra = tr(&(&fi.r_bar * (&e1 * transpose(&e1) + &e2 * &y * transpose(&e2))));
-    let norm = (fi.norm * fi.norm + extra).sqrt();
-    BruteOf { y, k: StateSpace { a: ak, b: bk, c: ck, d: dk, domain: disc() }, norm }
+pub fn brute_of(p: &AugmentedPlant) -> BruteOf {
+    let of = h2_output_feedback(&regulator_plant(p)).unwrap();
+    BruteOf { y: of.y, k: of.controller, norm: of.norm }
 }
 
 /// Simulates x⁺ = Ax + Bu, y = Cx + Du from zero on the input columns `u` (one column
