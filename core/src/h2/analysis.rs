@@ -124,7 +124,7 @@ impl PreviewAnalysis {
         if self.max_reduction <= 1e-14 * scale {
             100.0
         } else {
-            100.0 * (reduction / self.max_reduction).clamp(0.0, 1.0).sqrt()
+            100.0 * (reduction / self.max_reduction).clamp(0.0, 1.0).sqrt() + 0.0
         }
     }
 }

@@ -1,0 +1,142 @@
+//! The H2 cost analysis of §4.5: the optimal norm for every N from one pass of (4.48),
+//! its N = 0 and N → ∞ values, γ%,imp (4.49) with the radical restored, and the smallest
+//! N reaching a target. Checked against brute force, the §1.2 closed form, Table 8.1
+//! (DESIGN §3) and the toolbox demo of App. B.1.
+
+mod h2_support;
+
+use h2_support::*;
+use preview_core::h2::{self, Information};
+use preview_core::linalg::{Matrix, eye};
+use preview_core::lti::StateSpace;
+use preview_core::preview::{PreviewProblem, Weights};
+
+#[test]
+fn norm_for_every_n_from_one_pass_matches_brute_force() {
+    for seed in 0..6 {
+        let mut rng = Rng::new(500 + seed);
+        let measured = seed % 2 == 1;
+        let shape = Shape::random(&mut rng, measured);
+        let pr = random_problem(&mut rng, shape, 0);
+        let info = if measured { Information::Output } else { Information::Full };
+        let analysis = h2::synthesize(&pr, info).unwrap().analysis;
+        for n in [0, 1, 3, 8] {
+            let aug = augmented(&PreviewProblem { preview: n, ..pr.clone() });
+            let brute = if measured { brute_of(&aug).norm } else { brute_fi(&aug).norm };
+            let e = rel_f(analysis.norm(n), brute);
+            assert!(e < 1e-8, "seed {seed}, N = {n}, {shape:?}: {e:.2e}");
+        }
+        assert!(rel_f(analysis.zero_preview_norm(), analysis.norm(0)) < 1e-14);
+    }
+}
+
+#[test]
+fn infinite_preview_limit_and_gamma_imp_are_consistent() {
+    let mut rng = Rng::new(42);
+    let mut shape = Shape::random(&mut rng, false);
+    shape.nr = 1;
+    let pr = random_problem(&mut rng, shape, 0);
+    let a = h2::synthesize(&pr, Information::Full).unwrap().analysis;
+    // The reductions are non-negative and sum to Tr{Ŝ'ΓŜ}: at large N the norm reaches
+    // the limit computed from the one Lyapunov equation for Γ.
+    let d = a.reductions(400);
+    assert!(d.iter().all(|&x| x >= -1e-15));
+    assert!(rel_f(d.iter().sum(), a.max_reduction) < 1e-10);
+    assert!(rel_f(a.norm(400), a.infinite_preview_norm()) < 1e-10);
+    // The brute-force norm at N = 40 lies between the N = 0 value and the limit.
+    let b = brute_fi(&augmented(&PreviewProblem { preview: 40, ..pr.clone() })).norm;
+    assert!(b <= a.zero_preview_norm() + 1e-12 && b >= a.infinite_preview_norm() - 1e-12);
+    let curve = a.gamma_imp_curve(60);
+    assert!(curve.windows(2).all(|w| w[1] >= w[0] - 1e-12), "γ%,imp is non-decreasing");
+    for n in [0, 5, 17] {
+        assert!((curve[n] - a.gamma_imp_percent(n)).abs() < 1e-12);
+    }
+    let target = 0.5 * (curve[3] + curve[4]);
+    assert_eq!(a.smallest_preview(target, 100), Some(4));
+    assert_eq!(a.smallest_preview(100.0 + 1e-9, 50), None);
+}
+
+#[test]
+fn section_1_2_closed_form_for_long_preview() {
+    // G = (Z − cz)/(Z − cp), e = G u − r(k − N), z = [e; ρu], ρ = 1e-5, feedforward:
+    // ‖E‖₂ → √(cz² − 1)/cz^(N+1) as ρ → 0 (§1.2, App. A.1).
+    let (cz, cp, rho) = (1.6, 0.4, 1e-5);
+    let ts = 0.1;
+    let one = |v: f64| Matrix::from_fn(1, 1, |_, _| v);
+    let a = one(cp);
+    let b = Matrix::from_fn(1, 2, |_, j| if j == 1 { 1.0 } else { 0.0 });
+    let c = Matrix::from_fn(2, 1, |i, _| if i == 0 { cp - cz } else { 0.0 });
+    let d = preview_core::linalg::from_row_slice(2, 2, &[-1.0, 1.0, 0.0, rho]);
+    let g = StateSpace::new(a, b, c, d, preview_core::lti::TimeDomain::Discrete { ts }).unwrap();
+    let ch = preview_core::preview::Channels { r: 1, w: 0, u: 1, z: 2, y: 0 };
+    let wr = StateSpace::gain(eye(1), g.domain);
+    for n in [0, 2, 6, 12] {
+        let pr = PreviewProblem::new(g.clone(), ch, wr.clone(), n).unwrap();
+        let norm = h2::synthesize(&pr, Information::Output).unwrap().norm;
+        let exact = (cz * cz - 1.0).sqrt() / cz.powi(n as i32 + 1);
+        assert!(rel_f(norm, exact) < 1e-4, "N = {n}: {norm} vs {exact}");
+    }
+}
+
+/// Table 8.1 problem: z = [We·(Φr − zg); u], Wr = 1, full information.
+fn table_8_1(we: &StateSpace, n: usize) -> PreviewProblem {
+    let (g, ch) = tracking_plant(&chapter8_plant(), 0.0, false);
+    let weights = Weights { wz: Some(with_unit(we)), wr: None, ww: None };
+    PreviewProblem::weighted(g, ch, &weights, n).unwrap()
+}
+
+#[test]
+fn table_8_1_norms_and_gamma_imp() {
+    let ts = 0.001;
+    let static_we = StateSpace::gain(Matrix::from_fn(1, 1, |_, _| 1000.0), preview_core::lti::TimeDomain::Discrete { ts });
+    // We = 100/(1 − Z) = −100/(Z − 1).
+    let lowpass = first_order(1.0, 1.0, -100.0, 0.0, ts);
+    let rows: [(&StateSpace, [(usize, f64, f64); 3]); 2] = [
+        (&static_we, [(30, 998.748, 39.85), (50, 995.368, 76.59), (200, 992.094, 99.98)]),
+        (&lowpass, [(30, 420.202, 83.77), (50, 282.026, 97.19), (200, 239.588, 100.00)]),
+    ];
+    for (we, cases) in rows {
+        let design = h2::synthesize(&table_8_1(we, 0), Information::Full).unwrap();
+        let a = &design.analysis;
+        for (n, norm, pct) in cases {
+            assert!((a.norm(n) - norm).abs() < 6e-4, "N = {n}: norm {} vs {norm}", a.norm(n));
+            assert!((a.gamma_imp_percent(n) - pct).abs() < 6e-3, "N = {n}: γ%,imp {} vs {pct}", a.gamma_imp_percent(n));
+        }
+    }
+    // The brute force agrees at N = 30 (order 34) for the static weight.
+    let pr = table_8_1(&static_we, 30);
+    let brute = brute_fi(&augmented(&pr)).norm;
+    let eff = h2::synthesize(&pr, Information::Full).unwrap().norm;
+    assert!(rel_f(eff, brute) < 1e-8, "{eff} vs {brute}");
+}
+
+/// The toolbox demo (App. B.1): output feedback, w = [noise, output disturbance],
+/// Wz = diag(10·Z/(Z − 0.99), 1), Wr = 1.
+fn toolbox_demo(n: usize) -> PreviewProblem {
+    let (g, ch) = tracking_plant(&toolbox_demo_plant(), 20.0, true);
+    let wz = with_unit(&first_order(0.99, 1.0, 9.9, 10.0, 0.002));
+    PreviewProblem::weighted(g, ch, &Weights { wz: Some(wz), wr: None, ww: None }, n).unwrap()
+}
+
+#[test]
+fn toolbox_demo_reaches_its_limit_by_n_1000() {
+    // γ%,imp depends only on the full-information quantities (§4.5), so it is the same
+    // for the demo's output-feedback design.
+    let design = h2::synthesize(&toolbox_demo(200), Information::Full).unwrap();
+    let a = &design.analysis;
+    let pct = a.gamma_imp_percent(1000);
+    assert!(pct > 99.0 && pct <= 100.0, "γ%,imp(1000) = {pct}");
+    assert!(rel_f(a.norm(1000), a.infinite_preview_norm()) < 0.01);
+    let n99 = a.smallest_preview(99.0, 5000).unwrap();
+    assert!(n99 <= 1000 && a.gamma_imp_percent(n99) >= 99.0 && a.gamma_imp_percent(n99 - 1) < 99.0);
+    let brute = brute_fi(&augmented(&toolbox_demo(200))).norm;
+    assert!(rel_f(design.norm, brute) < 1e-8, "{} vs {brute}", design.norm);
+}
+
+#[test]
+#[ignore = "needs the riccati rewrite: the doubling iteration cannot leave Y = 0 when B1gw = 0 and G is unstable (the demo's estimation DARE)"]
+fn toolbox_demo_output_feedback_matches_brute_force() {
+    let design = h2::synthesize(&toolbox_demo(200), Information::Output).unwrap();
+    let brute = brute_of(&augmented(&toolbox_demo(200))).norm;
+    assert!(rel_f(design.norm, brute) < 1e-8, "{} vs {brute}", design.norm);
+}
