@@ -2,6 +2,7 @@
 
 pub mod design;
 pub mod error;
+pub mod h2;
 pub mod linalg;
 pub mod lti;
 pub mod preview;

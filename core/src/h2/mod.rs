@@ -1,0 +1,142 @@
+//! Efficient H2 preview synthesis (thesis chapters 4 and 5).
+//!
+//! Everything here works on the partitions of G and Wr of a [`PreviewProblem`]
+//! (eq. 3.1, DESIGN §1) and never forms a matrix whose size grows with the preview
+//! length N: the only Riccati equations are plant-sized (ng), the Stein equation of the
+//! delay line is the sum (4.21), and the gains on the shift register are produced one
+//! block at a time. Memory is O(N·lr·(ng + m)).
+//!
+//! - [`full_information`]: Lemma 4.1, Lemma 4.2, Corollary 4.3.
+//! - [`output_feedback`]: Lemma 4.8, Lemma 4.9 and the feedforward case of §4.4
+//!   (no measurement y, Lemma 4.12).
+//! - [`controller`]: the low-order controller K̄ of (4.42) and its runnable form
+//!   (an IIR part of order ng + nr plus a ring-buffer FIR part, Fig. 4.1).
+//! - [`analysis`]: the optimal cost as a function of N, its limits N = 0 and N → ∞ and
+//!   γ%,imp (§4.5, eqs. 4.48–4.49 with the radical restored, DESIGN §3).
+//! - [`recursion`]: the recursion (5.4) and the receding-horizon sequence Λ of (5.7), an
+//!   O(N³) oracle for tests.
+
+pub mod analysis;
+pub mod controller;
+pub mod full_information;
+pub mod output_feedback;
+pub mod recursion;
+mod sylvester;
+
+pub use analysis::PreviewAnalysis;
+pub use controller::{ControllerRuntime, PreviewController};
+pub use full_information::{ControlRiccati, FullInformation};
+pub use output_feedback::{Estimator, OutputFeedback};
+
+use crate::error::{Assumption, Result};
+use crate::linalg::{Lu, Matrix};
+use crate::preview::{PlantPartitions, PreviewProblem, check_outer};
+use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, GeneralizedPlant, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
+
+/// Which measurements the controller has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Information {
+    /// The state [x_g; x_p; x_r] and the exogenous input [η_r; w] (§4.2).
+    Full,
+    /// The measurement y and the previewed signal r (§4.3); with no y (q = 0) this is
+    /// the feedforward problem of §4.4.
+    Output,
+}
+
+/// The result of an efficient H2 synthesis.
+#[derive(Debug, Clone)]
+pub struct H2Design {
+    /// The optimal closed-loop norm ‖T[η_r; w]→z‖₂ for the problem's N.
+    pub norm: f64,
+    /// The cost analysis of §4.5 (norm at N = 0, N → ∞, γ%,imp).
+    pub analysis: PreviewAnalysis,
+    /// The full-information gains (always computed; the output-feedback controller is
+    /// built from them).
+    pub full_information: FullInformation,
+    /// The output-feedback (or feedforward) design; `None` for full information.
+    pub output_feedback: Option<OutputFeedback>,
+}
+
+impl H2Design {
+    /// γ%,imp for the problem's N (DESIGN §3).
+    pub fn gamma_imp_percent(&self) -> f64 {
+        self.analysis.gamma_imp_percent(self.full_information.preview)
+    }
+}
+
+/// Synthesises the H2-optimal preview controller of `problem` for the given information
+/// structure without forming the augmented plant: one ng-sized control DARE (4.8), the
+/// sum (4.21), and for output feedback one ng-sized estimation DARE (4.38).
+pub fn synthesize(problem: &PreviewProblem, information: Information) -> Result<H2Design> {
+    let parts = checked_partitions(problem, information)?;
+    let wr = OuterWeight::new(problem)?;
+    let ctl = ControlRiccati::solve(&parts)?;
+    let fi = FullInformation::new(&ctl, &parts, &wr, problem.preview)?;
+    let (w_cost, output_feedback) = match information {
+        Information::Full => (ctl.w_cost_full_information(&parts), None),
+        Information::Output => {
+            let of = OutputFeedback::new(&fi, &parts, &wr, problem.g.domain)?;
+            (ctl.w_cost_full_information(&parts) + of.estimation_cost(&ctl, &parts), Some(of))
+        }
+    };
+    let analysis = PreviewAnalysis::new(&ctl, &parts, &wr, w_cost)?;
+    let norm = analysis.norm(problem.preview);
+    Ok(H2Design { norm, analysis, full_information: fi, output_feedback })
+}
+
+/// The realisation (Ar, Br, Cr, Dr) of the outer weight Wr, with Dr⁻¹ (Lemma 4.8 uses
+/// its invertibility; the controller reconstructs η_r = Dr⁻¹(r − Cr x_r)).
+#[derive(Debug, Clone)]
+pub struct OuterWeight {
+    pub ar: Matrix,
+    pub br: Matrix,
+    pub cr: Matrix,
+    pub dr: Matrix,
+    pub dr_inv: Matrix,
+}
+
+impl OuterWeight {
+    /// Reads Wr from the problem after checking that it is outer ([`check_outer`]).
+    pub fn new(problem: &PreviewProblem) -> Result<Self> {
+        let wr = &problem.wr;
+        check_outer(wr, problem.channels.r, problem.g.domain)?;
+        let dr_inv = Lu::new(&wr.d, "weights.Wr.D")?.inverse();
+        Ok(OuterWeight { ar: wr.a.clone(), br: wr.b.clone(), cr: wr.c.clone(), dr: wr.d.clone(), dr_inv })
+    }
+
+    /// The order nr of Wr.
+    pub fn order(&self) -> usize {
+        self.ar.nrows()
+    }
+}
+
+/// The partitions of G after the checks of [`PreviewProblem::new`] (discrete, finite,
+/// dimensions, outer Wr) and the plant-level assumptions the efficient route needs:
+/// (A1g)–(A3g) for the control DARE (4.8) and, with output feedback and a measurement,
+/// (A4g)–(A6g) for the estimation DARE (4.38) (§4.2.2, proof of Lemma 4.8). They are
+/// checked on G with w as its disturbance; the failing one is named in the error.
+pub(crate) fn checked_partitions(problem: &PreviewProblem, information: Information) -> Result<PlantPartitions> {
+    PreviewProblem::new(problem.g.clone(), problem.channels, problem.wr.clone(), problem.preview)?;
+    let p = problem.partitions();
+    let g = GeneralizedPlant::from_blocks(
+        p.ag.clone(),
+        p.b1gw.clone(),
+        p.b2g.clone(),
+        p.c1g.clone(),
+        p.c2g.clone(),
+        p.d11gw.clone(),
+        p.d12.clone(),
+        p.d21gw.clone(),
+        p.d22g.clone(),
+        problem.g.domain,
+    )?;
+    let measured = information == Information::Output && problem.channels.y > 0;
+    let list: &[Assumption] = if measured { &OUTPUT_FEEDBACK_ASSUMPTIONS } else { &FULL_INFORMATION_ASSUMPTIONS };
+    check_assumptions(&g, list)?;
+    Ok(p)
+}
+
+/// Tr(m) of a square matrix.
+pub(crate) fn trace(m: &Matrix) -> f64 {
+    (0..m.nrows()).map(|i| m[(i, i)]).sum()
+}
