@@ -2,41 +2,60 @@
 # Installs what a fresh machine lacks for building and testing Preview Lab, and skips
 # whatever is already there. Safe to run any number of times.
 #
-#   - the wasm32-unknown-unknown target
-#   - wasm-pack, and wasm-bindgen-cli at exactly the version wasm/Cargo.toml pins
-#   - Debian's chromium (browser tests) and the npm packages in tests/browser
+#   scripts/setup.sh                   everything: build tools and browser-test tools
+#   scripts/setup.sh --without-browser only what building the page needs
+#
+# Build tools: the wasm32-unknown-unknown target, wasm-pack, and wasm-bindgen-cli at
+# exactly the version wasm/Cargo.toml pins (wasm-pack would otherwise try to download
+# one). Browser-test tools: Debian's chromium and the npm packages of tests/browser.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+WASM_PACK_VERSION=0.15.1
+
+browser=1
+case "${1:-}" in
+  "") ;;
+  --without-browser) browser=0 ;;
+  *) echo "usage: scripts/setup.sh [--without-browser]" >&2; exit 2 ;;
+esac
+
 say() { printf '[setup] %s\n' "$*"; }
+die() { printf '[setup] error: %s\n' "$*" >&2; exit 1; }
+
+# cargo install puts its programs here; a fresh shell may not have it on PATH yet.
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+command -v cargo >/dev/null || die "cargo not found: install Rust with rustup (https://rustup.rs)"
 
 # The wasm-bindgen command line must match the crate version pinned in wasm/Cargo.toml.
 BINDGEN_VERSION=$(sed -n 's/^wasm-bindgen *= *"=\([0-9.]*\)".*/\1/p' wasm/Cargo.toml)
-[ -n "$BINDGEN_VERSION" ] || { echo "cannot read the pinned wasm-bindgen version from wasm/Cargo.toml" >&2; exit 1; }
+[ -n "$BINDGEN_VERSION" ] || die "cannot read the pinned wasm-bindgen version (wasm-bindgen = \"=x.y.z\") from wasm/Cargo.toml"
 
 if rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   say "wasm32 target present"
 else
-  say "adding wasm32-unknown-unknown target"
+  say "adding the wasm32-unknown-unknown target"
   rustup target add wasm32-unknown-unknown
 fi
 
-if command -v wasm-pack >/dev/null 2>&1; then
-  say "wasm-pack present: $(wasm-pack --version)"
+if command -v wasm-pack >/dev/null && [ "$(wasm-pack --version)" = "wasm-pack $WASM_PACK_VERSION" ]; then
+  say "wasm-pack $WASM_PACK_VERSION present"
 else
-  say "building wasm-pack from crates.io (a few minutes)"
-  cargo install wasm-pack
+  say "building wasm-pack $WASM_PACK_VERSION from crates.io (about 5 minutes)"
+  cargo install wasm-pack --version "$WASM_PACK_VERSION" --force
 fi
 
-if command -v wasm-bindgen >/dev/null 2>&1 && wasm-bindgen --version | grep -q " $BINDGEN_VERSION\$"; then
+# wasm-bindgen-cli also provides wasm-bindgen-test-runner, which `wasm-pack test` uses.
+if command -v wasm-bindgen >/dev/null && command -v wasm-bindgen-test-runner >/dev/null \
+  && [ "$(wasm-bindgen --version)" = "wasm-bindgen $BINDGEN_VERSION" ]; then
   say "wasm-bindgen-cli $BINDGEN_VERSION present"
 else
-  say "building wasm-bindgen-cli $BINDGEN_VERSION from crates.io (several minutes)"
+  say "building wasm-bindgen-cli $BINDGEN_VERSION from crates.io (about 10 minutes)"
   cargo install wasm-bindgen-cli --version "$BINDGEN_VERSION" --force
 fi
 
-if [ "${PREVIEW_SKIP_BROWSER:-0}" = 1 ]; then
-  say "PREVIEW_SKIP_BROWSER=1: not installing chromium or npm packages"
+if [ "$browser" = 0 ]; then
+  say "done (without the browser-test tools)"
   exit 0
 fi
 
@@ -44,15 +63,23 @@ if [ -x /usr/bin/chromium ]; then
   say "chromium present"
 else
   say "installing Debian's chromium"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq chromium >/dev/null
+  sudo=""
+  if [ "$(id -u)" != 0 ]; then
+    command -v sudo >/dev/null || die "installing chromium needs root: run 'apt-get install chromium' as root"
+    sudo=sudo
+  fi
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
 fi
 
-if [ -d tests/browser/node_modules/playwright-core ]; then
-  say "playwright-core present"
+command -v npm >/dev/null || die "npm not found: install Node.js 20 or newer"
+# Installed packages must match the lock file exactly; `npm ci` reinstalls them if not.
+locked=$(node -p "require('./tests/browser/package-lock.json').packages['node_modules/playwright-core'].version")
+installed=$(node -p "try { require('./tests/browser/node_modules/playwright-core/package.json').version } catch { '' }")
+if [ "$installed" = "$locked" ]; then
+  say "playwright-core $locked present"
 else
-  say "installing npm packages for the browser tests"
+  say "installing the npm packages of tests/browser (playwright-core $locked)"
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
 say "done"

@@ -1,0 +1,59 @@
+//! Charts drawn with plotters on any [`DrawingBackend`]: `plotters-canvas` in the page,
+//! plotters' SVG backend in the native tests (DESIGN §4, §7).
+//!
+//! Every chart takes a [`Style`] so that one drawing routine serves a HiDPI canvas (sizes
+//! multiplied by `devicePixelRatio`) and a plain SVG (scale 1) alike.
+
+pub mod pole_zero;
+
+use plotters::style::RGBColor;
+
+/// Device-independent sizes of the chart furniture, multiplied by `scale` (the canvas'
+/// `devicePixelRatio`) when drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Style {
+    /// Device pixels per CSS pixel.
+    pub scale: f64,
+}
+
+impl Style {
+    /// Sizes for a backend with `scale` device pixels per CSS pixel. A scale that is not a
+    /// positive finite number (a browser can report 0 while a canvas is hidden) falls back
+    /// to 1.
+    pub fn new(scale: f64) -> Self {
+        let scale = if scale.is_finite() && scale > 0.0 { scale } else { 1.0 };
+        Style { scale }
+    }
+
+    /// `css_px` CSS pixels in device pixels, at least one.
+    pub fn px(&self, css_px: f64) -> u32 {
+        (css_px * self.scale).round().max(1.0) as u32
+    }
+
+    /// A font size of `css_px` CSS pixels in device pixels.
+    pub fn font(&self, css_px: f64) -> f64 {
+        css_px * self.scale
+    }
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        Style::new(1.0)
+    }
+}
+
+/// The palette shared by the charts (colour-blind safe: Okabe–Ito).
+pub mod palette {
+    use super::RGBColor;
+
+    /// Poles (vermilion).
+    pub const POLE: RGBColor = RGBColor(213, 94, 0);
+    /// Zeros (blue).
+    pub const ZERO: RGBColor = RGBColor(0, 114, 178);
+    /// Stability boundaries: the unit circle, the imaginary axis.
+    pub const BOUNDARY: RGBColor = RGBColor(90, 90, 90);
+    /// The coordinate axes through the origin.
+    pub const AXIS: RGBColor = RGBColor(170, 170, 170);
+    /// Text and the plot frame.
+    pub const INK: RGBColor = RGBColor(30, 30, 30);
+}
