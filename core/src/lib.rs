@@ -1,6 +1,7 @@
 //! Preview Lab core.
 
 pub mod error;
+pub mod hinf;
 pub mod linalg;
 pub mod lti;
 pub mod preview;

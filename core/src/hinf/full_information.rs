@@ -1,0 +1,221 @@
+//! Efficient H∞ full-information preview synthesis (thesis §6.2.2, Algorithm 6.1): the
+//! existence test of Lemma 6.9 on the reduced (ng+nr)-sized DARE of Theorem 6.8 and
+//! Xgg (Lemma 6.12), and the controller (6.5) on `[x_g; x_p; x_r; η_r; w]`.
+//!
+//! The controller needs L̄ = L + B'XA of the augmented DARE (the role of B'X in
+//! Lemma 6.11). We obtain it without forming X: each reduction (Lemma 6.4) keeps
+//! R̄ = R + B'XB (6.28) and satisfies L̄(j)·T1(j) = L̄(j+1) and L̄(j)·T2(j) = −R̄·W(j)
+//! (from M[T2; V; W] = 0 and V = X T2, Lemma 6.3), so
+//! L̄ = L̄(N)β(N)' − R̄·Σ_j W(j)T2(j)'β(j)'. With β(j) of Lemma 6.10 this is one backward
+//! sweep over the steps, O(N) plant-sized products ([`gain`]).
+
+use super::reduction::{DareData, Recursion, SingularStep, Sizes, WeightData, final_dare, weight_data, zero_preview_dare};
+use crate::error::{Error, Result, RiccatiFailure};
+use crate::linalg::{Lu, Matrix, hstack, spectral_radius, sub, symmetric_eigenvalues, symmetrize, zeros};
+use crate::preview::{PlantPartitions, PreviewProblem};
+use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, FullInformationGain, GeneralizedPlant, check_assumptions};
+use crate::riccati::{Dare, DareSolution};
+
+/// Why the efficient full-information test rejects a level γ.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
+    /// The reduced DARE (6.59) has no stabilising solution.
+    Riccati(RiccatiFailure),
+    /// ∇ < 0 (6.4) fails for the reduced DARE.
+    NotFeasible { max_eigenvalue: f64 },
+    /// Condition 2 of Lemma 6.9 fails: Ag − B2g(D12'D12 + B2g'XggB2g)⁻¹(…) is not stable.
+    NotStabilising { spectral_radius: f64 },
+    /// A reduction step or the reduced DARE is singular at this γ (a point-set failure,
+    /// §7.3): the verdict is unknown, try a nearby γ.
+    Singular { detail: String },
+}
+
+impl Failure {
+    /// Whether the failure is a point-set (numerical) one rather than a verdict.
+    pub fn is_singular(&self) -> bool {
+        matches!(self, Failure::Singular { .. })
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Riccati(e) => write!(f, "the reduced full-information DARE (6.59) has no stabilising solution: {e}"),
+            Failure::NotFeasible { max_eigenvalue } => {
+                write!(f, "∇ < 0 (6.4) fails (largest eigenvalue {max_eigenvalue:.6e})")
+            }
+            Failure::NotStabilising { spectral_radius } => write!(
+                f,
+                "condition 2 of Lemma 6.9 fails (spectral radius {spectral_radius:.6e}): X would not be non-negative"
+            ),
+            Failure::Singular { detail } => write!(f, "{detail}"),
+        }
+    }
+}
+
+impl From<SingularStep> for Failure {
+    fn from(s: SingularStep) -> Self {
+        Failure::Singular { detail: s.to_string() }
+    }
+}
+
+/// The plant-sized data of a preview problem that the efficient H∞ routes use.
+#[derive(Debug, Clone)]
+pub struct PreviewData {
+    pub parts: PlantPartitions,
+    pub sizes: Sizes,
+    pub wr: WeightData,
+    pub n: usize,
+}
+
+impl PreviewData {
+    /// The partitions of `problem`, after checking the full-information assumptions
+    /// (A1)–(A3) on G (equivalent to them on the augmented plant, since the delay line
+    /// and Wr are stable and not driven by u).
+    pub fn new(problem: &PreviewProblem) -> Result<Self> {
+        let parts = problem.partitions();
+        check_assumptions(&plant_with_previewable_disturbance(&parts, problem)?, &FULL_INFORMATION_ASSUMPTIONS)?;
+        let ch = problem.channels;
+        let sizes = Sizes { ng: problem.g.order(), lr: ch.r, lw: ch.w, m: ch.u };
+        Ok(PreviewData { parts, sizes, wr: weight_data(&problem.wr)?, n: problem.preview })
+    }
+
+    /// The order ng + nr of the reduced DARE.
+    pub fn reduced_order(&self) -> usize {
+        self.sizes.ng + self.wr.a.nrows()
+    }
+
+    /// The order ng + N·lr + nr of the augmented plant.
+    pub fn augmented_order(&self) -> usize {
+        self.reduced_order() + self.n * self.sizes.lr
+    }
+}
+
+/// G as a generalised plant with exogenous input `[r, w]`, for the assumption checks.
+fn plant_with_previewable_disturbance(p: &PlantPartitions, problem: &PreviewProblem) -> Result<GeneralizedPlant> {
+    GeneralizedPlant::from_blocks(
+        p.ag.clone(),
+        hstack(&[&p.b1gr, &p.b1gw]),
+        p.b2g.clone(),
+        p.c1g.clone(),
+        p.c2g.clone(),
+        hstack(&[&p.d11gr, &p.d11gw]),
+        p.d12.clone(),
+        hstack(&[&p.d21gr, &p.d21gw]),
+        p.d22g.clone(),
+        problem.g.domain,
+    )
+}
+
+/// A level γ that passed the existence test of Lemma 6.9.
+#[derive(Debug, Clone)]
+pub struct Existence {
+    pub gamma: f64,
+    /// The stabilising, feasible solution X(N) of the reduced DARE (6.59), its R̄ (equal
+    /// to the augmented R + B'XB, (6.28)) and L̄(N).
+    pub reduced: DareSolution,
+    /// ∇ < 0 (6.4).
+    pub nabla: Matrix,
+    /// The ng×ng partition Xgg of the augmented X (6.73).
+    pub xgg: Matrix,
+    /// ρ of the matrix of Lemma 6.9, condition 2 (below 1).
+    pub spectral_radius: f64,
+}
+
+/// The existence test of Lemma 6.9 at the recursion's γ for preview N = `n`, extending
+/// `rec` as needed (steps 2–6 of Algorithm 6.1).
+pub fn existence(data: &PreviewData, rec: &mut Recursion, n: usize) -> Result<std::result::Result<Existence, Failure>> {
+    if let Err(s) = rec.extend_to(n) {
+        return Ok(Err(s.into()));
+    }
+    let (s, gamma) = (data.sizes, rec.gamma);
+    let dare = if n == 0 {
+        zero_preview_dare(&data.parts, &data.wr, s, gamma)
+    } else {
+        final_dare(&rec.heads[n - 1], &rec.steps[n - 1], &data.wr, s, gamma)
+    };
+    let sol = match solve(&dare) {
+        Ok(sol) => sol,
+        Err(failure) => return Ok(Err(failure)),
+    };
+    let nabla = match sol.nabla(s.lr + s.lw) {
+        Ok(nabla) => nabla,
+        Err(e) => return Ok(Err(Failure::Singular { detail: e.to_string() })),
+    };
+    let max_eigenvalue = symmetric_eigenvalues(&nabla)?.last().copied().unwrap_or(f64::NEG_INFINITY);
+    if max_eigenvalue >= 0.0 {
+        return Ok(Err(Failure::NotFeasible { max_eigenvalue }));
+    }
+    let xgg = xgg(&sol.x, &rec.beta_g[n], &rec.psi_gg[n], s.ng);
+    let p = &data.parts;
+    let r3 = p.d12.transpose() * &p.d12 + p.b2g.transpose() * &xgg * &p.b2g;
+    let l2 = p.d12.transpose() * &p.c1g + p.b2g.transpose() * &xgg * &p.ag;
+    let r3_lu = match Lu::new(&r3, "D12'D12 + B2g'XggB2g in Lemma 6.9") {
+        Ok(lu) => lu,
+        Err(e) => return Ok(Err(Failure::Singular { detail: e.to_string() })),
+    };
+    let closed = &p.ag - &p.b2g * r3_lu.solve(&l2);
+    let rho = spectral_radius(&closed)?;
+    if rho >= 1.0 {
+        return Ok(Err(Failure::NotStabilising { spectral_radius: rho }));
+    }
+    Ok(Ok(Existence { gamma, reduced: sol, nabla, xgg, spectral_radius: rho }))
+}
+
+/// Xgg = Ψgg(N) + β̂g(N)·X(N)ξξ·β̂g(N)' (6.73).
+fn xgg(x_reduced: &Matrix, beta_g: &Matrix, psi_gg: &Matrix, ng: usize) -> Matrix {
+    let xi = sub(x_reduced, 0, 0, ng, ng);
+    let mut x = psi_gg + beta_g * &xi * beta_g.transpose();
+    symmetrize(&mut x);
+    x
+}
+
+/// The stabilising solution of the reduced DARE; a singular R (a point-set failure) is
+/// told apart from a DARE without stabilising solution.
+fn solve(d: &DareData) -> std::result::Result<DareSolution, Failure> {
+    match (Dare { a: &d.a, b: &d.b, q: &d.q, r: &d.r, l: &d.l }).solve("reduced H∞ full-information DARE (6.59)") {
+        Ok(sol) => Ok(sol),
+        Err(Error::Riccati { failure, .. }) => Err(Failure::Riccati(failure)),
+        Err(other) => Err(Failure::Singular { detail: other.to_string() }),
+    }
+}
+
+/// L̄ = L + B'XA of the augmented DARE (columns `[x_g; p_1 … p_N; x_r]`, rows
+/// `[η_r, w, u]`) by the backward sweep described in the module documentation.
+pub fn l_bar(data: &PreviewData, rec: &Recursion, e: &Existence, n: usize) -> Matrix {
+    let s = data.sizes;
+    let (ng, lr) = (s.ng, s.lr);
+    let lb = &e.reduced.l_bar;
+    let k = lb.nrows();
+    let nr = lb.ncols() - ng;
+    if n == 0 {
+        return lb.clone();
+    }
+    let r_wu = sub(&e.reduced.r_bar, 0, lr, k, s.wu());
+    let mut acc = sub(lb, 0, 0, k, ng);
+    let mut out = zeros(k, ng + n * lr + nr);
+    for i in (0..n).rev() {
+        let st = &rec.steps[i];
+        let (t11, t12) = (sub(&st.t1, 0, 0, ng, ng), sub(&st.t1, ng, 0, lr, ng));
+        let (t21, t22) = (sub(&st.t2, 0, 0, ng, lr), sub(&st.t2, ng, 0, lr, lr));
+        let rw = &r_wu * &st.w;
+        let col = &acc * t12.transpose() - &rw * t22.transpose();
+        out.as_mut().submatrix_mut(0, ng + i * lr, k, lr).copy_from(&col);
+        acc = &acc * t11.transpose() - &rw * t21.transpose();
+    }
+    out.as_mut().submatrix_mut(0, 0, k, ng).copy_from(&acc);
+    out.as_mut().submatrix_mut(0, ng + n * lr, k, nr).copy_from(sub(lb, 0, ng, k, nr));
+    out
+}
+
+/// The full-information controller (6.5), u = −R̄3⁻¹(L̄2 x + R̄2 [η_r; w]) with
+/// x = [x_g; x_p; x_r] (step 7 of Algorithm 6.1).
+pub fn gain(data: &PreviewData, rec: &Recursion, e: &Existence, n: usize) -> Result<FullInformationGain> {
+    let s = data.sizes;
+    let l = s.lr + s.lw;
+    let lb = l_bar(data, rec, e, n);
+    let r3 = Lu::new(&sub(&e.reduced.r_bar, l, l, s.m, s.m), "R̄3 in (6.5)")?;
+    let fx = -r3.solve(&sub(&lb, l, 0, s.m, lb.ncols()));
+    let fw = -r3.solve(&sub(&e.reduced.r_bar, l, 0, s.m, l));
+    Ok(FullInformationGain { fx, fw })
+}

@@ -1,0 +1,40 @@
+//! The efficient H∞ full-information synthesis (Algorithm 6.1) against the brute-force
+//! generalised regulator on the augmented plant.
+
+mod hinf_common;
+
+use hinf_common::{Rng, Shape, brute_plant, random_problem, relative_difference};
+use preview_core::hinf::{PreviewData, Recursion, existence, gain};
+use preview_core::linalg::sub;
+use preview_core::regulator::{hinf_full_information, optimal_hinf_full_information};
+
+/// Existence verdicts at (1 ± 1e-3)·γ_opt and the controller at (1 + 1e-3)·γ_opt agree
+/// with brute force, over random problems with N from 0 to 30, static and dynamic Wr.
+#[test]
+fn full_information_matches_brute_force_on_random_problems() {
+    let mut rng = Rng::new(7);
+    let previews = [0, 1, 2, 3, 5, 8, 13, 21, 30, 1, 4, 17];
+    for (case, &n) in previews.iter().enumerate() {
+        let shape = Shape::random(&mut rng, false);
+        let problem = random_problem(&mut rng, shape, n);
+        let gp = brute_plant(&problem);
+        let opt = optimal_hinf_full_information(&gp.full_information()).unwrap();
+        let data = PreviewData::new(&problem).unwrap();
+        let above = opt.gamma * (1.0 + 1e-3);
+        let below = opt.lower * (1.0 - 1e-3);
+        let mut rec = Recursion::new(&data.parts, data.sizes, above);
+        let e = existence(&data, &mut rec, n).unwrap().unwrap_or_else(|f| panic!("case {case} {shape:?} N={n}: {f} at γ above γ_opt"));
+        let brute = hinf_full_information(&gp, above).unwrap().unwrap();
+        let k = gain(&data, &rec, &e, n).unwrap();
+        let ng = shape.ng;
+        let xgg = sub(&brute.x, 0, 0, ng, ng);
+        assert!(relative_difference(&e.xgg, &xgg) < 1e-6, "case {case} N={n}: Xgg {:?} vs {:?}", e.xgg, xgg);
+        let dx = relative_difference(&k.fx, &brute.gain.fx);
+        let dw = relative_difference(&k.fw, &brute.gain.fw);
+        assert!(dx < 1e-6 && dw < 1e-6, "case {case} {shape:?} N={n}: gain differs by {dx:.2e}, {dw:.2e}");
+        let mut rec = Recursion::new(&data.parts, data.sizes, below);
+        let verdict = existence(&data, &mut rec, n).unwrap();
+        assert!(verdict.is_err(), "case {case} {shape:?} N={n}: feasible at γ below γ_opt = {}", opt.lower);
+        assert!(!verdict.unwrap_err().is_singular(), "case {case}: singular instead of a verdict");
+    }
+}
