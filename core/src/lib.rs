@@ -3,6 +3,7 @@
 pub mod design;
 pub mod error;
 pub mod h2;
+pub mod hinf;
 pub mod linalg;
 pub mod lti;
 pub mod preview;
