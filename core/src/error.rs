@@ -84,6 +84,10 @@ pub enum RiccatiFailure {
     NotFeasible { max_eigenvalue: f64 },
     /// The solution is not non-negative, eq. (6.2).
     NotNonnegative { min_eigenvalue: f64 },
+    /// The coefficient matrix of a Stein or Lyapunov equation is not stable, so the
+    /// equation has no unique bounded solution; `measure` states how it fails (e.g. its
+    /// spectral radius or spectral abscissa).
+    NotStable { measure: String },
 }
 
 impl fmt::Display for RiccatiFailure {
@@ -91,29 +95,39 @@ impl fmt::Display for RiccatiFailure {
         match self {
             RiccatiFailure::UnitCircleEigenvalues { closest_modulus } => write!(
                 f,
-                "the symplectic pencil has an eigenvalue on the unit circle (|λ| = {closest_modulus:.12}), so no stabilising solution exists"
+                "the extended symplectic pencil (6.6) has an eigenvalue on the unit circle (closest |λ| = {closest_modulus:.12}), so no stabilising solution exists; for an H∞ equation raise γ, for an H2 equation make sure no plant mode or zero on the unit circle is unweighted or uncontrollable (assumptions A1, A3)"
             ),
             RiccatiFailure::NotStabilising { spectral_radius } => write!(
                 f,
-                "the solution does not stabilise the closed loop (spectral radius {spectral_radius:.6} ≥ 1)"
+                "the solution does not stabilise the closed loop (spectral radius {spectral_radius:.6} ≥ 1); check that (A, B) is stabilisable (A1) and, for H∞, raise γ"
             ),
-            RiccatiFailure::Breakdown { detail } => write!(f, "the solver broke down: {detail}"),
+            RiccatiFailure::Breakdown { detail } => write!(
+                f,
+                "no stabilising solution: {detail}; check that (A, B) is stabilisable (A1) and, for H∞, move γ (a point value of γ can make the pencil non-disconjugate)"
+            ),
             RiccatiFailure::NotConverged { iterations, residual } => write!(
                 f,
-                "the solver did not converge in {iterations} iterations (last change {residual:.3e})"
+                "the solver did not converge in {iterations} iterations (last change {residual:.3e}); the problem is at or near the boundary of solvability — move γ or the weights away from it"
             ),
             RiccatiFailure::Inaccurate { relative_residual } => write!(
                 f,
-                "the solution is inaccurate (relative residual {relative_residual:.3e})"
+                "the solution is inaccurate (relative residual {relative_residual:.3e}) even after balancing and Newton refinement; the problem is too ill-conditioned — move γ away from the optimum or rescale the plant"
             ),
-            RiccatiFailure::BadScaling { detail } => write!(f, "the data are too badly scaled: {detail}"),
+            RiccatiFailure::BadScaling { detail } => write!(
+                f,
+                "the data are too badly scaled: {detail}; express the plant in units that bring its entries within a few dozen orders of magnitude of each other"
+            ),
             RiccatiFailure::NotFeasible { max_eigenvalue } => write!(
                 f,
-                "the feasibility condition ∇ < 0 of eq. (6.4) fails (largest eigenvalue of ∇ is {max_eigenvalue:.6e})"
+                "the feasibility condition ∇ < 0 of eq. (6.4) fails (largest eigenvalue of ∇ is {max_eigenvalue:.6e}); γ is too low — raise it"
             ),
             RiccatiFailure::NotNonnegative { min_eigenvalue } => write!(
                 f,
-                "the solution is not non-negative (smallest eigenvalue {min_eigenvalue:.6e})"
+                "the solution is not non-negative, eq. (6.2) (smallest eigenvalue {min_eigenvalue:.6e}); γ is too low — raise it"
+            ),
+            RiccatiFailure::NotStable { measure } => write!(
+                f,
+                "the coefficient matrix is not stable ({measure}), so the equation has no unique solution; the system whose Gramian or norm is wanted must be stable"
             ),
         }
     }

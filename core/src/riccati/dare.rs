@@ -1,0 +1,419 @@
+//! The DARE `X = D(A, B, Q, R, L; X)` of eq. (6.1) and its checked stabilising solution.
+
+use super::pencil::{closest_to_unit_circle, extended_symplectic_pencil, stable_subspace_solution, SubspaceFailure};
+use super::scaling::StateScaling;
+use super::sda::{doubling, DoublingFailure};
+use super::solve_stein;
+use crate::error::{Error, Result, RiccatiFailure};
+use crate::linalg::{ensure_finite, is_finite, norm_fro, spectral_radius, sub, symmetric_eigenvalues, symmetrize, transpose, Lu, Matrix};
+
+/// The data `(A, B, Q, R, L)` of the DARE `X = D(A, B, Q, R, L; X)`:
+/// A n×n, B n×m, Q n×n symmetric, R m×m symmetric (R > 0 for H2, indefinite for H∞),
+/// L m×n.
+#[derive(Debug, Clone, Copy)]
+pub struct Dare<'a> {
+    pub a: &'a Matrix,
+    pub b: &'a Matrix,
+    pub q: &'a Matrix,
+    pub r: &'a Matrix,
+    pub l: &'a Matrix,
+}
+
+/// Which algorithm produced the starting point that Newton refinement polished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DareMethod {
+    /// Structure-preserving doubling on the balanced data (the normal path).
+    Doubling,
+    /// `X = U₂U₁⁻¹` from the stable eigenvectors of the balanced pencil (6.6) (the
+    /// fallback when doubling breaks down, diverges or stalls).
+    StableSubspace,
+}
+
+/// How well a returned solution satisfies its equation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Diagnostics {
+    /// ‖D(X) − X‖_F divided by ‖A'XA‖_F + ‖Q‖_F + ‖L̄'R̄⁻¹L̄‖_F + ‖X‖_F, in the caller's
+    /// coordinates.
+    pub relative_residual: f64,
+    /// The same measure in the balanced coordinates `x = D x̃` (entry-wise meaningful
+    /// when the data are badly scaled).
+    pub balanced_residual: f64,
+    /// Spectral radius of the closed-loop matrix; below 1 for a stabilising solution.
+    pub spectral_radius: f64,
+    /// Iterations of the main solver (doubling steps; 0 for the stable subspace).
+    pub iterations: usize,
+    /// Newton refinement steps taken after it.
+    pub refinement_steps: usize,
+    pub method: DareMethod,
+    /// max dᵢ / min dᵢ of the diagonal state scaling (1 when none was applied).
+    pub scaling_range: f64,
+}
+
+/// A checked stabilising solution of a DARE.
+#[derive(Debug, Clone)]
+pub struct DareSolution {
+    /// The stabilising solution X (symmetric).
+    pub x: Matrix,
+    /// R̄ = R + B'XB.
+    pub r_bar: Matrix,
+    /// L̄ = L + B'XA.
+    pub l_bar: Matrix,
+    /// The gain R̄⁻¹L̄, so that the closed loop is A − B·gain.
+    pub gain: Matrix,
+    /// Ac(A, B, R, L; X) = A − B R̄⁻¹ L̄.
+    pub closed_loop: Matrix,
+    pub diagnostics: Diagnostics,
+}
+
+/// Relative residual above which a solution is rejected.
+const RESIDUAL_TOLERANCE: f64 = 1e-8;
+/// Closed-loop spectral radius at or above which a solution is not stabilising.
+const STABILITY_MARGIN: f64 = 1.0 - 1e-10;
+/// Distance of a pencil eigenvalue's modulus from 1 within which it counts as on the
+/// unit circle. A semisimple unit-circle pair of the pencil moves by O(√ε) under
+/// rounding, so a stricter test would miss it; this test is only consulted after the
+/// solvers have failed.
+const UNIT_CIRCLE_TOLERANCE: f64 = 1e-6;
+const MAX_NEWTON_STEPS: usize = 6;
+/// Relative size below which ∇ and X eigenvalues count as zero in the sign tests.
+const SIGN_TOLERANCE: f64 = 1e-10;
+
+impl DareSolution {
+    /// The H∞ feasibility quantity ∇ = R̄₁ − R̄₂'R̄₃⁻¹R̄₂ of eq. (6.4), where R̄ is
+    /// partitioned after its first `l` rows and columns (the disturbance channels).
+    pub fn nabla(&self, l: usize) -> Result<Matrix> {
+        leading_schur_complement(&self.r_bar, l, "R̄₃ in the feasibility test (6.4)")
+    }
+
+    /// ∇ of eq. (6.4) if it is negative definite (X is *feasible*), else
+    /// [`RiccatiFailure::NotFeasible`] with its largest eigenvalue. An eigenvalue within
+    /// 1e-10·‖R̄‖ of zero counts as not negative.
+    pub fn ensure_feasible(&self, l: usize, equation: &str) -> Result<Matrix> {
+        ensure_negative_definite(self.nabla(l)?, &self.r_bar, equation)
+    }
+
+    /// `Ok` when X ≥ 0 (eq. 6.2), see [`ensure_nonnegative`].
+    pub fn ensure_nonnegative(&self, equation: &str) -> Result<()> {
+        ensure_nonnegative(&self.x, equation)
+    }
+}
+
+/// `M₁₁ − M₂₁'M₂₂⁻¹M₂₁` for `M` split after its first `l` rows and columns (∇ of (6.4),
+/// and the filtering counterpart S̄₁ − S̄₂S̄₃⁻¹S̄₂').
+pub(super) fn leading_schur_complement(m: &Matrix, l: usize, what: &str) -> Result<Matrix> {
+    let k = m.nrows();
+    if l > k {
+        return Err(Error::dimension(what, format!("at most {k} leading channels"), l, "pass the number of disturbance channels"));
+    }
+    let m1 = sub(m, 0, 0, l, l);
+    let m2 = sub(m, l, 0, k - l, l);
+    let m3 = sub(m, l, l, k - l, k - l);
+    let m3_inv_m2 = Lu::new(&m3, what)?.solve(&m2);
+    let mut complement = m1 - m2.transpose() * m3_inv_m2;
+    symmetrize(&mut complement);
+    Ok(complement)
+}
+
+/// `nabla` if it is negative definite, else [`RiccatiFailure::NotFeasible`]; an eigenvalue
+/// within 1e-10·max|`reference`| of zero counts as not negative.
+pub(super) fn ensure_negative_definite(nabla: Matrix, reference: &Matrix, equation: &str) -> Result<Matrix> {
+    let max_eigenvalue = symmetric_eigenvalues(&nabla)?.last().copied().unwrap_or(f64::NEG_INFINITY);
+    if max_eigenvalue < -SIGN_TOLERANCE * crate::linalg::max_abs(reference) {
+        Ok(nabla)
+    } else {
+        Err(Error::riccati(equation, RiccatiFailure::NotFeasible { max_eigenvalue }))
+    }
+}
+
+/// `Ok` when the symmetric `x` is non-negative definite (eq. 6.2, or the ng×ng test of
+/// Lemma 6.9 on a partition), else [`RiccatiFailure::NotNonnegative`] with the smallest
+/// eigenvalue. The test runs on the congruent `D x D` with `D = diag(xᵢᵢ^(−1/2))`
+/// (Sylvester's law of inertia keeps the signs), so badly scaled solutions are judged
+/// entry-wise; an eigenvalue of `D x D` above −1e-10 counts as zero.
+pub fn ensure_nonnegative(x: &Matrix, equation: &str) -> Result<()> {
+    let n = x.nrows();
+    let fail = |min_eigenvalue| Err(Error::riccati(equation, RiccatiFailure::NotNonnegative { min_eigenvalue }));
+    let scale = crate::linalg::max_abs(x);
+    if (0..n).any(|i| x[(i, i)] < -SIGN_TOLERANCE * scale) {
+        return fail(symmetric_eigenvalues(x)?[0]);
+    }
+    let d: Vec<f64> = (0..n).map(|i| if x[(i, i)] > 0.0 { x[(i, i)].sqrt().recip() } else { 1.0 }).collect();
+    let scaled = Matrix::from_fn(n, n, |i, j| x[(i, j)] * d[i] * d[j]);
+    match symmetric_eigenvalues(&scaled)?.first() {
+        Some(&min) if min < -SIGN_TOLERANCE => fail(symmetric_eigenvalues(x)?[0]),
+        _ => Ok(()),
+    }
+}
+
+/// `(R̄, L̄, gain, Ac, D(X) − X, relative residual)` of a candidate X.
+struct Evaluation {
+    r_bar: Matrix,
+    l_bar: Matrix,
+    gain: Matrix,
+    closed_loop: Matrix,
+    residual: Matrix,
+    relative_residual: f64,
+}
+
+impl<'a> Dare<'a> {
+    /// Checks the shapes and finiteness of the data; `equation` names the equation in
+    /// errors.
+    fn validate(&self, equation: &str) -> Result<()> {
+        let (n, m) = (self.a.nrows(), self.b.ncols());
+        let shapes = [
+            ("A", self.a, n, n),
+            ("B", self.b, n, m),
+            ("Q", self.q, n, n),
+            ("R", self.r, m, m),
+            ("L", self.l, m, n),
+        ];
+        for (name, mat, r, c) in shapes {
+            if mat.nrows() != r || mat.ncols() != c {
+                return Err(Error::dimension(
+                    format!("{equation}: {name}"),
+                    format!("{r}×{c}"),
+                    format!("{}×{}", mat.nrows(), mat.ncols()),
+                    "this is an internal inconsistency; please report it with the design",
+                ));
+            }
+            ensure_finite(mat, &format!("{equation}: {name}"))?;
+        }
+        Ok(())
+    }
+
+    /// Evaluates the equation at `x`: R̄, L̄, the gain R̄⁻¹L̄, the closed loop and the
+    /// residual D(X) − X. Fails when R̄ is singular.
+    fn evaluate(&self, x: &Matrix) -> Result<Evaluation, RiccatiFailure> {
+        let xb = x * self.b;
+        let r_bar = self.r + self.b.transpose() * &xb;
+        let l_bar = self.l + xb.transpose() * self.a;
+        let gain = Lu::new(&r_bar, "R̄ = R + B'XB")
+            .map_err(|e| RiccatiFailure::Breakdown { detail: e.to_string() })?
+            .solve(&l_bar);
+        let closed_loop = self.a - self.b * &gain;
+        let axa = self.a.transpose() * x * self.a;
+        let lrl = l_bar.transpose() * &gain;
+        let residual = &axa + self.q - &lrl - x;
+        let scale = norm_fro(&axa) + norm_fro(self.q) + norm_fro(&lrl) + norm_fro(x);
+        let relative_residual = norm_fro(&residual) / scale.max(f64::MIN_POSITIVE);
+        Ok(Evaluation { r_bar, l_bar, gain, closed_loop, residual, relative_residual })
+    }
+
+    /// Solves for the stabilising solution (Lemma 6.2: X with Ac(A, B, R, L; X) stable).
+    ///
+    /// 1. Balance: a diagonal state scaling (powers of two) of the doubling data, see
+    ///    [`super::scaling`].
+    /// 2. Doubling (SDA) on the balanced `(A − BR⁻¹L, BR⁻¹B', Q − L'R⁻¹L)`.
+    /// 3. If it breaks down, diverges, stalls or its result fails the checks: the
+    ///    eigenvalues of the balanced pencil (6.6) decide. An eigenvalue on the unit
+    ///    circle gives [`RiccatiFailure::UnitCircleEigenvalues`]; otherwise
+    ///    `X = U₂U₁⁻¹` from the stable eigenvectors is tried (a singular U₁ means the
+    ///    pencil is not disconjugate: [`RiccatiFailure::Breakdown`]).
+    /// 4. Newton refinement (each step a Stein equation in the closed loop, kept while the
+    ///    residual falls), then the checks in the caller's coordinates: closed-loop
+    ///    spectral radius below 1 − 1e-10 ([`RiccatiFailure::NotStabilising`]) and relative
+    ///    residuals below 1e-8 ([`RiccatiFailure::Inaccurate`]).
+    ///
+    /// Data whose products leave the double-precision range give
+    /// [`RiccatiFailure::BadScaling`]. `equation` names the equation in errors, e.g.
+    /// `"H2 control DARE"`.
+    pub fn solve(&self, equation: &str) -> Result<DareSolution> {
+        self.solve_balanced(equation, true)
+    }
+
+    /// [`Dare::solve`], with the balancing step switched by `balance` (tests show what
+    /// it is worth).
+    pub(super) fn solve_balanced(&self, equation: &str, balance: bool) -> Result<DareSolution> {
+        self.validate(equation)?;
+        let fail = |failure| Error::riccati(equation, failure);
+        let reduced = self.doubling_data().map_err(fail)?;
+        let scaling = match &reduced {
+            Some((a_hat, g, h)) if balance => StateScaling::balance(a_hat, g, h),
+            _ => StateScaling::identity(self.a.nrows()),
+        };
+        let balanced = Balanced::new(*self, scaling);
+        let mut failures = Vec::new();
+        if reduced.is_some() {
+            match balanced.doubling() {
+                Ok((x, steps)) => match balanced.refine_and_check(x, steps, DareMethod::Doubling) {
+                    Ok(solution) => return Ok(solution),
+                    Err(failure) => failures.push(failure),
+                },
+                Err(failure) => failures.push(failure),
+            }
+        }
+        let (m, z) = balanced.pencil();
+        if let Some(modulus) = closest_to_unit_circle(&m, &z)? {
+            if (modulus - 1.0).abs() < UNIT_CIRCLE_TOLERANCE {
+                return Err(fail(RiccatiFailure::UnitCircleEigenvalues { closest_modulus: modulus }));
+            }
+        }
+        match balanced.stable_subspace() {
+            Ok(x) => match balanced.refine_and_check(x, 0, DareMethod::StableSubspace) {
+                Ok(solution) => return Ok(solution),
+                Err(failure) => failures.push(failure),
+            },
+            Err(failure) => failures.push(failure),
+        }
+        Err(fail(most_telling(failures)))
+    }
+
+    /// The doubling data `(A − BR⁻¹L, BR⁻¹B', Q − L'R⁻¹L)`, `None` when R is singular
+    /// (only the pencil then applies), [`RiccatiFailure::BadScaling`] when they overflow
+    /// or `BR⁻¹B'` underflows to zero on a row where B is not zero (as opposed to
+    /// cancelling, which an indefinite R can do).
+    fn doubling_data(&self) -> Result<Option<(Matrix, Matrix, Matrix)>, RiccatiFailure> {
+        let Ok(r_lu) = Lu::new(self.r, "R") else { return Ok(None) };
+        let r_inv_l = r_lu.solve(self.l);
+        let a_hat = self.a - self.b * &r_inv_l;
+        let mut g = self.b * r_lu.solve(&transpose(self.b));
+        let mut h = self.q - self.l.transpose() * &r_inv_l;
+        symmetrize(&mut g);
+        symmetrize(&mut h);
+        if !(is_finite(&a_hat) && is_finite(&g) && is_finite(&h)) {
+            return Err(RiccatiFailure::BadScaling { detail: "A − BR⁻¹L, BR⁻¹B' or Q − L'R⁻¹L overflows".into() });
+        }
+        // Row i of |B|·|R⁻¹|·|B|' is zero only by underflow when row i of B is not.
+        let abs = |m: &Matrix| Matrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)].abs());
+        let b_abs = abs(self.b);
+        let magnitude = &b_abs * abs(&r_lu.inverse()) * b_abs.transpose();
+        let lost = (0..g.nrows()).find(|&i| magnitude[(i, i)] == 0.0 && (0..self.b.ncols()).any(|j| self.b[(i, j)] != 0.0));
+        if let Some(i) = lost {
+            return Err(RiccatiFailure::BadScaling {
+                detail: format!("row {} of BR⁻¹B' underflows to zero although B acts on state {}", i + 1, i + 1),
+            });
+        }
+        Ok(Some((a_hat, g, h)))
+    }
+}
+
+/// Picks the failure that best explains why no solution came back: a breakdown (the
+/// pencil is not disconjugate) over a non-stabilising result over non-convergence over
+/// inaccuracy; among equals the later one (the pencil's verdict over the doubling's).
+fn most_telling(failures: Vec<RiccatiFailure>) -> RiccatiFailure {
+    let rank = |f: &RiccatiFailure| match f {
+        RiccatiFailure::Breakdown { .. } => 0,
+        RiccatiFailure::BadScaling { .. } => 1,
+        RiccatiFailure::NotStabilising { .. } => 2,
+        RiccatiFailure::NotConverged { .. } => 3,
+        _ => 4,
+    };
+    failures
+        .into_iter()
+        .rev()
+        .min_by_key(rank)
+        .unwrap_or(RiccatiFailure::Breakdown { detail: "no solver applies".into() })
+}
+
+/// The DARE in balanced coordinates, with the caller's data kept for the final checks.
+struct Balanced<'a> {
+    original: Dare<'a>,
+    scaling: StateScaling,
+    a: Matrix,
+    b: Matrix,
+    q: Matrix,
+    l: Matrix,
+}
+
+impl<'a> Balanced<'a> {
+    fn new(original: Dare<'a>, scaling: StateScaling) -> Self {
+        let (a, b, q, l) = scaling.scale_data(original.a, original.b, original.q, original.l);
+        Balanced { original, scaling, a, b, q, l }
+    }
+
+    fn dare(&self) -> Dare<'_> {
+        Dare { a: &self.a, b: &self.b, q: &self.q, r: self.original.r, l: &self.l }
+    }
+
+    fn doubling(&self) -> Result<(Matrix, usize), RiccatiFailure> {
+        let Ok(Some((a_hat, g, h))) = self.dare().doubling_data() else {
+            return Err(RiccatiFailure::BadScaling { detail: "the balanced doubling data are not representable".into() });
+        };
+        doubling(&a_hat, &g, &h).map_err(|failure| match failure {
+            DoublingFailure::Singular { step } => {
+                RiccatiFailure::Breakdown { detail: format!("I + GₖHₖ became singular in doubling step {step}") }
+            }
+            DoublingFailure::Diverged { step } => RiccatiFailure::Breakdown {
+                detail: format!("the doubling iterate grew without bound by step {step} (a solution at infinity)"),
+            },
+            DoublingFailure::Stalled { change } => RiccatiFailure::NotConverged { iterations: 60, residual: change },
+        })
+    }
+
+    fn pencil(&self) -> (Matrix, Matrix) {
+        extended_symplectic_pencil(&self.a, &self.b, &self.q, self.original.r, &self.l)
+    }
+
+    fn stable_subspace(&self) -> Result<Matrix, RiccatiFailure> {
+        stable_subspace_solution(&self.a, &self.b, &self.q, self.original.r, &self.l).map_err(|failure| {
+            let detail = match failure {
+                SubspaceFailure::Qz => "the QZ algorithm failed on the pencil (6.6)".to_string(),
+                SubspaceFailure::WrongDimension { stable, n } => format!(
+                    "the pencil (6.6) has {stable} eigenvalues inside the unit circle instead of {n} (it is singular, Lemma 6.1)"
+                ),
+                SubspaceFailure::NotDisconjugate => {
+                    "the pencil (6.6) is dichotomic but not disconjugate (U₁ of its stable deflating subspace is singular, Lemma 6.2)"
+                        .to_string()
+                }
+            };
+            RiccatiFailure::Breakdown { detail }
+        })
+    }
+
+    /// Newton steps `Ac'ΔAc − Δ + (D(X) − X) = 0` from `x` in balanced coordinates, kept
+    /// while the residual falls by half or more (the Stein equation of a step is solvable
+    /// only while Ac is stable; stability of the result is checked afterwards).
+    fn refine(&self, mut x: Matrix) -> (Matrix, usize) {
+        let dare = self.dare();
+        let mut best: Option<(Matrix, f64, usize)> = None;
+        for step in 0..=MAX_NEWTON_STEPS {
+            let Ok(ev) = dare.evaluate(&x) else { break };
+            if best.as_ref().is_some_and(|(_, r, _)| ev.relative_residual >= 0.5 * r) {
+                break;
+            }
+            best = Some((x.clone(), ev.relative_residual, step));
+            if ev.relative_residual < 1e-15 {
+                break;
+            }
+            let Ok(delta) = solve_stein(&ev.closed_loop, &ev.residual, "Newton step") else { break };
+            x = x + delta.x;
+            symmetrize(&mut x);
+        }
+        match best {
+            Some((x, _, steps)) => (x, steps),
+            None => (x, 0),
+        }
+    }
+
+    /// Refines `x` and checks it in the caller's coordinates.
+    fn refine_and_check(&self, x: Matrix, iterations: usize, method: DareMethod) -> Result<DareSolution, RiccatiFailure> {
+        let (x_balanced, refinement_steps) = self.refine(x);
+        let balanced = self.dare().evaluate(&x_balanced)?;
+        let balanced_residual = balanced.relative_residual;
+        // The balanced closed loop D⁻¹AcD is similar to Ac and its eigenvalues are the
+        // accurately computable ones.
+        let rho = spectral_radius(&balanced.closed_loop).map_err(|e| RiccatiFailure::Breakdown { detail: e.to_string() })?;
+        let x = self.scaling.unscale_solution(&x_balanced);
+        if !is_finite(&x) {
+            return Err(RiccatiFailure::BadScaling { detail: "the solution is not representable in double precision".into() });
+        }
+        let ev = self.original.evaluate(&x)?;
+        if !(rho < STABILITY_MARGIN) {
+            return Err(RiccatiFailure::NotStabilising { spectral_radius: rho });
+        }
+        let worst = ev.relative_residual.max(balanced_residual);
+        if !(worst <= RESIDUAL_TOLERANCE) {
+            return Err(RiccatiFailure::Inaccurate { relative_residual: worst });
+        }
+        let diagnostics = Diagnostics {
+            relative_residual: ev.relative_residual,
+            balanced_residual,
+            spectral_radius: rho,
+            iterations,
+            refinement_steps,
+            method,
+            scaling_range: self.scaling.range(),
+        };
+        Ok(DareSolution { x, r_bar: ev.r_bar, l_bar: ev.l_bar, gain: ev.gain, closed_loop: ev.closed_loop, diagnostics })
+    }
+}

@@ -1,0 +1,70 @@
+//! Tests of the matrix-equation solvers against independent values: closed forms,
+//! constructed problems with a known stabilising solution, a different algorithm (the
+//! stable eigenvectors of the pencil (6.6)), and the published norms of the chapter 8
+//! example.
+
+mod chapter8;
+mod closed_forms;
+mod failures;
+mod random;
+
+use super::{Dare, DareSolution};
+use crate::linalg::{max_abs, Matrix};
+
+/// SplitMix64: a small seeded generator, so every test problem is reproducible.
+pub(super) struct Rng(u64);
+
+impl Rng {
+    pub(super) fn new(seed: u64) -> Self {
+        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(1))
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform on [−1, 1).
+    pub(super) fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    /// Uniform integer in lo..=hi.
+    pub(super) fn int(&mut self, lo: usize, hi: usize) -> usize {
+        lo + (self.next_u64() % (hi - lo + 1) as u64) as usize
+    }
+
+    pub(super) fn matrix(&mut self, r: usize, c: usize) -> Matrix {
+        Matrix::from_fn(r, c, |_, _| self.uniform())
+    }
+}
+
+/// Owned DARE data, for building test problems.
+pub(super) struct Data {
+    pub a: Matrix,
+    pub b: Matrix,
+    pub q: Matrix,
+    pub r: Matrix,
+    pub l: Matrix,
+}
+
+impl Data {
+    pub(super) fn dare(&self) -> Dare<'_> {
+        Dare { a: &self.a, b: &self.b, q: &self.q, r: &self.r, l: &self.l }
+    }
+
+    pub(super) fn solve(&self) -> DareSolution {
+        match self.dare().solve("test DARE") {
+            Ok(sol) => sol,
+            Err(e) => panic!("{e}"),
+        }
+    }
+}
+
+/// max |x − y| / max |y|.
+pub(super) fn relative_error(x: &Matrix, y: &Matrix) -> f64 {
+    max_abs(&(x - y)) / max_abs(y).max(f64::MIN_POSITIVE)
+}

@@ -1,0 +1,96 @@
+//! Hundreds of seeded random problems: constructed ones with a known stabilising
+//! solution (R > 0 and R indefinite, stable and unstable A), and H2 problems checked
+//! against the stable eigenvectors of the pencil (6.6), an independent algorithm.
+
+use super::{relative_error, Data, Rng};
+use crate::linalg::{eye, spectral_radius, symmetrize, Matrix};
+use crate::riccati::pencil::stable_subspace_solution;
+use crate::riccati::DareMethod;
+
+/// `m` scaled to spectral radius `rho`.
+fn with_spectral_radius(m: Matrix, rho: f64) -> Matrix {
+    let current = spectral_radius(&m).unwrap();
+    faer::Scale(rho / current) * m
+}
+
+fn symmetric(rng: &mut Rng, n: usize) -> Matrix {
+    let mut s = rng.matrix(n, n);
+    symmetrize(&mut s);
+    s
+}
+
+/// A DARE built backwards from its answer. Pick X symmetric, B, R, a gain K and a stable
+/// closed loop Ac; set A = Ac + BK, R̄ = R + B'XB, L = R̄K − B'XA (so L̄ = R̄K and the
+/// gain R̄⁻¹L̄ is K) and Q = X − A'XA + K'R̄K (so the DARE holds). X is then a solution
+/// whose closed loop A − BK = Ac is stable, i.e. the unique stabilising solution.
+/// `indefinite` picks R with eigenvalues of both signs, else R > 0 and X ≥ 0.
+fn constructed(rng: &mut Rng, n: usize, m: usize, indefinite: bool) -> Option<(Data, Matrix)> {
+    let b = rng.matrix(n, m);
+    let (x, r) = if indefinite {
+        let signs = Matrix::from_fn(m, m, |i, j| if i == j { if i % 2 == 0 { -2.0 } else { 2.0 } } else { 0.0 });
+        (symmetric(rng, n), &signs + faer::Scale(0.3) * symmetric(rng, m))
+    } else {
+        let f = rng.matrix(n, n);
+        let g = rng.matrix(m, m);
+        (&f * f.transpose(), &g * g.transpose() + faer::Scale(0.1) * eye(m))
+    };
+    let r_bar = &r + b.transpose() * &x * &b;
+    if crate::linalg::singular_values(&r_bar).ok()?.last().copied()? < 0.05 {
+        return None;
+    }
+    let k = rng.matrix(m, n);
+    let rho = 0.05 + 0.9 * (0.5 * (rng.uniform() + 1.0));
+    let ac = with_spectral_radius(rng.matrix(n, n), rho);
+    let a = &ac + &b * &k;
+    let l = &r_bar * &k - b.transpose() * &x * &a;
+    let mut q = &x - a.transpose() * &x * &a + k.transpose() * &r_bar * &k;
+    symmetrize(&mut q);
+    Some((Data { a, b, q, r, l }, x))
+}
+
+#[test]
+fn constructed_problems_return_their_known_solution() {
+    let mut rng = Rng::new(2);
+    let (mut solved, mut unstable_a, mut fallbacks) = (0, 0, 0);
+    for seed in 0..400 {
+        let (n, m) = (rng.int(1, 8), rng.int(1, 4));
+        let Some((data, exact)) = constructed(&mut rng, n, m, seed % 2 == 1) else { continue };
+        let sol = data.solve();
+        let err = relative_error(&sol.x, &exact);
+        let d = sol.diagnostics;
+        assert!(err < 1e-9, "seed {seed} (n {n}, m {m}): error {err:e}, {d:?}");
+        assert!(d.relative_residual < 1e-12 && d.spectral_radius < 1.0, "seed {seed}: {d:?}");
+        solved += 1;
+        unstable_a += usize::from(spectral_radius(&data.a).unwrap() > 1.0);
+        fallbacks += usize::from(d.method == DareMethod::StableSubspace);
+    }
+    assert!(solved > 300 && unstable_a > 100, "{solved} solved, {unstable_a} with unstable A");
+    assert!(fallbacks < solved / 10, "{fallbacks} needed the fallback");
+}
+
+/// H2 problems (Q = C'C + εI, L = D'C, R = D'D + 0.1I, so [Q L'; L R] ≥ 0) with A of spectral radius 0.3 … 2: the doubling
+/// result agrees with X = U₂U₁⁻¹ from the pencil's stable eigenvectors.
+#[test]
+fn h2_problems_agree_with_the_stable_eigenvectors() {
+    let mut rng = Rng::new(7);
+    for seed in 0..300 {
+        let (n, m, p) = (rng.int(1, 8), rng.int(1, 3), rng.int(1, 3));
+        let a = with_spectral_radius(rng.matrix(n, n), 0.3 + 1.7 * 0.5 * (rng.uniform() + 1.0));
+        let b = rng.matrix(n, m);
+        let c = rng.matrix(p, n);
+        let d = rng.matrix(p, m);
+        let data = Data {
+            a,
+            b,
+            q: c.transpose() * &c + faer::Scale(1e-3) * eye(n),
+            r: d.transpose() * &d + faer::Scale(0.1) * eye(m),
+            l: d.transpose() * &c,
+        };
+        let sol = data.solve();
+        assert_eq!(sol.diagnostics.method, DareMethod::Doubling, "seed {seed}");
+        let oracle = stable_subspace_solution(&data.a, &data.b, &data.q, &data.r, &data.l).unwrap();
+        let err = relative_error(&sol.x, &oracle);
+        assert!(err < 1e-8, "seed {seed} (n {n}): differs from the eigenvector solution by {err:e}");
+        assert!(sol.diagnostics.spectral_radius < 1.0 && sol.diagnostics.relative_residual < 1e-13, "{:?}", sol.diagnostics);
+    }
+}
