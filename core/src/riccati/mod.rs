@@ -12,13 +12,13 @@
 //! (6.74) by duality ([`FilteringDare`]). Every solution comes back with its
 //! [`Diagnostics`]: callers never receive an unchecked solution.
 //!
-//! - [`dare`]: the solver (balancing, doubling, pencil diagnosis and fallback, Newton
+//! - `dare`: the solver (balancing, doubling, pencil diagnosis and fallback, Newton
 //!   refinement, checks) and the sign tests (6.2), (6.4).
-//! - [`sda`]: the structure-preserving doubling iteration.
-//! - [`scaling`]: the symplectic diagonal balancing.
-//! - [`pencil`]: the extended symplectic pencil (6.6), its eigenvalues and stable
+//! - `sda`: the structure-preserving doubling iteration.
+//! - `scaling`: the symplectic diagonal balancing.
+//! - `pencil`: the extended symplectic pencil (6.6), its eigenvalues and stable
 //!   deflating subspace.
-//! - [`stein`], [`lyapunov`]: `X = A'XA + Q` and `AX + XA' + Q = 0`.
+//! - `stein`, `lyapunov`: `X = A'XA + Q` and `AX + XA' + Q = 0`.
 
 mod dare;
 mod filtering;

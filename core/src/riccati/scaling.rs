@@ -30,11 +30,17 @@ impl StateScaling {
         StateScaling { exponents: vec![0; n] }
     }
 
-    /// Balances the doubling data `(Â, G, H)`: for each state `i`, the scaled 1-norms of
-    /// the entries that grow with `dᵢ` (column `i` of `Â` off its diagonal, row `i` of
-    /// `H`) and of those that shrink (row `i` of `Â`, row `i` of `G`) are equalised to
-    /// within a factor of four (Osborne's rule: a step is taken only if it reduces their
-    /// sum by 5 %). Scale factors are kept within `2^±300`.
+    /// Balances the doubling data `(Â, G, H)` by Osborne-type sweeps: for each state `i`
+    /// the 1-norm of the entries of `T⁻¹[Â G; H Â']T` that depend on `dᵢ`,
+    ///
+    /// ```text
+    /// φ(f) = c₁f + c₂/f + c₃f² + c₄/f²,   dᵢ ← f·dᵢ,
+    /// ```
+    ///
+    /// (c₁: column `i` of `Â` and row `i` of `H` off the diagonal; c₂: row `i` of `Â` and
+    /// of `G` off the diagonal; c₃ = |Hᵢᵢ|, c₄ = |Gᵢᵢ|) is minimised over powers of two
+    /// (φ is convex in log f), and the step is taken if it lowers φ by 5 %. Scale factors
+    /// stay within `2^±300`.
     pub(super) fn balance(a_hat: &Matrix, g: &Matrix, h: &Matrix) -> Self {
         let n = a_hat.nrows();
         let (mut a, mut g, mut h) = (a_hat.clone(), g.clone(), h.clone());
@@ -42,24 +48,21 @@ impl StateScaling {
         for _ in 0..MAX_SWEEPS {
             let mut changed = false;
             for i in 0..n {
-                let grow: f64 = (0..n).filter(|&j| j != i).map(|j| a[(j, i)].abs()).sum::<f64>()
-                    + (0..n).map(|j| h[(i, j)].abs()).sum::<f64>();
-                let shrink: f64 = (0..n).filter(|&j| j != i).map(|j| a[(i, j)].abs()).sum::<f64>()
-                    + (0..n).map(|j| g[(i, j)].abs()).sum::<f64>();
-                if grow == 0.0 || shrink == 0.0 || !(grow * shrink).is_finite() {
+                let off = |m: &Matrix, row: bool| -> f64 {
+                    (0..n).filter(|&j| j != i).map(|j| if row { m[(i, j)].abs() } else { m[(j, i)].abs() }).sum()
+                };
+                let c = [off(&a, false) + off(&h, true), off(&a, true) + off(&g, true), h[(i, i)].abs(), g[(i, i)].abs()];
+                // Nothing grows (or nothing shrinks) with dᵢ: φ has no minimum, leave dᵢ.
+                if c[0] + c[2] == 0.0 || c[1] + c[3] == 0.0 || !c.iter().all(|v| v.is_finite()) {
                     continue;
                 }
-                let e = (0.5 * (shrink / grow).log2()).round() as i32;
-                let f = f64::exp2(e as f64);
-                if e == 0 || grow * f + shrink / f >= 0.95 * (grow + shrink) {
+                let range = (-MAX_LOG2_SCALE - exponents[i], MAX_LOG2_SCALE - exponents[i]);
+                let e = best_exponent(c, range);
+                if e == 0 || !(cost(c, e) < 0.95 * cost(c, 0)) {
                     continue;
                 }
-                let target = (exponents[i] + e).clamp(-MAX_LOG2_SCALE, MAX_LOG2_SCALE);
-                if target == exponents[i] {
-                    continue;
-                }
-                scale_state(&mut a, &mut g, &mut h, i, f64::exp2((target - exponents[i]) as f64));
-                exponents[i] = target;
+                scale_state(&mut a, &mut g, &mut h, i, f64::exp2(e as f64));
+                exponents[i] += e;
                 changed = true;
             }
             if !changed {
@@ -94,6 +97,30 @@ impl StateScaling {
         let n = x_scaled.nrows();
         Matrix::from_fn(n, n, |i, j| x_scaled[(i, j)] / (self.d(i) * self.d(j)))
     }
+}
+
+/// φ(2^e) = c₁2^e + c₂2^−e + c₃4^e + c₄4^−e.
+fn cost(c: [f64; 4], e: i32) -> f64 {
+    let f = f64::exp2(e as f64);
+    c[0] * f + c[1] / f + c[2] * f * f + c[3] / (f * f)
+}
+
+/// The integer exponent in `range` minimising the convex φ(2^e): bisection on the sign of
+/// dφ/de ∝ c₁f − c₂/f + 2c₃f² − 2c₄/f², then the better of the two neighbours.
+fn best_exponent(c: [f64; 4], (lo, hi): (i32, i32)) -> i32 {
+    let slope = |e: f64| {
+        let f = f64::exp2(e);
+        let s = c[0] * f - c[1] / f + 2.0 * c[2] * f * f - 2.0 * c[3] / (f * f);
+        if s.is_nan() { 0.0 } else { s }
+    };
+    let (mut lo_f, mut hi_f) = (lo as f64, hi as f64);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo_f + hi_f);
+        if slope(mid) > 0.0 { hi_f = mid } else { lo_f = mid }
+    }
+    let below = (lo_f.floor() as i32).clamp(lo, hi);
+    let above = (below + 1).min(hi);
+    if cost(c, above) < cost(c, below) { above } else { below }
 }
 
 /// Applies `dᵢ ← f·dᵢ` to the working copies of `(Â, G, H)`.

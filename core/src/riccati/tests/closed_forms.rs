@@ -116,3 +116,22 @@ fn darex_example_with_unit_eigenvalue() {
     assert!(relative_error(&sol.x, &(faer::Scale(p) * &q)) < 1e-13, "{:?}", sol.x);
     assert!((sol.diagnostics.spectral_radius - 0.5).abs() < 1e-12);
 }
+
+/// Close to the unit circle: a = 1, b = 1, r = 1, q = ε. The quadratic gives
+/// x = (ε + √(ε² + 4ε))/2 ≈ √ε and the closed-loop pole 1/(1 + x) ≈ 1 − √ε, so doubling
+/// needs ~log₂(1/√ε) steps. The answer is accurate to what the conditioning allows: the
+/// residual q − x²/(1 + x) is evaluated as the difference of terms of size x, so x is
+/// determined only to ε_mach·x/(2x) absolute, i.e. ~ε_mach/(2√ε) relative.
+#[test]
+fn integrator_with_tiny_weight_near_the_unit_circle() {
+    for eps in [1e-6, 1e-12, 1e-18] {
+        let data = Data { a: scalar(1.0), b: scalar(1.0), q: scalar(eps), r: scalar(1.0), l: zeros(1, 1) };
+        let sol = data.solve();
+        let exact = 0.5 * (eps + (eps * eps + 4.0 * eps).sqrt());
+        let x = sol.x[(0, 0)];
+        let bound = 1e-15 / eps.sqrt();
+        assert!((x - exact).abs() < bound * exact, "ε {eps:e}: {x} vs {exact}");
+        assert!((sol.diagnostics.spectral_radius - 1.0 / (1.0 + exact)).abs() < 1e-15);
+        assert!(sol.diagnostics.iterations as f64 >= 0.5 * (1.0 / eps).log2() - 2.0, "{:?}", sol.diagnostics);
+    }
+}

@@ -94,3 +94,32 @@ fn h2_problems_agree_with_the_stable_eigenvectors() {
         assert!(sol.diagnostics.spectral_radius < 1.0 && sol.diagnostics.relative_residual < 1e-13, "{:?}", sol.diagnostics);
     }
 }
+
+/// Filtering DAREs (6.74) of random estimation problems, Q = B₁B₁', S = D₂₁D₂₁',
+/// M = B₁D₂₁': the returned Y satisfies (6.74) as written there (evaluated here from the
+/// formula, not through the dual), and A − M̄S̄⁻¹C is stable.
+#[test]
+fn filtering_dares_satisfy_6_74() {
+    let mut rng = Rng::new(11);
+    for seed in 0..100 {
+        let (n, q, lw) = (rng.int(1, 6), rng.int(1, 3), rng.int(1, 4));
+        let a = with_spectral_radius(rng.matrix(n, n), 0.3 + 1.2 * 0.5 * (rng.uniform() + 1.0));
+        let c = rng.matrix(q, n);
+        let b1 = rng.matrix(n, lw);
+        let d21 = crate::linalg::hstack(&[&eye(q), &rng.matrix(q, lw)]);
+        let b1 = crate::linalg::hstack(&[&crate::linalg::zeros(n, q), &b1]);
+        let (qq, s, m) = (&b1 * b1.transpose(), &d21 * d21.transpose(), &b1 * d21.transpose());
+        let sol = crate::riccati::FilteringDare { a: &a, c: &c, q: &qq, s: &s, m: &m }.solve("filter").unwrap();
+        let y = &sol.y;
+        let m_bar = &m + &a * y * c.transpose();
+        let s_bar = &s + &c * y * c.transpose();
+        let correction = &m_bar * crate::linalg::solve(&s_bar, &m_bar.transpose().to_owned(), "S̄").unwrap();
+        let residual = &a * y * a.transpose() + &qq - correction - y;
+        let scale = crate::linalg::max_abs(y).max(1.0);
+        assert!(crate::linalg::max_abs(&residual) < 1e-11 * scale, "seed {seed}: residual {:e}", crate::linalg::max_abs(&residual));
+        assert!(relative_error(&sol.m_bar, &m_bar) < 1e-12 && relative_error(&(&sol.gain * &s_bar), &m_bar) < 1e-10);
+        let closed = &a - &sol.gain * &c;
+        assert!(relative_error(&sol.closed_loop, &closed) < 1e-12);
+        assert!(spectral_radius(&closed).unwrap() < 1.0, "seed {seed}");
+    }
+}
