@@ -336,7 +336,7 @@ impl<'a> Balanced<'a> {
             DoublingFailure::Diverged { step } => RiccatiFailure::Breakdown {
                 detail: format!("the doubling iterate grew without bound by step {step} (a solution at infinity)"),
             },
-            DoublingFailure::Stalled { change } => RiccatiFailure::NotConverged { iterations: 60, residual: change },
+            DoublingFailure::Stalled { steps, change } => RiccatiFailure::NotConverged { iterations: steps, residual: change },
         })
     }
 

@@ -29,8 +29,8 @@ pub(super) enum DoublingFailure {
     Singular { step: usize },
     /// `Hₖ` grew without bound or became non-finite at step `step`.
     Diverged { step: usize },
-    /// No convergence within the allowed steps; `change` is the last relative change.
-    Stalled { change: f64 },
+    /// No convergence within `steps`; `change` is the last relative change.
+    Stalled { steps: usize, change: f64 },
 }
 
 /// Runs the doubling iteration from `(A₀, G₀, H₀) = (Â, G, H)`; returns `(X, steps)`.
@@ -68,5 +68,5 @@ pub(super) fn doubling(a_hat: &Matrix, g: &Matrix, h: &Matrix) -> Result<(Matrix
             return Ok((hk, step));
         }
     }
-    Err(DoublingFailure::Stalled { change })
+    Err(DoublingFailure::Stalled { steps: MAX_STEPS, change })
 }

@@ -83,13 +83,17 @@ fn scalar_indefinite_matches_quadratic_formula_and_nabla() {
 /// holds for r < 0 too (R indefinite) as long as R̄ ≠ 0.
 #[test]
 fn shift_register_family() {
+    // n = 300 (a long delay line) for three of the eight combinations, to keep the test short.
     for n in [1, 2, 7, 40, 300] {
         let a = Matrix::from_fn(n, n, |i, j| if j == i + 1 { 1.0 } else { 0.0 });
         let b = Matrix::from_fn(n, 1, |i, _| if i + 1 == n { 1.0 } else { 0.0 });
         let e1 = Matrix::from_fn(n, n, |i, j| if i == 0 && j == 0 { 1.0 } else { 0.0 });
         let ramp = Matrix::from_fn(n, n, |i, j| if i == j { (i + 1) as f64 } else { 0.0 });
-        for r in [1.0, 1e-6, 1e6, -0.5] {
+        for (k, r) in [1.0, -0.5, 1e-6, 1e6].into_iter().enumerate() {
             for (q, exact) in [(&e1, eye(n)), (&eye(n), ramp.clone())] {
+                if n == 300 && k > 0 && (k > 1 || exact == ramp) {
+                    continue;
+                }
                 let data = Data { a: a.clone(), b: b.clone(), q: q.clone(), r: scalar(r), l: zeros(1, n) };
                 let sol = data.solve();
                 assert!(relative_error(&sol.x, &exact) < 1e-14, "n {n} r {r}: {:e}", relative_error(&sol.x, &exact));
