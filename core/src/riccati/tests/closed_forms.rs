@@ -139,3 +139,15 @@ fn integrator_with_tiny_weight_near_the_unit_circle() {
         assert!(sol.diagnostics.iterations as f64 >= 0.5 * (1.0 / eps).log2() - 2.0, "{:?}", sol.diagnostics);
     }
 }
+
+/// R = 0 (singular, no doubling possible): a = 2, b = q = 1 gives
+/// R̄ = x, L̄ = 2x and x = 4x + 1 − (2x)²/x = 1, with the dead-beat gain 2 (closed loop 0),
+/// found through the stable deflating subspace of (6.6).
+#[test]
+fn singular_r_uses_the_pencil() {
+    let data = Data { a: scalar(2.0), b: scalar(1.0), q: scalar(1.0), r: scalar(0.0), l: zeros(1, 1) };
+    let sol = data.solve();
+    assert_eq!(sol.diagnostics.method, super::super::DareMethod::StableSubspace);
+    assert!((sol.x[(0, 0)] - 1.0).abs() < 1e-12 && (sol.gain[(0, 0)] - 2.0).abs() < 1e-12, "{:?}", sol.x);
+    assert!(sol.diagnostics.spectral_radius < 1e-12);
+}
