@@ -71,7 +71,7 @@ pub(super) fn stable_subspace_solution(
     let mut basis: Vec<Vec<f64>> = Vec::new();
     for k in 0..size {
         let (al, be) = (alpha.column_vector()[k], beta.column_vector()[k]);
-        if !(al.norm() < be.norm()) {
+        if al.norm() >= be.norm() {
             continue;
         }
         let lambda = al / be;
@@ -95,7 +95,7 @@ pub(super) fn stable_subspace_solution(
     // With unit basis vectors, σ_min(U₁) ≈ 1/‖X‖: below the threshold X is not
     // representable and U₁ counts as singular.
     let sigma_min = singular_values(&u1).ok().and_then(|s| s.last().copied()).unwrap_or(0.0);
-    if !(sigma_min > DISCONJUGATE_TOLERANCE) {
+    if sigma_min.is_nan() || sigma_min <= DISCONJUGATE_TOLERANCE {
         return Err(SubspaceFailure::NotDisconjugate);
     }
     let lu = Lu::new(&u1, "U₁ of the stable deflating subspace").map_err(|_| SubspaceFailure::NotDisconjugate)?;

@@ -58,7 +58,7 @@ impl StateScaling {
                 }
                 let range = (-MAX_LOG2_SCALE - exponents[i], MAX_LOG2_SCALE - exponents[i]);
                 let e = best_exponent(c, range);
-                if e == 0 || !(cost(c, e) < 0.95 * cost(c, 0)) {
+                if e == 0 || cost(c, e) >= 0.95 * cost(c, 0) {
                     continue;
                 }
                 scale_state(&mut a, &mut g, &mut h, i, f64::exp2(e as f64));

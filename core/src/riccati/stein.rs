@@ -92,7 +92,7 @@ fn smith_sum(a: &Matrix, q: &Matrix) -> Option<(Matrix, usize)> {
         }
         let term = ak.transpose() * &x * &ak;
         let negligible = norm_fro(&term) <= 1e-18 * norm_fro(&x);
-        x = x + term;
+        x += term;
         if !is_finite(&x) {
             return None;
         }
