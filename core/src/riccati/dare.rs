@@ -201,8 +201,8 @@ impl<'a> Dare<'a> {
 
     /// Solves for the stabilising solution (Lemma 6.2: X with Ac(A, B, R, L; X) stable).
     ///
-    /// 1. Balance: a diagonal state scaling (powers of two) of the doubling data, see
-    ///    [`super::scaling`].
+    /// 1. Balance: a diagonal state scaling (powers of two) of the doubling data (the
+    ///    symplectic balancing of the `scaling` module).
     /// 2. Doubling (SDA) on the balanced `(A − BR⁻¹L, BR⁻¹B', Q − L'R⁻¹L)`.
     /// 3. If it breaks down, diverges, stalls or its result fails the checks: the
     ///    eigenvalues of the balanced pencil (6.6) decide. An eigenvalue on the unit
