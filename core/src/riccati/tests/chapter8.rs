@@ -159,12 +159,23 @@ fn hinf_fi_dare_solves_above_the_optimum_and_fails_below() {
         sol.ensure_nonnegative("H∞ FI DARE").unwrap();
     }
     for gamma in [999.0, 900.0] {
-        let err = hinf_data(&a, &b1, &b2, &c1, &d12, gamma).dare().solve("H∞ FI DARE").unwrap_err();
-        assert!(
-            matches!(err, crate::error::Error::Riccati { failure: crate::error::RiccatiFailure::UnitCircleEigenvalues { .. }, .. }),
-            "γ {gamma}: {err}"
-        );
+        assert_unit_circle(hinf_data(&a, &b1, &b2, &c1, &d12, gamma));
     }
+    // The same at N = 30, within 0.05 % of the optimum on either side.
+    let (a, b1, b2, c1, d12) = augmented(1000.0, 30);
+    let sol = hinf_data(&a, &b1, &b2, &c1, &d12, 1000.5).solve();
+    assert!(sol.diagnostics.relative_residual < 1e-13 && sol.diagnostics.spectral_radius < 1.0, "{:?}", sol.diagnostics);
+    sol.ensure_feasible(1, "H∞ FI DARE").unwrap();
+    sol.ensure_nonnegative("H∞ FI DARE").unwrap();
+    assert_unit_circle(hinf_data(&a, &b1, &b2, &c1, &d12, 999.5));
+}
+
+fn assert_unit_circle(data: Data) {
+    let err = data.dare().solve("H∞ FI DARE").unwrap_err();
+    assert!(
+        matches!(err, crate::error::Error::Riccati { failure: crate::error::RiccatiFailure::UnitCircleEigenvalues { .. }, .. }),
+        "{err}"
+    );
 }
 
 /// Balancing matters: the same H∞ problem with its plant states in badly chosen units
