@@ -1,4 +1,23 @@
-//! Preview Lab core.
+//! # Preview Lab core
+//!
+//! Discrete-time optimal preview control (H2 and H∞) after Hazell, *Discrete-Time Optimal
+//! Preview Control* (2008): controllers that know a reference or disturbance N samples
+//! ahead. The crate is pure Rust with no web dependencies; it builds for the host (tests,
+//! benchmarks, the `preview` command line in `src/bin/`) and for `wasm32`.
+//!
+//! ## Layers, bottom up
+//!
+//! | module | holds |
+//! |---|---|
+//! | [`error`] | the one error type: every user-reachable failure names its cause and fix |
+//! | [`linalg`] | dense helpers on `faer` matrices; the only `faer`↔`nalgebra` bridge |
+//! | [`lti`] | state space and transfer functions: parsing, realisation, discretisation, interconnection, poles/zeros, frequency response, H2/H∞ norms, simulation |
+//! | [`riccati`] | DARE (H2 and indefinite H∞ forms), filtering DARE, Stein and Lyapunov equations, each solution checked |
+//! | [`regulator`] | the brute-force generalised regulator on any plant: H2 and H∞, full information and output feedback, assumptions (A1)–(A6), optimal γ — the reference |
+//! | [`preview`] | the preview problem of Fig. 1.5 / eq. (3.1): weights, Wr outer check, the augmented plant of order ng + N·lr + nr |
+//! | [`h2`] | the efficient H2 preview synthesis of chapters 4–5: plant-sized equations, the low-order controller, γ%,imp |
+//! | [`hinf`] | the efficient H∞ preview synthesis of chapters 6–7 |
+//! | [`design`] | the design JSON of the `preview synth` command and its result |
 
 pub mod design;
 pub mod error;
