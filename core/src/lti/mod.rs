@@ -6,9 +6,11 @@
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
 mod analysis;
+mod norms;
 mod tf;
 
 pub use analysis::{Bode, BodeChannel, STABILITY_MARGIN, log_frequency_grid};
+pub use norms::HinfNorm;
 pub use tf::TransferFunction;
 
 use crate::error::{Error, Result};
