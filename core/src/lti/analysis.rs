@@ -311,7 +311,7 @@ impl ComplexRealisation {
         let lu = shifted.partial_piv_lu();
         let u = lu.U();
         let (min, max) = (0..n).map(|i| u[(i, i)].norm()).fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p), hi.max(p)));
-        if !(min > max * n as f64 * f64::EPSILON) {
+        if min.is_nan() || min <= max * n as f64 * f64::EPSILON {
             return Err(Error::input(
                 "frequency",
                 format!("the transfer function is not defined at {}: it is a pole to working precision (pivot ratio {:.1e})", fmt_c(x), min / max),

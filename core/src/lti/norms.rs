@@ -23,6 +23,13 @@ const MAX_ITERATIONS: usize = 60;
 /// The most lightly damped poles whose frequencies seed the H∞ lower bound.
 const SEED_POLES: usize = 10;
 
+/// A fraction of the largest pole frequency used as one more seed frequency: any number
+/// unlikely to hit a zero of `G` exactly (here 1/φ).
+const GENERIC: f64 = 0.618_033_988_75;
+
+/// Builds the `(M, N)` pencil of a system at a level γ.
+type PencilAt = fn(&StateSpace, f64) -> (Matrix, Matrix);
+
 /// The H∞ norm of a system and a frequency where it is attained.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct HinfNorm {
@@ -113,7 +120,7 @@ impl StateSpace {
         if self.order() == 0 || nb == 0.0 || nc == 0.0 {
             return Ok(HinfNorm { value: d_norm, frequency: 0.0 });
         }
-        let (ends, pencil): (Vec<f64>, fn(&StateSpace, f64) -> (Matrix, Matrix)) = match self.domain {
+        let (ends, pencil): (Vec<f64>, PencilAt) = match self.domain {
             TimeDomain::Continuous => (vec![0.0], hamiltonian_pencil),
             TimeDomain::Discrete { ts } => (vec![0.0, std::f64::consts::PI / ts], symplectic_pencil),
         };
@@ -136,7 +143,7 @@ impl StateSpace {
     fn seed_lower_bound(&self, ends: &[f64]) -> Result<(f64, f64)> {
         let ts = self.domain.sample_time();
         let to_s = |l: faer::c64| ts.map_or(l, |t| l.ln() / t);
-        let mut poles: Vec<(f64, faer::c64)> = self.poles()?.into_iter().map(|l| to_s(l)).map(|s| (-s.re / s.norm(), s)).collect();
+        let mut poles: Vec<(f64, faer::c64)> = self.poles()?.into_iter().map(to_s).map(|s| (-s.re / s.norm(), s)).collect();
         poles.retain(|(zeta, s)| zeta.is_finite() && s.norm().is_finite());
         poles.sort_by(|x, y| x.0.total_cmp(&y.0));
         let nyquist = ends.last().copied().filter(|_| ts.is_some()).unwrap_or(f64::INFINITY);
@@ -145,14 +152,14 @@ impl StateSpace {
             candidates.extend([s.norm(), s.im.abs()].into_iter().filter(|w| *w <= nyquist));
         }
         let magnitude = poles.iter().map(|(_, s)| s.norm()).fold(0.0, f64::max);
-        candidates.push((0.7071 * magnitude.max(1.0)).min(0.7071 * nyquist));
+        candidates.push((GENERIC * magnitude.max(1.0)).min(GENERIC * nyquist));
         best_of(&candidates, |w| self.max_singular_value(w))
     }
 
     /// The frequencies in `[0, ω_max]` where some singular value of `G` equals `γ`: the
     /// boundary eigenvalues of `pencil(Ĝ)` with `Ĝ = (A, Bk, C/(γk), D/γ) = G/γ`, the
     /// scalar `k = √(‖C‖/(γ‖B‖))` balancing input and output matrices. Sorted ascending.
-    fn boundary_frequencies(&self, pencil: fn(&StateSpace, f64) -> (Matrix, Matrix), gamma: f64) -> Result<Vec<f64>> {
+    fn boundary_frequencies(&self, pencil: PencilAt, gamma: f64) -> Result<Vec<f64>> {
         let k = (norm_fro(&self.c) / (gamma * norm_fro(&self.b))).sqrt();
         let scaled = StateSpace {
             a: self.a.clone(),
@@ -472,6 +479,28 @@ mod tests {
         assert!((h.value - 1.0).abs() <= 1e-8 && h.frequency == f64::INFINITY, "{h:?}");
         let gain = StateSpace::gain(from_row_slice(2, 2, &[3.0, 0.0, 0.0, -4.0]), TimeDomain::Continuous);
         assert_eq!(gain.hinf_norm(1e-6).unwrap().value, 4.0);
+    }
+
+    /// The FIR filter `d₀ + c₁z⁻¹ + c₂z⁻²` as a shift register (A nilpotent).
+    fn fir(d0: f64, c1: f64, c2: f64) -> StateSpace {
+        let a = from_row_slice(2, 2, &[0.0, 0.0, 1.0, 0.0]);
+        discrete(a, from_row_slice(2, 1, &[1.0, 0.0]), from_row_slice(1, 2, &[c1, c2]), scalar(d0), 0.5)
+    }
+
+    #[test]
+    fn norms_of_fir_filters() {
+        // Singular A: the symplectic pencil has infinite eigenvalues besides the finite ones.
+        let average = fir(1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0);
+        let h = average.hinf_norm(1e-9).unwrap();
+        assert!((h.value - 1.0).abs() <= 1e-9 && h.frequency == 0.0, "{h:?}");
+        let difference = fir(1.0, -2.0, 1.0); // (1 − z⁻¹)²: peak 4 at Nyquist
+        let h = difference.hinf_norm(1e-9).unwrap();
+        assert!((h.value - 4.0).abs() <= 4e-9 && (h.frequency - PI / 0.5).abs() < 1e-9, "{h:?}");
+        assert!((difference.h2_norm().unwrap() - 6f64.sqrt()).abs() < 1e-14);
+        // 1 − 0.25z⁻² = (z² − 0.25)/z²: zeros ±0.5.
+        let mut zeros: Vec<f64> = fir(1.0, 0.0, -0.25).zeros().unwrap().iter().map(|z| z.re).collect();
+        zeros.sort_by(f64::total_cmp);
+        assert!((zeros[0] + 0.5).abs() < 1e-12 && (zeros[1] - 0.5).abs() < 1e-12, "{zeros:?}");
     }
 
     #[test]
