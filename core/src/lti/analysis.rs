@@ -621,6 +621,40 @@ pub(crate) mod tests {
         assert_rank_drops(&sys, &z);
     }
 
+    /// A reproducible pseudo-random matrix with entries in (−1, 1).
+    fn pseudo_random(r: usize, c: usize, seed: &mut u64) -> Matrix {
+        Mat::from_fn(r, c, |_, _| {
+            *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        })
+    }
+
+    #[test]
+    fn zeros_of_generic_systems_by_shape() {
+        // Generic systems: square with D invertible have n zeros (eig(A − BD⁻¹C)); square
+        // strictly proper with CB invertible have n − m; tall or wide ones have none. Every
+        // zero found must make the Rosenbrock matrix lose rank.
+        let mut seed = 7u64;
+        for n in 1..=5 {
+            for (m, p, with_d) in [(1, 1, true), (2, 2, true), (2, 2, false), (1, 1, false), (1, 2, false), (3, 2, true), (2, 3, false)] {
+                let d = if with_d { pseudo_random(p, m, &mut seed) } else { zeros(p, m) };
+                let sys = StateSpace::new(pseudo_random(n, n, &mut seed), pseudo_random(n, m, &mut seed), pseudo_random(p, n, &mut seed), d, TimeDomain::Discrete { ts: 1.0 }).unwrap();
+                let z = sys.zeros().unwrap();
+                let expected = match (m == p, with_d) {
+                    (false, _) => 0,
+                    (true, true) => n,
+                    (true, false) => n.saturating_sub(m),
+                };
+                assert_eq!(z.len(), expected, "n = {n}, {p}×{m}, D: {with_d}: {z:?}");
+                assert_rank_drops(&sys, &z);
+                if m == p && with_d {
+                    let inverse_a = &sys.a - &sys.b * inverse(&sys.d, "D").unwrap() * &sys.c;
+                    assert_close_set(z, &eigenvalues(&inverse_a).unwrap(), 1e-8);
+                }
+            }
+        }
+    }
+
     #[test]
     fn frequency_response_matches_closed_forms() {
         let a = 0.6;
