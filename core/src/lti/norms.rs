@@ -481,6 +481,27 @@ mod tests {
         assert_eq!(gain.hinf_norm(1e-6).unwrap().value, 4.0);
     }
 
+    #[test]
+    fn norms_are_invariant_under_badly_scaled_state_coordinates() {
+        let a = from_row_slice(3, 3, &[0.5, 0.6, 0.0, -0.6, 0.5, 0.2, 0.1, 0.0, -0.3]);
+        let b = from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 0.5, -0.5]);
+        let c = from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, -1.0]);
+        let d = from_row_slice(2, 2, &[0.1, 0.0, 0.0, -0.2]);
+        let plain = discrete(a.clone(), b.clone(), c.clone(), d.clone(), 1.0);
+        let t = crate::linalg::block_diag(&[&scalar(1e-4), &scalar(1.0), &scalar(1e4)]);
+        let t_inv = crate::linalg::block_diag(&[&scalar(1e4), &scalar(1.0), &scalar(1e-4)]);
+        let scaled = discrete(&t_inv * &a * &t, &t_inv * &b, &c * &t, d, 1.0);
+        let (h_plain, h_scaled) = (plain.hinf_norm(1e-8).unwrap(), scaled.hinf_norm(1e-8).unwrap());
+        assert!((h_plain.value - h_scaled.value).abs() <= 1e-8 * h_plain.value, "{h_plain:?} vs {h_scaled:?}");
+        let (n_plain, n_scaled) = (plain.h2_norm().unwrap(), scaled.h2_norm().unwrap());
+        assert!((n_plain - n_scaled).abs() <= 1e-10 * n_plain, "{n_plain} vs {n_scaled}");
+        // Tiny gains, as in the thesis' chapter 8 plant: the norm scales exactly.
+        let tiny = discrete(a, Scale(1e-8) * &b, c, zeros(2, 2), 1.0);
+        let reference = discrete(plain.a.clone(), plain.b.clone(), plain.c.clone(), zeros(2, 2), 1.0);
+        let (h_tiny, h_ref) = (tiny.hinf_norm(1e-8).unwrap(), reference.hinf_norm(1e-8).unwrap());
+        assert!((h_tiny.value / 1e-8 - h_ref.value).abs() <= 1e-8 * h_ref.value, "{h_tiny:?} vs {h_ref:?}");
+    }
+
     /// The FIR filter `d₀ + c₁z⁻¹ + c₂z⁻²` as a shift register (A nilpotent).
     fn fir(d0: f64, c1: f64, c2: f64) -> StateSpace {
         let a = from_row_slice(2, 2, &[0.0, 0.0, 1.0, 0.0]);
