@@ -87,30 +87,28 @@ impl StateSpace {
 
     /// The point at frequency `omega` (rad/s): `s = jω`, or `z = e^{jωTs}`.
     pub fn frequency_point(&self, omega: f64) -> c64 {
-        match self.domain {
-            TimeDomain::Continuous => c64::new(0.0, omega),
-            TimeDomain::Discrete { ts } => c64::new(0.0, omega * ts).exp(),
-        }
+        frequency_point(self.domain, omega)
     }
 
     /// `G(x) = C(xI − A)⁻¹B + D` at one complex point `x`. Fails with [`Error::Input`]
     /// when `x` is a pole to working precision (`xI − A` numerically singular).
     pub fn evaluate(&self, x: c64) -> Result<Mat<c64>> {
-        ComplexRealisation::new(self).at(x)
+        FrequencyEvaluator::new(self).at(x)
     }
 
     /// The frequency response `G(jω)` (continuous) or `G(e^{jωTs})` (discrete) at each
-    /// `ω` in `omega` (rad/s), each a `p × m` complex matrix, by one complex LU solve of
-    /// `(xI − A)X = B` per frequency. Frequencies above Nyquist alias in discrete time.
+    /// `ω` in `omega` (rad/s), each a `p × m` complex matrix. `A` is reduced to Hessenberg
+    /// form once; each frequency then costs one `O(n²)` complex solve of `(xI − H)X = Q'B`
+    /// with a pivot check. Frequencies above Nyquist alias in discrete time.
     pub fn frequency_response(&self, omega: &[f64]) -> Result<Vec<Mat<c64>>> {
         check_frequencies(omega)?;
-        let realisation = ComplexRealisation::new(self);
-        omega.iter().map(|&w| realisation.at(self.frequency_point(w))).collect()
+        let evaluator = FrequencyEvaluator::new(self);
+        omega.iter().map(|&w| evaluator.at_frequency(w)).collect()
     }
 
     /// The largest singular value `σ̄(G)` at frequency `omega` (rad/s).
     pub fn max_singular_value(&self, omega: f64) -> Result<f64> {
-        ComplexRealisation::new(self).max_singular_value(self.frequency_point(omega))
+        FrequencyEvaluator::new(self).max_singular_value(omega)
     }
 
     /// Magnitude and phase of every input–output channel at the frequencies `omega`
@@ -284,52 +282,132 @@ fn fmt_c(l: c64) -> String {
     if l.im == 0.0 { format!("{:.6}", l.re) } else { format!("{:.6}{:+.6}j", l.re, l.im) }
 }
 
-/// A realisation converted to complex matrices once, for evaluation at many points.
-struct ComplexRealisation {
-    a: Mat<c64>,
-    b: Mat<c64>,
-    c: Mat<c64>,
-    d: Mat<c64>,
+/// A realisation in upper Hessenberg coordinates, `(H, Q'B, CQ, D)` with `A = QHQ'`
+/// (orthogonal `Q`, faer's blocked Householder reduction), so that each evaluation of
+/// `G(x)` costs `O(n²·m)` instead of the `O(n³)` of a dense LU (Laub 1981, "Efficient
+/// multivariable frequency response computations", IEEE TAC 26(2)).
+pub(crate) struct FrequencyEvaluator {
+    h: Matrix,
+    b: Matrix,
+    c: Matrix,
+    d: Matrix,
+    domain: TimeDomain,
 }
 
-fn complexify(m: &Matrix) -> Mat<c64> {
-    Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
-}
-
-impl ComplexRealisation {
-    fn new(sys: &StateSpace) -> Self {
-        ComplexRealisation { a: complexify(&sys.a), b: complexify(&sys.b), c: complexify(&sys.c), d: complexify(&sys.d) }
+impl FrequencyEvaluator {
+    pub(crate) fn new(sys: &StateSpace) -> Self {
+        let q = hessenberg_basis(&sys.a);
+        let h = q.transpose() * &sys.a * &q;
+        let h = Mat::from_fn(h.nrows(), h.ncols(), |i, j| if i > j + 1 { 0.0 } else { h[(i, j)] });
+        FrequencyEvaluator { h, b: q.transpose() * &sys.b, c: &sys.c * &q, d: sys.d.clone(), domain: sys.domain }
     }
 
-    /// `C(xI − A)⁻¹B + D`; the LU pivots of `xI − A` are checked as in [`Lu::new`].
+    /// `G` at frequency `omega` (rad/s).
+    pub(crate) fn at_frequency(&self, omega: f64) -> Result<Mat<c64>> {
+        self.at(frequency_point(self.domain, omega))
+    }
+
+    /// `C(xI − A)⁻¹B + D` = `CQ(xI − H)⁻¹Q'B + D`.
     fn at(&self, x: c64) -> Result<Mat<c64>> {
-        let n = self.a.nrows();
-        if n == 0 {
-            return Ok(self.d.clone());
-        }
-        let shifted = Mat::from_fn(n, n, |i, j| if i == j { x - self.a[(i, j)] } else { -self.a[(i, j)] });
-        let lu = shifted.partial_piv_lu();
-        let u = lu.U();
-        let (min, max) = (0..n).map(|i| u[(i, i)].norm()).fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p), hi.max(p)));
-        if min.is_nan() || min <= max * n as f64 * f64::EPSILON {
-            return Err(Error::input(
-                "frequency",
-                format!("the transfer function is not defined at {}: it is a pole to working precision (pivot ratio {:.1e})", fmt_c(x), min / max),
-                "evaluate at frequencies away from the poles on the imaginary axis / unit circle",
-            ));
-        }
-        let x_b = faer::linalg::solvers::Solve::solve(&lu, &self.b);
-        Ok(&self.c * x_b + &self.d)
+        let solved = solve_shifted_hessenberg(&self.h, x, &self.b)?;
+        Ok(Mat::from_fn(self.d.nrows(), self.d.ncols(), |i, j| {
+            (0..self.h.nrows()).fold(c64::new(self.d[(i, j)], 0.0), |acc, k| acc + solved[(k, j)] * self.c[(i, k)])
+        }))
     }
 
-    fn max_singular_value(&self, x: c64) -> Result<f64> {
-        let g = self.at(x)?;
+    /// `σ̄(G)` at frequency `omega` (rad/s).
+    pub(crate) fn max_singular_value(&self, omega: f64) -> Result<f64> {
+        let g = self.at_frequency(omega)?;
         if g.nrows() == 0 || g.ncols() == 0 {
             return Ok(0.0);
         }
         let s = g.singular_values().map_err(|e| Error::numerical("singular values of G", format!("{e:?}")))?;
         Ok(s.first().copied().unwrap_or(0.0))
     }
+}
+
+/// The point at frequency `omega` (rad/s): `s = jω`, or `z = e^{jωTs}`.
+fn frequency_point(domain: TimeDomain, omega: f64) -> c64 {
+    match domain {
+        TimeDomain::Continuous => c64::new(0.0, omega),
+        TimeDomain::Discrete { ts } => c64::new(0.0, omega * ts).exp(),
+    }
+}
+
+/// An orthogonal `Q` with `Q'AQ` upper Hessenberg (identity for `n ≤ 2`).
+fn hessenberg_basis(a: &Matrix) -> Matrix {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::{evd::hessenberg, householder, qr::no_pivoting::factor::recommended_block_size};
+    let n = a.nrows();
+    let mut q = eye(n);
+    if n <= 2 {
+        return q;
+    }
+    let par = faer::Par::Seq;
+    let bs = recommended_block_size::<f64>(n - 1, n - 1);
+    let scratch = hessenberg::hessenberg_in_place_scratch::<f64>(n, bs, par, Default::default())
+        .or(householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n - 1, bs, n - 1));
+    let mut buffer = MemBuffer::new(scratch);
+    let stack = MemStack::new(&mut buffer);
+    let mut h = a.clone();
+    let mut factor = zeros(bs, n - 1);
+    hessenberg::hessenberg_in_place(h.as_mut(), factor.as_mut(), par, stack, Default::default());
+    householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
+        h.as_ref().submatrix(1, 0, n - 1, n - 1),
+        factor.as_ref(),
+        faer::Conj::No,
+        q.as_mut().submatrix_mut(1, 1, n - 1, n - 1),
+        par,
+        stack,
+    );
+    q
+}
+
+/// `(xI − H)⁻¹B` for upper Hessenberg `H`: Gaussian elimination with pivoting between
+/// adjacent rows (the only ones with entries below the diagonal), then back
+/// substitution, `O(n²)` per column of `B`. Fails with [`Error::Input`] when `x` is a pole
+/// to working precision (pivot ratio below `n·ε`, as in [`Lu::new`]).
+fn solve_shifted_hessenberg(h: &Matrix, x: c64, b: &Matrix) -> Result<Mat<c64>> {
+    let (n, m) = (h.nrows(), b.ncols());
+    let mut w = Mat::from_fn(n, n, |i, j| if i == j { x - h[(i, j)] } else { c64::new(-h[(i, j)], 0.0) });
+    let mut rhs = Mat::from_fn(n, m, |i, j| c64::new(b[(i, j)], 0.0));
+    for k in 0..n.saturating_sub(1) {
+        if w[(k + 1, k)].norm() > w[(k, k)].norm() {
+            for j in k..n {
+                (w[(k, j)], w[(k + 1, j)]) = (w[(k + 1, j)], w[(k, j)]);
+            }
+            for j in 0..m {
+                (rhs[(k, j)], rhs[(k + 1, j)]) = (rhs[(k + 1, j)], rhs[(k, j)]);
+            }
+        }
+        if w[(k, k)].norm() == 0.0 {
+            continue;
+        }
+        let l = w[(k + 1, k)] / w[(k, k)];
+        for j in k + 1..n {
+            let v = w[(k, j)];
+            w[(k + 1, j)] -= l * v;
+        }
+        for j in 0..m {
+            let v = rhs[(k, j)];
+            rhs[(k + 1, j)] -= l * v;
+        }
+    }
+    let (min, max) = (0..n).map(|i| w[(i, i)].norm()).fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    if n > 0 && (min.is_nan() || min <= max * n as f64 * f64::EPSILON) {
+        return Err(Error::input(
+            "frequency",
+            format!("the transfer function is not defined at {}: it is a pole to working precision (pivot ratio {:.1e})", fmt_c(x), min / max),
+            "evaluate at frequencies away from the poles on the imaginary axis / unit circle",
+        ));
+    }
+    for j in 0..m {
+        for i in (0..n).rev() {
+            let tail = (i + 1..n).fold(rhs[(i, j)], |acc, k| acc - w[(i, k)] * rhs[(k, j)]);
+            rhs[(i, j)] = tail / w[(i, i)];
+        }
+    }
+    Ok(rhs)
 }
 
 /// A bare quadruple `(A, B, C, D)` used during the zero computation (no domain).
@@ -668,6 +746,33 @@ pub(crate) mod tests {
         }
         for (w, g) in omega.iter().zip(cont.frequency_response(&omega).unwrap()) {
             assert!((g[(0, 0)] - c64::new(2.0, *w).inv()).norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn hessenberg_evaluation_matches_a_dense_complex_solve() {
+        let mut seed = 11u64;
+        let sys = StateSpace::new(
+            pseudo_random(7, 7, &mut seed),
+            pseudo_random(7, 3, &mut seed),
+            pseudo_random(2, 7, &mut seed),
+            pseudo_random(2, 3, &mut seed),
+            TimeDomain::Discrete { ts: 0.2 },
+        )
+        .unwrap();
+        let q = hessenberg_basis(&sys.a);
+        assert!(norm_fro(&(q.transpose() * &q - eye(7))) < 1e-14);
+        let h = q.transpose() * &sys.a * &q;
+        assert!((0..7).all(|j| (j + 2..7).all(|i| h[(i, j)].abs() < 1e-14)), "not Hessenberg");
+        for (w, g) in [0.0, 1.3, 9.0, 15.7].iter().zip(sys.frequency_response(&[0.0, 1.3, 9.0, 15.7]).unwrap()) {
+            let x = sys.frequency_point(*w);
+            let shifted = Mat::from_fn(7, 7, |i, j| if i == j { x } else { c64::new(0.0, 0.0) } - c64::new(sys.a[(i, j)], 0.0));
+            let b = Mat::from_fn(7, 3, |i, j| c64::new(sys.b[(i, j)], 0.0));
+            let c = Mat::from_fn(2, 7, |i, j| c64::new(sys.c[(i, j)], 0.0));
+            let d = Mat::from_fn(2, 3, |i, j| c64::new(sys.d[(i, j)], 0.0));
+            let dense = c * faer::linalg::solvers::Solve::solve(&shifted.partial_piv_lu(), &b) + d;
+            let diff = Mat::from_fn(2, 3, |i, j| (g[(i, j)] - dense[(i, j)]).norm());
+            assert!(diff.norm_max() < 1e-12 * (1.0 + dense.norm_max()), "ω = {w}");
         }
     }
 

@@ -2,6 +2,7 @@
 //! and the H∞ norm by the two-step iteration of Boyd & Balakrishnan (1990) and Bruinsma &
 //! Steinbuch (1990) on the boundary eigenvalues of a Hamiltonian / symplectic pencil.
 
+use super::analysis::FrequencyEvaluator;
 use super::{StateSpace, TimeDomain};
 use crate::error::{Error, Result, RiccatiFailure};
 use crate::linalg::{Lu, Matrix, block, eye, norm_fro, singular_values, transpose, zeros};
@@ -124,12 +125,14 @@ impl StateSpace {
             TimeDomain::Continuous => (vec![0.0], hamiltonian_pencil),
             TimeDomain::Discrete { ts } => (vec![0.0, std::f64::consts::PI / ts], symplectic_pencil),
         };
-        let mut start = self.seed_lower_bound(&ends)?;
+        let evaluator = FrequencyEvaluator::new(self);
+        let sigma = |w| evaluator.max_singular_value(w);
+        let mut start = self.seed_lower_bound(&ends, &sigma)?;
         if self.domain == TimeDomain::Continuous && d_norm > start.0 {
             start = (d_norm, f64::INFINITY);
         }
         two_step(
-            |w| self.max_singular_value(w),
+            sigma,
             |gamma| self.boundary_frequencies(pencil, gamma),
             start,
             &ends,
@@ -140,7 +143,7 @@ impl StateSpace {
     /// The best `(σ̄(G(ω)), ω)` over the range ends, the frequencies of the most lightly
     /// damped poles (`|λ|` and `Im λ`, or `|arg λ|/Ts` and `|ln λ|/Ts`), and one generic
     /// frequency (so that only `G ≡ 0` gives a zero bound).
-    fn seed_lower_bound(&self, ends: &[f64]) -> Result<(f64, f64)> {
+    fn seed_lower_bound(&self, ends: &[f64], sigma: impl Fn(f64) -> Result<f64>) -> Result<(f64, f64)> {
         let ts = self.domain.sample_time();
         let to_s = |l: faer::c64| ts.map_or(l, |t| l.ln() / t);
         let mut poles: Vec<(f64, faer::c64)> = self.poles()?.into_iter().map(to_s).map(|s| (-s.re / s.norm(), s)).collect();
@@ -153,7 +156,7 @@ impl StateSpace {
         }
         let magnitude = poles.iter().map(|(_, s)| s.norm()).fold(0.0, f64::max);
         candidates.push((GENERIC * magnitude.max(1.0)).min(GENERIC * nyquist));
-        best_of(&candidates, |w| self.max_singular_value(w))
+        best_of(&candidates, sigma)
     }
 
     /// The frequencies in `[0, ω_max]` where some singular value of `G` equals `γ`: the
