@@ -10,7 +10,7 @@ use crate::linalg::{
     Lu, Matrix, c64, eigenvalues, eye, generalized_eigenvalues, hstack, norm_fro, sub,
     transpose, vstack, zeros,
 };
-use faer::Mat;
+use faer::{Mat, Scale};
 
 /// Relative margin of [`StateSpace::is_stable`]: poles within `τ = STABILITY_MARGIN ·
 /// max(1, ‖A‖_F)` (discrete) or `τ = STABILITY_MARGIN · ‖A‖_F` (continuous) of the stability
@@ -74,12 +74,21 @@ impl StateSpace {
     /// leaving a system with `D` square and invertible; a column compression of `[C D]`
     /// then gives a regular pencil whose eigenvalues (QZ) are exactly the finite zeros.
     /// Works for square, non-square and rank-deficient systems and for static gains.
-    /// Rank decisions use the tolerance `10·(n + max(m, p))·ε·‖[A B; C D]‖_F`.
+    /// `B` and `C` are first scaled to the norm of `A` (`(A, βB, γC, βγD)` has the same
+    /// zeros), then rank decisions use the tolerance `10·(n + max(m, p))·ε·‖[A B; C D]‖_F`.
     pub fn zeros(&self) -> Result<Vec<c64>> {
-        let system = hstack(&[&vstack(&[&self.a, &self.c]), &vstack(&[&self.b, &self.d])]);
+        let na = norm_fro(&self.a);
+        let scale_to_a = |m: &Matrix| if na > 0.0 && norm_fro(m) > 0.0 { na / norm_fro(m) } else { 1.0 };
+        let (beta, gamma) = (scale_to_a(&self.b), scale_to_a(&self.c));
+        let quad = Quad {
+            a: self.a.clone(),
+            b: Scale(beta) * &self.b,
+            c: Scale(gamma) * &self.c,
+            d: Scale(beta * gamma) * &self.d,
+        };
+        let system = hstack(&[&vstack(&[&quad.a, &quad.c]), &vstack(&[&quad.b, &quad.d])]);
         let size = self.order() + self.inputs().max(self.outputs());
         let tol = 10.0 * size as f64 * f64::EPSILON * norm_fro(&system);
-        let quad = Quad { a: self.a.clone(), b: self.b.clone(), c: self.c.clone(), d: self.d.clone() };
         let full_row = quad.reduce(tol)?;
         let square = full_row.dual().reduce(tol)?;
         square.regular_pencil_zeros(tol)
@@ -93,6 +102,9 @@ impl StateSpace {
     /// `G(x) = C(xI − A)⁻¹B + D` at one complex point `x`. Fails with [`Error::Input`]
     /// when `x` is a pole to working precision (`xI − A` numerically singular).
     pub fn evaluate(&self, x: c64) -> Result<Mat<c64>> {
+        if !(x.re.is_finite() && x.im.is_finite()) {
+            return Err(Error::input("evaluation point", format!("{x} is not a finite complex number"), "give a finite point"));
+        }
         FrequencyEvaluator::new(self).at(x)
     }
 
@@ -133,7 +145,8 @@ impl StateSpace {
     /// A logarithmically spaced grid of `points` frequencies (rad/s) covering the poles
     /// and zeros: from a tenth of the smallest to ten times the largest non-zero
     /// characteristic frequency (`|λ|`, or `|ln λ|/Ts` in discrete time), ending exactly
-    /// at the Nyquist frequency `π/Ts` for a discrete system. Without characteristic
+    /// at the Nyquist frequency `π/Ts` for a discrete system (and starting no higher than
+    /// a thousandth of it). Without characteristic
     /// frequencies it spans 0.01–100 rad/s, or four decades below Nyquist.
     pub fn frequency_grid(&self, points: usize) -> Result<Vec<f64>> {
         let mut characteristic: Vec<f64> = self.poles()?.into_iter().chain(self.zeros()?).map(|l| self.natural_frequency(l)).collect();
@@ -615,6 +628,15 @@ pub(crate) mod tests {
         // Complex zeros: (z² − z + 0.5)/(z³ − 0.2z), zeros 0.5 ± 0.5j.
         let disc = companion(&[1.0, -1.0, 0.5], &[1.0, 0.0, -0.2, 0.0], TimeDomain::Discrete { ts: 1.0 });
         assert_close_set(disc.zeros().unwrap(), &[c64::new(0.5, 0.5), c64::new(0.5, -0.5)], 1e-10);
+    }
+
+    #[test]
+    fn zeros_survive_tiny_input_and_output_matrices() {
+        // G scaled by 1e-30 through B and C (below the unscaled rank tolerance): the zeros
+        // −2 and 3 stay.
+        let sys = companion(&poly(&[-2.0, 3.0]), &poly(&[-1.0, -4.0, -5.0]), TimeDomain::Continuous);
+        let tiny = StateSpace::new(sys.a.clone(), Scale(1e-15) * &sys.b, Scale(1e-15) * &sys.c, zeros(1, 1), TimeDomain::Continuous).unwrap();
+        assert_close_set(tiny.zeros().unwrap(), &real(&[-2.0, 3.0]), 1e-10);
     }
 
     #[test]

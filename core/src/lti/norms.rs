@@ -127,7 +127,7 @@ impl StateSpace {
         };
         let evaluator = FrequencyEvaluator::new(self);
         let sigma = |w| evaluator.max_singular_value(w);
-        let mut start = self.seed_lower_bound(&ends, &sigma)?;
+        let mut start = self.seed_lower_bound(&ends, sigma)?;
         if self.domain == TimeDomain::Continuous && d_norm > start.0 {
             start = (d_norm, f64::INFINITY);
         }
