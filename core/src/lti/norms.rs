@@ -34,7 +34,8 @@ type PencilAt = fn(&StateSpace, f64) -> (Matrix, Matrix);
 /// The H∞ norm of a system and a frequency where it is attained.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct HinfNorm {
-    /// `‖G‖∞` to the requested relative tolerance: `|value − ‖G‖∞| ≤ rtol·‖G‖∞`.
+    /// `‖G‖∞` to the requested relative tolerance: `|value − ‖G‖∞| ≤ (rtol/2)·‖G‖∞`, up
+    /// to the accuracy of the computed pencil eigenvalues and of `σ̄(G(jω))`.
     pub value: f64,
     /// A frequency (rad/s) where `σ̄(G) = value/(1 + rtol/2)`; `f64::INFINITY` for a
     /// continuous system whose supremum is its high-frequency gain `σ̄(D)`.
@@ -107,9 +108,11 @@ impl StateSpace {
     /// Letters 14): from a lower bound `γ_lb` (σ̄ at the most lightly damped poles and the
     /// ends of the frequency range), set `γ = (1 + rtol)γ_lb` and find every frequency
     /// where some singular value of `G` equals `γ` — the boundary eigenvalues of the
-    /// extended Hamiltonian (continuous) or symplectic (discrete) pencil. None: `γ_lb ≤ ‖G‖∞ < γ`,
-    /// and `(1 + rtol/2)γ_lb` is within `rtol/2` of the norm. Otherwise `σ̄` at the midpoints between them gives
-    /// a larger `γ_lb`; the iteration converges quadratically. Not a frequency grid.
+    /// extended Hamiltonian (continuous) or symplectic (discrete) pencil. None:
+    /// `γ_lb ≤ ‖G‖∞ < γ`, and `(1 + rtol/2)γ_lb` is returned, within `rtol/2` of the norm.
+    /// Otherwise `σ̄` at the midpoints between them gives a larger `γ_lb`; the iteration
+    /// converges quadratically. Not a frequency grid. Each round costs one QZ of size
+    /// `2n + m + p`.
     /// Unstable systems are refused (the norm is infinite). A static gain gives `σ̄(D)`.
     pub fn hinf_norm(&self, rtol: f64) -> Result<HinfNorm> {
         if !(1e-12..=0.1).contains(&rtol) {
