@@ -10,7 +10,7 @@ use crate::linalg::{
     Lu, Matrix, c64, eigenvalues, eye, generalized_eigenvalues, hstack, norm_fro, sub,
     transpose, vstack, zeros,
 };
-use faer::Mat;
+use faer::{Mat, Scale};
 
 /// Relative margin of [`StateSpace::is_stable`]: poles within `τ = STABILITY_MARGIN ·
 /// max(1, ‖A‖_F)` (discrete) or `τ = STABILITY_MARGIN · ‖A‖_F` (continuous) of the stability
@@ -74,12 +74,21 @@ impl StateSpace {
     /// leaving a system with `D` square and invertible; a column compression of `[C D]`
     /// then gives a regular pencil whose eigenvalues (QZ) are exactly the finite zeros.
     /// Works for square, non-square and rank-deficient systems and for static gains.
-    /// Rank decisions use the tolerance `10·(n + max(m, p))·ε·‖[A B; C D]‖_F`.
+    /// `B` and `C` are first scaled to the norm of `A` (`(A, βB, γC, βγD)` has the same
+    /// zeros), then rank decisions use the tolerance `10·(n + max(m, p))·ε·‖[A B; C D]‖_F`.
     pub fn zeros(&self) -> Result<Vec<c64>> {
-        let system = hstack(&[&vstack(&[&self.a, &self.c]), &vstack(&[&self.b, &self.d])]);
+        let na = norm_fro(&self.a);
+        let scale_to_a = |m: &Matrix| if na > 0.0 && norm_fro(m) > 0.0 { na / norm_fro(m) } else { 1.0 };
+        let (beta, gamma) = (scale_to_a(&self.b), scale_to_a(&self.c));
+        let quad = Quad {
+            a: self.a.clone(),
+            b: Scale(beta) * &self.b,
+            c: Scale(gamma) * &self.c,
+            d: Scale(beta * gamma) * &self.d,
+        };
+        let system = hstack(&[&vstack(&[&quad.a, &quad.c]), &vstack(&[&quad.b, &quad.d])]);
         let size = self.order() + self.inputs().max(self.outputs());
         let tol = 10.0 * size as f64 * f64::EPSILON * norm_fro(&system);
-        let quad = Quad { a: self.a.clone(), b: self.b.clone(), c: self.c.clone(), d: self.d.clone() };
         let full_row = quad.reduce(tol)?;
         let square = full_row.dual().reduce(tol)?;
         square.regular_pencil_zeros(tol)
@@ -87,30 +96,31 @@ impl StateSpace {
 
     /// The point at frequency `omega` (rad/s): `s = jω`, or `z = e^{jωTs}`.
     pub fn frequency_point(&self, omega: f64) -> c64 {
-        match self.domain {
-            TimeDomain::Continuous => c64::new(0.0, omega),
-            TimeDomain::Discrete { ts } => c64::new(0.0, omega * ts).exp(),
-        }
+        frequency_point(self.domain, omega)
     }
 
     /// `G(x) = C(xI − A)⁻¹B + D` at one complex point `x`. Fails with [`Error::Input`]
     /// when `x` is a pole to working precision (`xI − A` numerically singular).
     pub fn evaluate(&self, x: c64) -> Result<Mat<c64>> {
-        ComplexRealisation::new(self).at(x)
+        if !(x.re.is_finite() && x.im.is_finite()) {
+            return Err(Error::input("evaluation point", format!("{x} is not a finite complex number"), "give a finite point"));
+        }
+        FrequencyEvaluator::new(self).at(x)
     }
 
     /// The frequency response `G(jω)` (continuous) or `G(e^{jωTs})` (discrete) at each
-    /// `ω` in `omega` (rad/s), each a `p × m` complex matrix, by one complex LU solve of
-    /// `(xI − A)X = B` per frequency. Frequencies above Nyquist alias in discrete time.
+    /// `ω` in `omega` (rad/s), each a `p × m` complex matrix. `A` is reduced to Hessenberg
+    /// form once; each frequency then costs one `O(n²)` complex solve of `(xI − H)X = Q'B`
+    /// with a pivot check. Frequencies above Nyquist alias in discrete time.
     pub fn frequency_response(&self, omega: &[f64]) -> Result<Vec<Mat<c64>>> {
         check_frequencies(omega)?;
-        let realisation = ComplexRealisation::new(self);
-        omega.iter().map(|&w| realisation.at(self.frequency_point(w))).collect()
+        let evaluator = FrequencyEvaluator::new(self);
+        omega.iter().map(|&w| evaluator.at_frequency(w)).collect()
     }
 
     /// The largest singular value `σ̄(G)` at frequency `omega` (rad/s).
     pub fn max_singular_value(&self, omega: f64) -> Result<f64> {
-        ComplexRealisation::new(self).max_singular_value(self.frequency_point(omega))
+        FrequencyEvaluator::new(self).max_singular_value(omega)
     }
 
     /// Magnitude and phase of every input–output channel at the frequencies `omega`
@@ -135,7 +145,8 @@ impl StateSpace {
     /// A logarithmically spaced grid of `points` frequencies (rad/s) covering the poles
     /// and zeros: from a tenth of the smallest to ten times the largest non-zero
     /// characteristic frequency (`|λ|`, or `|ln λ|/Ts` in discrete time), ending exactly
-    /// at the Nyquist frequency `π/Ts` for a discrete system. Without characteristic
+    /// at the Nyquist frequency `π/Ts` for a discrete system (and starting no higher than
+    /// a thousandth of it). Without characteristic
     /// frequencies it spans 0.01–100 rad/s, or four decades below Nyquist.
     pub fn frequency_grid(&self, points: usize) -> Result<Vec<f64>> {
         let mut characteristic: Vec<f64> = self.poles()?.into_iter().chain(self.zeros()?).map(|l| self.natural_frequency(l)).collect();
@@ -284,52 +295,132 @@ fn fmt_c(l: c64) -> String {
     if l.im == 0.0 { format!("{:.6}", l.re) } else { format!("{:.6}{:+.6}j", l.re, l.im) }
 }
 
-/// A realisation converted to complex matrices once, for evaluation at many points.
-struct ComplexRealisation {
-    a: Mat<c64>,
-    b: Mat<c64>,
-    c: Mat<c64>,
-    d: Mat<c64>,
+/// A realisation in upper Hessenberg coordinates, `(H, Q'B, CQ, D)` with `A = QHQ'`
+/// (orthogonal `Q`, faer's blocked Householder reduction), so that each evaluation of
+/// `G(x)` costs `O(n²·m)` instead of the `O(n³)` of a dense LU (Laub 1981, "Efficient
+/// multivariable frequency response computations", IEEE TAC 26(2)).
+pub(crate) struct FrequencyEvaluator {
+    h: Matrix,
+    b: Matrix,
+    c: Matrix,
+    d: Matrix,
+    domain: TimeDomain,
 }
 
-fn complexify(m: &Matrix) -> Mat<c64> {
-    Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
-}
-
-impl ComplexRealisation {
-    fn new(sys: &StateSpace) -> Self {
-        ComplexRealisation { a: complexify(&sys.a), b: complexify(&sys.b), c: complexify(&sys.c), d: complexify(&sys.d) }
+impl FrequencyEvaluator {
+    pub(crate) fn new(sys: &StateSpace) -> Self {
+        let q = hessenberg_basis(&sys.a);
+        let h = q.transpose() * &sys.a * &q;
+        let h = Mat::from_fn(h.nrows(), h.ncols(), |i, j| if i > j + 1 { 0.0 } else { h[(i, j)] });
+        FrequencyEvaluator { h, b: q.transpose() * &sys.b, c: &sys.c * &q, d: sys.d.clone(), domain: sys.domain }
     }
 
-    /// `C(xI − A)⁻¹B + D`; the LU pivots of `xI − A` are checked as in [`Lu::new`].
+    /// `G` at frequency `omega` (rad/s).
+    pub(crate) fn at_frequency(&self, omega: f64) -> Result<Mat<c64>> {
+        self.at(frequency_point(self.domain, omega))
+    }
+
+    /// `C(xI − A)⁻¹B + D` = `CQ(xI − H)⁻¹Q'B + D`.
     fn at(&self, x: c64) -> Result<Mat<c64>> {
-        let n = self.a.nrows();
-        if n == 0 {
-            return Ok(self.d.clone());
-        }
-        let shifted = Mat::from_fn(n, n, |i, j| if i == j { x - self.a[(i, j)] } else { -self.a[(i, j)] });
-        let lu = shifted.partial_piv_lu();
-        let u = lu.U();
-        let (min, max) = (0..n).map(|i| u[(i, i)].norm()).fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p), hi.max(p)));
-        if !(min > max * n as f64 * f64::EPSILON) {
-            return Err(Error::input(
-                "frequency",
-                format!("the transfer function is not defined at {}: it is a pole to working precision (pivot ratio {:.1e})", fmt_c(x), min / max),
-                "evaluate at frequencies away from the poles on the imaginary axis / unit circle",
-            ));
-        }
-        let x_b = faer::linalg::solvers::Solve::solve(&lu, &self.b);
-        Ok(&self.c * x_b + &self.d)
+        let solved = solve_shifted_hessenberg(&self.h, x, &self.b)?;
+        Ok(Mat::from_fn(self.d.nrows(), self.d.ncols(), |i, j| {
+            (0..self.h.nrows()).fold(c64::new(self.d[(i, j)], 0.0), |acc, k| acc + solved[(k, j)] * self.c[(i, k)])
+        }))
     }
 
-    fn max_singular_value(&self, x: c64) -> Result<f64> {
-        let g = self.at(x)?;
+    /// `σ̄(G)` at frequency `omega` (rad/s).
+    pub(crate) fn max_singular_value(&self, omega: f64) -> Result<f64> {
+        let g = self.at_frequency(omega)?;
         if g.nrows() == 0 || g.ncols() == 0 {
             return Ok(0.0);
         }
         let s = g.singular_values().map_err(|e| Error::numerical("singular values of G", format!("{e:?}")))?;
         Ok(s.first().copied().unwrap_or(0.0))
     }
+}
+
+/// The point at frequency `omega` (rad/s): `s = jω`, or `z = e^{jωTs}`.
+fn frequency_point(domain: TimeDomain, omega: f64) -> c64 {
+    match domain {
+        TimeDomain::Continuous => c64::new(0.0, omega),
+        TimeDomain::Discrete { ts } => c64::new(0.0, omega * ts).exp(),
+    }
+}
+
+/// An orthogonal `Q` with `Q'AQ` upper Hessenberg (identity for `n ≤ 2`).
+fn hessenberg_basis(a: &Matrix) -> Matrix {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::{evd::hessenberg, householder, qr::no_pivoting::factor::recommended_block_size};
+    let n = a.nrows();
+    let mut q = eye(n);
+    if n <= 2 {
+        return q;
+    }
+    let par = faer::Par::Seq;
+    let bs = recommended_block_size::<f64>(n - 1, n - 1);
+    let scratch = hessenberg::hessenberg_in_place_scratch::<f64>(n, bs, par, Default::default())
+        .or(householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n - 1, bs, n - 1));
+    let mut buffer = MemBuffer::new(scratch);
+    let stack = MemStack::new(&mut buffer);
+    let mut h = a.clone();
+    let mut factor = zeros(bs, n - 1);
+    hessenberg::hessenberg_in_place(h.as_mut(), factor.as_mut(), par, stack, Default::default());
+    householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
+        h.as_ref().submatrix(1, 0, n - 1, n - 1),
+        factor.as_ref(),
+        faer::Conj::No,
+        q.as_mut().submatrix_mut(1, 1, n - 1, n - 1),
+        par,
+        stack,
+    );
+    q
+}
+
+/// `(xI − H)⁻¹B` for upper Hessenberg `H`: Gaussian elimination with pivoting between
+/// adjacent rows (the only ones with entries below the diagonal), then back
+/// substitution, `O(n²)` per column of `B`. Fails with [`Error::Input`] when `x` is a pole
+/// to working precision (pivot ratio below `n·ε`, as in [`Lu::new`]).
+fn solve_shifted_hessenberg(h: &Matrix, x: c64, b: &Matrix) -> Result<Mat<c64>> {
+    let (n, m) = (h.nrows(), b.ncols());
+    let mut w = Mat::from_fn(n, n, |i, j| if i == j { x - h[(i, j)] } else { c64::new(-h[(i, j)], 0.0) });
+    let mut rhs = Mat::from_fn(n, m, |i, j| c64::new(b[(i, j)], 0.0));
+    for k in 0..n.saturating_sub(1) {
+        if w[(k + 1, k)].norm() > w[(k, k)].norm() {
+            for j in k..n {
+                (w[(k, j)], w[(k + 1, j)]) = (w[(k + 1, j)], w[(k, j)]);
+            }
+            for j in 0..m {
+                (rhs[(k, j)], rhs[(k + 1, j)]) = (rhs[(k + 1, j)], rhs[(k, j)]);
+            }
+        }
+        if w[(k, k)].norm() == 0.0 {
+            continue;
+        }
+        let l = w[(k + 1, k)] / w[(k, k)];
+        for j in k + 1..n {
+            let v = w[(k, j)];
+            w[(k + 1, j)] -= l * v;
+        }
+        for j in 0..m {
+            let v = rhs[(k, j)];
+            rhs[(k + 1, j)] -= l * v;
+        }
+    }
+    let (min, max) = (0..n).map(|i| w[(i, i)].norm()).fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    if n > 0 && (min.is_nan() || min <= max * n as f64 * f64::EPSILON) {
+        return Err(Error::input(
+            "frequency",
+            format!("the transfer function is not defined at {}: it is a pole to working precision (pivot ratio {:.1e})", fmt_c(x), min / max),
+            "evaluate at frequencies away from the poles on the imaginary axis / unit circle",
+        ));
+    }
+    for j in 0..m {
+        for i in (0..n).rev() {
+            let tail = (i + 1..n).fold(rhs[(i, j)], |acc, k| acc - w[(i, k)] * rhs[(k, j)]);
+            rhs[(i, j)] = tail / w[(i, i)];
+        }
+    }
+    Ok(rhs)
 }
 
 /// A bare quadruple `(A, B, C, D)` used during the zero computation (no domain).
@@ -540,6 +631,15 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn zeros_survive_tiny_input_and_output_matrices() {
+        // G scaled by 1e-30 through B and C (below the unscaled rank tolerance): the zeros
+        // −2 and 3 stay.
+        let sys = companion(&poly(&[-2.0, 3.0]), &poly(&[-1.0, -4.0, -5.0]), TimeDomain::Continuous);
+        let tiny = StateSpace::new(sys.a.clone(), Scale(1e-15) * &sys.b, Scale(1e-15) * &sys.c, zeros(1, 1), TimeDomain::Continuous).unwrap();
+        assert_close_set(tiny.zeros().unwrap(), &real(&[-2.0, 3.0]), 1e-10);
+    }
+
+    #[test]
     fn square_mimo_transmission_zero() {
         // G = [1/(s+1), 2/(s+3); 1/(s+1), 1/(s+1)], det G = (1 − s)/((s+1)²(s+3)); minimal
         // realisation of order 3, one transmission zero at s = 1 (no entry has it).
@@ -621,6 +721,40 @@ pub(crate) mod tests {
         assert_rank_drops(&sys, &z);
     }
 
+    /// A reproducible pseudo-random matrix with entries in (−1, 1).
+    fn pseudo_random(r: usize, c: usize, seed: &mut u64) -> Matrix {
+        Mat::from_fn(r, c, |_, _| {
+            *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        })
+    }
+
+    #[test]
+    fn zeros_of_generic_systems_by_shape() {
+        // Generic systems: square with D invertible have n zeros (eig(A − BD⁻¹C)); square
+        // strictly proper with CB invertible have n − m; tall or wide ones have none. Every
+        // zero found must make the Rosenbrock matrix lose rank.
+        let mut seed = 7u64;
+        for n in 1..=5 {
+            for (m, p, with_d) in [(1, 1, true), (2, 2, true), (2, 2, false), (1, 1, false), (1, 2, false), (3, 2, true), (2, 3, false)] {
+                let d = if with_d { pseudo_random(p, m, &mut seed) } else { zeros(p, m) };
+                let sys = StateSpace::new(pseudo_random(n, n, &mut seed), pseudo_random(n, m, &mut seed), pseudo_random(p, n, &mut seed), d, TimeDomain::Discrete { ts: 1.0 }).unwrap();
+                let z = sys.zeros().unwrap();
+                let expected = match (m == p, with_d) {
+                    (false, _) => 0,
+                    (true, true) => n,
+                    (true, false) => n.saturating_sub(m),
+                };
+                assert_eq!(z.len(), expected, "n = {n}, {p}×{m}, D: {with_d}: {z:?}");
+                assert_rank_drops(&sys, &z);
+                if m == p && with_d {
+                    let inverse_a = &sys.a - &sys.b * inverse(&sys.d, "D").unwrap() * &sys.c;
+                    assert_close_set(z, &eigenvalues(&inverse_a).unwrap(), 1e-8);
+                }
+            }
+        }
+    }
+
     #[test]
     fn frequency_response_matches_closed_forms() {
         let a = 0.6;
@@ -634,6 +768,33 @@ pub(crate) mod tests {
         }
         for (w, g) in omega.iter().zip(cont.frequency_response(&omega).unwrap()) {
             assert!((g[(0, 0)] - c64::new(2.0, *w).inv()).norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn hessenberg_evaluation_matches_a_dense_complex_solve() {
+        let mut seed = 11u64;
+        let sys = StateSpace::new(
+            pseudo_random(7, 7, &mut seed),
+            pseudo_random(7, 3, &mut seed),
+            pseudo_random(2, 7, &mut seed),
+            pseudo_random(2, 3, &mut seed),
+            TimeDomain::Discrete { ts: 0.2 },
+        )
+        .unwrap();
+        let q = hessenberg_basis(&sys.a);
+        assert!(norm_fro(&(q.transpose() * &q - eye(7))) < 1e-14);
+        let h = q.transpose() * &sys.a * &q;
+        assert!((0..7).all(|j| (j + 2..7).all(|i| h[(i, j)].abs() < 1e-14)), "not Hessenberg");
+        for (w, g) in [0.0, 1.3, 9.0, 15.7].iter().zip(sys.frequency_response(&[0.0, 1.3, 9.0, 15.7]).unwrap()) {
+            let x = sys.frequency_point(*w);
+            let shifted = Mat::from_fn(7, 7, |i, j| if i == j { x } else { c64::new(0.0, 0.0) } - c64::new(sys.a[(i, j)], 0.0));
+            let b = Mat::from_fn(7, 3, |i, j| c64::new(sys.b[(i, j)], 0.0));
+            let c = Mat::from_fn(2, 7, |i, j| c64::new(sys.c[(i, j)], 0.0));
+            let d = Mat::from_fn(2, 3, |i, j| c64::new(sys.d[(i, j)], 0.0));
+            let dense = c * faer::linalg::solvers::Solve::solve(&shifted.partial_piv_lu(), &b) + d;
+            let diff = Mat::from_fn(2, 3, |i, j| (g[(i, j)] - dense[(i, j)]).norm());
+            assert!(diff.norm_max() < 1e-12 * (1.0 + dense.norm_max()), "ω = {w}");
         }
     }
 
