@@ -9,6 +9,7 @@ mod connect;
 mod discretise;
 mod parse;
 mod poly;
+mod minimal;
 mod realize;
 mod simulate;
 #[cfg(test)]
