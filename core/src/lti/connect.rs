@@ -143,6 +143,7 @@ pub fn stack_inputs(systems: &[&StateSpace]) -> Result<StateSpace> {
 /// The closed loop `y = G(r ± K y)`, i.e. `G(I ∓ KG)⁻¹` from `r` to `y`, computed as the
 /// lower LFT of `P = [G G; G G]` with `±K` (see [`lft`]).
 pub fn feedback(g: &StateSpace, k: &StateSpace, sign: FeedbackSign) -> Result<StateSpace> {
+    common_domain("feedback", &[g, k])?;
     let fix = "K must have as many inputs as G has outputs, and as many outputs as G has inputs";
     sizes_agree("feedback", "controller inputs (the outputs of G)", g.outputs(), k.inputs(), fix)?;
     sizes_agree("feedback", "controller outputs (the inputs of G)", g.inputs(), k.outputs(), fix)?;

@@ -192,6 +192,15 @@ mod tests {
     }
 
     #[test]
+    fn static_gains_stay_gains() {
+        let g = StateSpace::gain(from_row_slice(1, 2, &[2.0, -1.0]), TimeDomain::Continuous);
+        for method in [DiscretisationMethod::ZeroOrderHold, DiscretisationMethod::Tustin] {
+            let d = g.discretise(0.5, method).unwrap();
+            assert_eq!(d, StateSpace { domain: TimeDomain::Discrete { ts: 0.5 }, ..g.clone() });
+        }
+    }
+
+    #[test]
     fn errors_are_explained() {
         let g = continuous(&[20.0], &[1.0], &[1.0], 0.0, 1);
         let e = g.discretise(0.1, DiscretisationMethod::Tustin).unwrap_err().to_string();

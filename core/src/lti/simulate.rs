@@ -152,6 +152,14 @@ mod tests {
     }
 
     #[test]
+    fn static_gain_passes_inputs_through() {
+        let g = StateSpace::gain(from_row_slice(2, 1, &[3.0, -1.0]), TS);
+        let step = &g.step(4).unwrap()[0];
+        assert_eq!(step.states.ncols(), 0);
+        assert!((0..4).all(|k| step.outputs[(k, 0)] == 3.0 && step.outputs[(k, 1)] == -1.0));
+    }
+
+    #[test]
     fn bad_inputs_are_reported() {
         let g = StateSpace::new(scalar(0.5), scalar(1.0), scalar(1.0), scalar(0.0), TS).unwrap();
         assert!(g.simulate(&zeros(5, 2), None).is_err());

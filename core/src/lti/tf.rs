@@ -104,6 +104,7 @@ fn number(c: f64) -> String {
 
 /// A polynomial as `2 s^2 - s + 0.5`, highest power first, zero terms omitted.
 fn polynomial(p: &[f64], x: char) -> String {
+    let p = poly::trim(p);
     let n = p.len() - 1;
     let mut out = String::new();
     for (i, &c) in p.iter().enumerate().filter(|(_, c)| **c != 0.0) {
@@ -177,6 +178,8 @@ mod tests {
 
     #[test]
     fn display_is_readable() {
+        let empty = TransferFunction { num: vec![], den: vec![0.0, 2.0], domain: TimeDomain::Continuous };
+        assert_eq!(empty.to_string(), "0/2");
         let g =
             TransferFunction::new(vec![100.0, -50.0], vec![1.0, -1.8, 0.81], TimeDomain::Discrete { ts: 1.0 }).unwrap();
         assert_eq!(g.to_string(), "(100 z - 50)/(z^2 - 1.8 z + 0.81)");
