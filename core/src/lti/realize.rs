@@ -144,3 +144,48 @@ mod tests {
         assert_eq!(tf("3").to_state_space().unwrap(), StateSpace::gain(scalar(3.0), TimeDomain::Continuous));
     }
 }
+
+#[cfg(test)]
+mod properties {
+    use crate::linalg::c64;
+    use crate::lti::test_support::response;
+    use crate::lti::{TimeDomain, TransferFunction};
+    use proptest::prelude::*;
+
+    /// A proper transfer function with a monic denominator of degree 1..=5.
+    fn proper() -> impl Strategy<Value = TransferFunction> {
+        (1usize..=5).prop_flat_map(|n| {
+            (prop::collection::vec(-10.0..10.0f64, n + 1), prop::collection::vec(-10.0..10.0f64, n)).prop_map(
+                |(num, tail)| {
+                    let den = std::iter::once(1.0).chain(tail).collect();
+                    TransferFunction::new(num, den, TimeDomain::Discrete { ts: 0.1 }).unwrap()
+                },
+            )
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn realisation_reproduces_the_transfer_function(g in proper(), re in -2.0..2.0f64, im in 0.1..2.0f64) {
+            let x = c64::new(re, im);
+            let want = g.evaluate(x);
+            let h = response(&g.to_state_space().unwrap(), x)[(0, 0)];
+            prop_assume!(want.norm() < 1e6);
+            prop_assert!((h - want).norm() <= 1e-9 * want.norm().max(1.0), "{g} at {x}: {h} vs {want}");
+        }
+
+        #[test]
+        fn display_parses_back_exactly(g in proper()) {
+            let again = TransferFunction::parse(&g.to_string(), Some(0.1)).unwrap();
+            prop_assert_eq!(again, g);
+        }
+
+        #[test]
+        fn zero_pole_gain_round_trip(g in proper()) {
+            let back = g.to_zero_pole_gain().unwrap().to_transfer_function().unwrap();
+            let x = c64::new(0.3, 1.7);
+            let (a, b) = (back.evaluate(x), g.evaluate(x));
+            prop_assert!((a - b).norm() <= 1e-7 * b.norm().max(1.0), "{g}: {a} vs {b}");
+        }
+    }
+}
