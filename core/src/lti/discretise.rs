@@ -146,6 +146,28 @@ mod tests {
         assert!(max_abs(&(&g.b - from_row_slice(2, 1, &[(1.0 - c) / w, s / w]))) < 1e-14);
     }
 
+    /// A zero-order hold is exact for steps: the discrete step response equals the
+    /// continuous one, 1 − e^{−ζωt}(cos ω_d t + ζ/√(1−ζ²)·sin ω_d t), at the samples.
+    #[test]
+    fn zoh_step_response_is_step_invariant() {
+        let (w, zeta, t) = (10.0f64, 0.3f64, 0.02);
+        let gc = TransferFunction::parse(&format!("{}/(s^2 + {} s + {})", w * w, 2.0 * zeta * w, w * w), None).unwrap();
+        let step = &gc
+            .to_state_space()
+            .unwrap()
+            .discretise(t, DiscretisationMethod::ZeroOrderHold)
+            .unwrap()
+            .step(100)
+            .unwrap()[0];
+        let wd = w * (1.0 - zeta * zeta).sqrt();
+        for k in 0..100 {
+            let tk = k as f64 * t;
+            let want =
+                1.0 - (-zeta * w * tk).exp() * ((wd * tk).cos() + zeta / (1.0 - zeta * zeta).sqrt() * (wd * tk).sin());
+            assert!((step.outputs[(k, 0)] - want).abs() < 1e-12, "k = {k}");
+        }
+    }
+
     #[test]
     fn tustin_first_order_matches_substitution() {
         // 1/(s + a) with s = (2/T)(z−1)/(z+1) is T(z + 1)/((2 + aT)z − (2 − aT)).

@@ -13,6 +13,9 @@
 //! atom     := number | "s" | "z" | "(" expr ")"
 //! ```
 //!
+//! `S` and `Z` (the thesis writes `Z`) mean `s` and `z`; `−` (U+2212) and `·`, `×` are
+//! accepted for `-` and `*`, so formulas copied from typeset text read as expected.
+//!
 //! Implicit multiplication binds tighter than `*` and `/`, so `1/s(s+1)` is
 //! `1/(s(s+1))` and `1/2s` is `1/(2s)`. Every sub-expression is evaluated exactly as a
 //! ratio of polynomials, so negative powers (`1/(1-z^-1)` = `z/(z-1)`) are as clean as
@@ -81,7 +84,7 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>> {
         let single = match c {
             ' ' | '\t' | '\n' | '\r' => None,
             '+' => Some(Token::Plus),
-            '-' => Some(Token::Minus),
+            '-' | '−' => Some(Token::Minus),
             '*' if chars.get(i + 1) == Some(&'*') => {
                 i += 1;
                 Some(Token::Caret)
@@ -91,7 +94,7 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>> {
             '^' => Some(Token::Caret),
             '(' => Some(Token::Open),
             ')' => Some(Token::Close),
-            's' | 'z' => Some(Token::Variable(c)),
+            's' | 'z' | 'S' | 'Z' => Some(Token::Variable(c.to_ascii_lowercase())),
             '0'..='9' | '.' => {
                 let (value, next) = number(&chars, i)?;
                 tokens.push((Token::Number(value), at));
@@ -437,6 +440,9 @@ mod tests {
         assert_eq!(coefficients("0.5"), (vec![0.5], vec![1.0]));
         assert_eq!(coefficients("1/(1-z^-1)"), (vec![1.0, 0.0], vec![1.0, -1.0]));
         assert_eq!(coefficients("z^-1/(1 - 0.5 z^(-1))"), (vec![1.0], vec![1.0, -0.5]));
+        // Typeset forms, as in the thesis' We = 100/(1 − Z).
+        assert_eq!(coefficients("100/(1 − Z)"), (vec![-100.0], vec![1.0, -1.0]));
+        assert_eq!(coefficients("2·S×S"), (vec![2.0, 0.0, 0.0], vec![1.0]));
     }
 
     #[test]
