@@ -321,7 +321,7 @@ impl Parser {
             return self.unexpected("an integer exponent");
         };
         if v.fract() != 0.0 || v > MAX_DEGREE as f64 {
-            return Err(syntax(at, format!("the exponent {v} is not an integer between 0 and {MAX_DEGREE}")));
+            return Err(syntax(at, format!("the exponent {v} is not a whole number of at most {MAX_DEGREE}")));
         }
         self.advance();
         if parenthesised {
@@ -478,7 +478,7 @@ mod tests {
         assert!(e.contains("character 5") && e.contains("not both"), "{e}");
         let e = error("2x");
         assert!(e.contains("character 2") && e.contains("`x`"), "{e}");
-        assert!(error("s^2.5").contains("not an integer"));
+        assert!(error("s^2.5").contains("not a whole number"));
         assert!(error("s^").contains("integer exponent"));
         assert!(error("1e").contains("exponent"));
         assert!(error("").contains("empty"));
