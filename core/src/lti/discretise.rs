@@ -239,5 +239,7 @@ mod tests {
         assert!(
             fast.discretise(1.0, DiscretisationMethod::ZeroOrderHold).unwrap_err().to_string().contains("overflows")
         );
+        let huge = continuous(&[1e300], &[1e300], &[1.0], 0.0, 1);
+        assert!(huge.discretise(1.0, DiscretisationMethod::ZeroOrderHold).is_err());
     }
 }
