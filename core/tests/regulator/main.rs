@@ -7,4 +7,5 @@ mod common;
 mod h2;
 mod hinf;
 mod plant;
+mod table81;
 mod timing;
