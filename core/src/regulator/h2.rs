@@ -87,8 +87,8 @@ pub struct H2OutputFeedback {
 /// `D(A', C2', B1B1', D21D21', D21B1'; Y)`, whose gain is −L2'. With
 /// L0 = (F2YC2' + F0D21')S̄⁻¹ the controller for D22 = 0 is (4.34)–(4.37):
 /// `A_K = A + B2F2 + L2C2 − B2L0C2`, `B_K = −(L2 − B2L0)`, `C_K = F2 − L0C2`,
-/// `D_K = L0`; a non-zero D22 is restored by the loop transformation of
-/// [`super::connect::absorb_d22`] (the closed loop is unchanged). The optimal norm is
+/// `D_K = L0`; a non-zero D22 is restored by the loop transformation
+/// K = K0(I + D22 K0)⁻¹ (the closed loop, and so the norm, is unchanged). The optimal norm is
 /// `‖Fl(P, K)‖₂² = ‖Fl(P_FI, K_FI)‖₂² + Tr{R̄[(L0D21 − F0)(L0D21 − F0)' + (L0C2 − F2)Y(L0C2 − F2)']}`.
 pub fn h2_output_feedback(p: &GeneralizedPlant) -> Result<H2OutputFeedback> {
     check_assumptions(p, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;

@@ -39,7 +39,10 @@ pub use gamma::{
     optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 pub use h2::{H2FullInformation, H2OutputFeedback, h2_full_information, h2_output_feedback};
-pub use hinf::{HinfFullInformation, HinfOutputFeedback, Infeasibility, hinf_full_information, hinf_output_feedback};
+pub use hinf::{
+    HinfFullInformation, HinfOutputFeedback, Infeasibility, NONNEGATIVITY_TOLERANCE, hinf_full_information,
+    hinf_output_feedback,
+};
 
 use crate::error::{Error, Result};
 use crate::linalg::{Matrix, eye, sub, vstack, zeros};

@@ -7,7 +7,9 @@
 
 use preview_core::linalg::{Matrix, block, eye, from_row_slice, vstack, zeros};
 use preview_core::lti::{DiscretisationMethod, TimeDomain, TransferFunction};
-use preview_core::regulator::{GeneralizedPlant, h2_full_information, optimal_hinf_full_information};
+use preview_core::regulator::{
+    GeneralizedPlant, Infeasibility, h2_full_information, hinf_full_information, optimal_hinf_full_information,
+};
 
 /// The error weight We.
 #[derive(Clone, Copy, Debug)]
@@ -92,22 +94,49 @@ fn table81_h2_norms() {
     }
 }
 
-/// Table 8.1's H∞ column at N = 30 and 50, to the printed decimal plus the search's
-/// relative 1e-4 — except We = 100/(1 − Z), N = 50, where this brute force finds
-/// γ_opt ≈ 1331.73, 0.11 % above the printed 1330.2: the control DARE's closed-loop
-/// spectral radius reaches 1 there (0.99978 at γ = 1331.79, 0.99991 at 1331.75), which a
-/// Newton homotopy in γ from the SDA solution confirms (it converges down to 1331.75 and
-/// loses stability at 1331.74), while ∇ stays < 0 and X > 0. That entry is checked to
-/// 0.15 % and reported as a discrepancy with the thesis.
+/// Table 8.1's H∞ column at N = 30 and 50 where it reproduces: to the printed decimal
+/// plus the search's relative 1e-4.
 #[test]
 fn table81_hinf_levels() {
     for (we, n, expected, tol) in [
         (ErrorWeight::Static, 30, 1000.0, 0.15),
         (ErrorWeight::Static, 50, 1000.0, 0.15),
         (ErrorWeight::Integrating, 30, 1536.3, 0.2),
-        (ErrorWeight::Integrating, 50, 1330.2, 2.0),
     ] {
         let best = optimal_hinf_full_information(&table81_plant(n, we)).unwrap();
         assert!((best.gamma - expected).abs() < tol, "{we:?}, N = {n}: γ {} vs {expected}", best.gamma);
     }
+}
+
+/// Where Table 8.1 does not reproduce: We = 100/(1 − Z) at N = 50 (printed 1330.2) and
+/// N = 200 (printed 1326.2). With the exact discretisation this brute force finds
+/// γ_opt ≈ 1331.73–1331.79 at both N: the control DARE's closed-loop spectral radius
+/// reaches 1 there (0.99978 at γ = 1331.79, 0.99991 at 1331.75; a Newton homotopy in γ
+/// from the SDA solution converges down to 1331.75 and loses stability at 1331.74) while
+/// ∇ < 0 and X > 0 hold, i.e. the extended symplectic pencil (6.6) loses its dichotomy.
+/// Its non-zero eigenvalues do not depend on N (thesis Lemma 7.4), so this is the
+/// N-independent bound γ_low of Lemma 7.5, and the printed 1330.2 and 1326.2 lie below
+/// it: they cannot be reached with this plant. Checked here: the printed levels are
+/// infeasible for want of a stabilising DARE solution, and the optimum sits within
+/// 0.15 % above 1330.2.
+#[test]
+fn table81_hinf_weighted_n50_is_at_the_dichotomy_bound() {
+    let p = table81_plant(50, ErrorWeight::Integrating);
+    let verdict = hinf_full_information(&p, 1330.2).unwrap();
+    assert!(matches!(verdict, Err(Infeasibility::ControlRiccati(_))), "{verdict:?}");
+    let best = optimal_hinf_full_information(&p).unwrap();
+    assert!(best.gamma > 1330.2 && best.gamma < 1330.2 * 1.0015, "γ {}", best.gamma);
+}
+
+/// At N = 200 the weighted optimum equals the N = 50 one (the dichotomy bound above),
+/// and the unweighted one stays at 1000.0 as printed. Order 204: slow in a debug build.
+#[test]
+#[ignore = "order-204 γ searches, minutes in a debug build; run with -- --ignored"]
+fn table81_hinf_n200() {
+    let at50 = optimal_hinf_full_information(&table81_plant(50, ErrorWeight::Integrating)).unwrap();
+    let at200 = optimal_hinf_full_information(&table81_plant(200, ErrorWeight::Integrating)).unwrap();
+    assert!((at200.gamma - at50.gamma).abs() <= 2e-4 * at50.gamma, "{} vs {}", at200.gamma, at50.gamma);
+    assert!(hinf_full_information(&table81_plant(200, ErrorWeight::Integrating), 1326.2).unwrap().is_err());
+    let unweighted = optimal_hinf_full_information(&table81_plant(200, ErrorWeight::Static)).unwrap();
+    assert!((unweighted.gamma - 1000.0).abs() < 0.15, "γ {}", unweighted.gamma);
 }
