@@ -117,7 +117,7 @@ pub fn h2_output_feedback(p: &GeneralizedPlant) -> Result<H2OutputFeedback> {
 }
 
 /// The trace of a square matrix.
-pub(super) fn trace(m: &Matrix) -> f64 {
+fn trace(m: &Matrix) -> f64 {
     (0..m.nrows()).map(|i| m[(i, i)]).sum()
 }
 
