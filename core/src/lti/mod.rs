@@ -11,6 +11,7 @@ mod discretise;
 mod norms;
 mod parse;
 mod poly;
+mod minimal;
 mod realize;
 mod simulate;
 #[cfg(test)]
