@@ -1,1 +1,157 @@
-//! Shared helpers for the integration tests.
+//! Shared helpers for the integration tests: the reference data in `data/`, the thesis'
+//! example designs built through the JSON design schema, and the exact Tustin
+//! discretisation of the chapter 8 plant.
+
+use preview_core::design::Design;
+use preview_core::linalg::{c64, eye, from_row_slice, Lu, Matrix};
+use preview_core::lti::{StateSpace, TimeDomain};
+use serde_json::{json, Value};
+
+/// A reference-data file from `tests/data/`, parsed.
+pub fn data(name: &str) -> Value {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("parsing {}: {e}", path.display()))
+}
+
+/// A wall clock in seconds for [`preview_core::design::synthesize`].
+pub fn clock() -> impl Fn() -> f64 {
+    let origin = std::time::Instant::now();
+    move || origin.elapsed().as_secs_f64()
+}
+
+/// The rows of a matrix as JSON.
+fn rows(m: &Matrix) -> Value {
+    json!(preview_core::linalg::to_rows(m.as_ref()))
+}
+
+/// The thesis §1.2 design: G(Z) = (Z − cz)/(Z − cp) with state x⁺ = cp·x + u,
+/// G·u = (cp − cz)·x + u; e = Φr − G·u; z = [e; ε·u]; Wr = 1; inputs `[r, u]`, no y.
+/// `norm` is "h2" or "hinf", `information` "full" or "output" (output with no y is
+/// the feedforward problem of Fig. 1.1).
+pub fn siso_design(cz: f64, cp: f64, eps: f64, preview: usize, norm: &str, information: &str) -> Design {
+    let v = json!({
+        "Ts": 1.0,
+        "plant": {
+            "A": [[cp]], "B": [[0.0, 1.0]], "C": [[cz - cp], [0.0]], "D": [[1.0, -1.0], [0.0, eps]],
+            "inputs": {"r": 1, "w": 0, "u": 1}, "outputs": {"z": 2, "y": 0}
+        },
+        "preview": preview, "norm": norm, "information": information, "method": "brute-force"
+    });
+    Design::from_value(&v).expect("the §1.2 design is valid")
+}
+
+/// The continuous plant 101/(s(s² + 2s + 101)) of (8.1) in controllable canonical form.
+pub fn chapter8_continuous() -> StateSpace {
+    StateSpace::new(
+        from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -101.0, -2.0]),
+        from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
+        from_row_slice(1, 3, &[101.0, 0.0, 0.0]),
+        from_row_slice(1, 1, &[0.0]),
+        TimeDomain::Continuous,
+    )
+    .expect("valid plant")
+}
+
+/// The bilinear (Tustin) discretisation, s = (2/T)(z − 1)/(z + 1), of a continuous state
+/// space, exactly: with M = (I − A·T/2)⁻¹,
+/// `Ad = M(I + A·T/2)`, `Bd = M·B·T`, `Cd = C·M`, `Dd = D + C·M·B·T/2`,
+/// whose transfer function is H_c((2/T)(z − 1)/(z + 1)) identically.
+pub fn tustin(s: &StateSpace, ts: f64) -> StateSpace {
+    let n = s.order();
+    let half = faer::Scale(ts / 2.0) * &s.a;
+    let m = Lu::new(&(eye(n) - &half), "I − A·T/2").expect("no pole at s = 2/T").inverse();
+    let a = &m * (eye(n) + &half);
+    let b = faer::Scale(ts) * (&m * &s.b);
+    let c = &s.c * &m;
+    let d = &s.d + faer::Scale(ts / 2.0) * (&c * &s.b);
+    StateSpace::new(a, b, c, d, TimeDomain::Discrete { ts }).expect("finite discretisation")
+}
+
+/// C(xI − A)⁻¹B + D of a SISO system at the complex point x.
+pub fn siso_response(s: &StateSpace, x: c64) -> c64 {
+    let n = s.order();
+    let cx = |m: &Matrix| faer::Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
+    let pencil = faer::Mat::<c64>::from_fn(n, n, |i, j| if i == j { x } else { c64::new(0.0, 0.0) }) - cx(&s.a);
+    use faer::linalg::solvers::Solve;
+    let sol = pencil.partial_piv_lu().solve(cx(&s.b));
+    (cx(&s.c) * sol)[(0, 0)] + c64::new(s.d[(0, 0)], 0.0)
+}
+
+/// The tracking-error weight of the Table 8.1 cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorWeight {
+    /// We = 1000 (the "Unweighted" columns).
+    Static1000,
+    /// We = 100/(1 − Z) (the "We = 1/(Z−1)" columns, per DESIGN §3).
+    Integrator100,
+}
+
+impl ErrorWeight {
+    /// The label used in `data/table_8_1.json`.
+    pub fn from_label(label: &str) -> Self {
+        match label {
+            "1000" => ErrorWeight::Static1000,
+            "100/(1-Z)" => ErrorWeight::Integrator100,
+            other => panic!("unknown We label {other}"),
+        }
+    }
+
+    /// Wz = diag(We, 1) as a design weight (JSON).
+    fn wz(self) -> Value {
+        match self {
+            ErrorWeight::Static1000 => json!([[1000.0, 0.0], [0.0, 1.0]]),
+            // 100/(1 − Z) = −100/(Z − 1): x⁺ = x + e, We·e = −100·x.
+            ErrorWeight::Integrator100 => json!({"A": [[1.0]], "B": [[1.0, 0.0]], "C": [[-100.0], [0.0]], "D": [[0.0, 0.0], [0.0, 1.0]]}),
+        }
+    }
+}
+
+/// The Table 8.1 design (Fig. 8.2, DESIGN §3): Ĝ of (8.1) by exact Tustin at 1 ms,
+/// plant inputs `[r, u]`, outputs z = [e; u] with e = Φr − Ĝu, Wz = diag(We, 1),
+/// Wr = 1, full information, H2, brute force.
+pub fn table81_design(we: ErrorWeight, preview: usize) -> Design {
+    let g = tustin(&chapter8_continuous(), 0.001);
+    // [e; u] = [−Cg; 0]·x + [1, −Dg; 0, 1]·[r_d; u]
+    let c = from_row_slice(2, 3, &[-g.c[(0, 0)], -g.c[(0, 1)], -g.c[(0, 2)], 0.0, 0.0, 0.0]);
+    let d = from_row_slice(2, 2, &[1.0, -g.d[(0, 0)], 0.0, 1.0]);
+    let b = preview_core::linalg::hstack(&[&Matrix::zeros(3, 1), &g.b]);
+    let v = json!({
+        "Ts": 0.001,
+        "plant": {"A": rows(&g.a), "B": rows(&b), "C": rows(&c), "D": rows(&d),
+                  "inputs": {"r": 1, "w": 0, "u": 1}, "outputs": {"z": 2, "y": 0}},
+        "weights": {"Wz": we.wz()},
+        "preview": preview, "norm": "h2", "information": "full", "method": "brute-force"
+    });
+    Design::from_value(&v).expect("the Table 8.1 design is valid")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The discretisation is the bilinear substitution: H_d(z) = H_c((2/T)(z − 1)/(z + 1))
+    /// with H_c = 101/(s(s² + 2s + 101)) evaluated as a rational function.
+    #[test]
+    fn tustin_is_the_bilinear_substitution() {
+        let ts = 0.001;
+        let g = tustin(&chapter8_continuous(), ts);
+        for z in [c64::new(0.3, 0.8), c64::new(2.0, 0.0), c64::new((0.01f64).cos(), (0.01f64).sin()), c64::new(-0.5, 0.1)] {
+            let s = (z - 1.0) / (z + 1.0) * (2.0 / ts);
+            let hc = c64::new(101.0, 0.0) / (s * (s * s + s * 2.0 + 101.0));
+            let hd = siso_response(&g, z);
+            assert!((hd - hc).norm() <= 1e-10 * hc.norm(), "at {z}: {hd} vs {hc}");
+        }
+    }
+
+    /// The printed (rounded) form of (8.1), 1.26e-8 (Z+1)³/((Z−1)(Z² − 1.998Z + 0.998)),
+    /// agrees to its three printed digits.
+    #[test]
+    fn tustin_matches_the_printed_plant() {
+        let g = tustin(&chapter8_continuous(), 0.001);
+        let z = c64::new(2.0, 0.0);
+        let printed = 1.26e-8 * 27.0 / (1.0 * (4.0 - 3.996 + 0.998));
+        let ours = siso_response(&g, z);
+        assert!((ours.re - printed).abs() < 5e-3 * printed && ours.im.abs() < 1e-20, "{ours} vs {printed}");
+    }
+}
