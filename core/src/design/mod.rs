@@ -148,7 +148,7 @@ impl Design {
             Error::input(
                 "design",
                 format!("is not valid JSON ({e})"),
-                "fix the JSON syntax at that line and column (quotes around keys, commas between entries, no trailing commas)",
+                "fix the JSON at that line and column (quotes around keys, commas between entries, no trailing commas, numbers within ±1.8e308)",
             )
         })?;
         Design::from_value(&value)
