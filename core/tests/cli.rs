@@ -2,7 +2,7 @@
 //! one parseable JSON object with the documented keys; every class of bad input exits
 //! with status 2 and exactly one stderr line that names the field; nothing panics.
 
-use serde_json::{json, Value};
+use serde_json::{Value, json};
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
@@ -79,7 +79,8 @@ fn h2_full_information_design_prints_the_contract_keys() {
     let d = v["controller"]["D"].as_array().unwrap();
     // u (1 row) acting on [x_g (1); x_p (3); x_r (0); η_r (1); w (0)].
     assert_eq!((d.len(), d[0].as_array().unwrap().len()), (1, 5));
-    let names: Vec<&str> = v["controller"]["inputs"].as_array().unwrap().iter().map(|b| b["signal"].as_str().unwrap()).collect();
+    let names: Vec<&str> =
+        v["controller"]["inputs"].as_array().unwrap().iter().map(|b| b["signal"].as_str().unwrap()).collect();
     assert_eq!(names, ["x_g", "x_p", "x_r", "eta_r", "w"]);
     assert!(v["seconds"].as_f64().unwrap() >= 0.0);
     assert!(v.get("hinf").is_none());

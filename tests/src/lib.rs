@@ -3,9 +3,9 @@
 //! discretisation of the chapter 8 plant.
 
 use preview_core::design::Design;
-use preview_core::linalg::{c64, eye, from_row_slice, Lu, Matrix};
+use preview_core::linalg::{Lu, Matrix, c64, eye, from_row_slice};
 use preview_core::lti::{StateSpace, TimeDomain};
-use serde_json::{json, Value};
+use serde_json::{Value, json};
 
 /// A reference-data file from `tests/data/`, parsed.
 pub fn data(name: &str) -> Value {
@@ -102,7 +102,9 @@ impl ErrorWeight {
         match self {
             ErrorWeight::Static1000 => json!([[1000.0, 0.0], [0.0, 1.0]]),
             // 100/(1 − Z) = −100/(Z − 1): x⁺ = x + e, We·e = −100·x.
-            ErrorWeight::Integrator100 => json!({"A": [[1.0]], "B": [[1.0, 0.0]], "C": [[-100.0], [0.0]], "D": [[0.0, 0.0], [0.0, 1.0]]}),
+            ErrorWeight::Integrator100 => {
+                json!({"A": [[1.0]], "B": [[1.0, 0.0]], "C": [[-100.0], [0.0]], "D": [[0.0, 0.0], [0.0, 1.0]]})
+            }
         }
     }
 }
@@ -136,7 +138,9 @@ mod tests {
     fn tustin_is_the_bilinear_substitution() {
         let ts = 0.001;
         let g = tustin(&chapter8_continuous(), ts);
-        for z in [c64::new(0.3, 0.8), c64::new(2.0, 0.0), c64::new((0.01f64).cos(), (0.01f64).sin()), c64::new(-0.5, 0.1)] {
+        for z in
+            [c64::new(0.3, 0.8), c64::new(2.0, 0.0), c64::new((0.01f64).cos(), (0.01f64).sin()), c64::new(-0.5, 0.1)]
+        {
             let s = (z - 1.0) / (z + 1.0) * (2.0 / ts);
             let hc = c64::new(101.0, 0.0) / (s * (s * s + s * 2.0 + 101.0));
             let hd = siso_response(&g, z);

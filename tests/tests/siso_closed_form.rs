@@ -11,8 +11,8 @@
 //! relative 1e-4 of the infeasible one below it: checked to −1e-9 / +1.1e-4. Independently
 //! of the bisection, γ = γ_opt·(1 ± 1e-3) must be feasible / infeasible.
 
-use preview_core::design::{synthesize, Design};
 use preview_core::Error;
+use preview_core::design::{Design, synthesize};
 use preview_tests::{clock, data, siso_design};
 
 struct Case {
@@ -59,7 +59,12 @@ fn h2_norm_by_brute_force_matches_the_closed_form() {
         for information in ["full", "output"] {
             let norm = solve(&siso_design(cz, cp, eps, c.preview, "h2", information));
             let rel = norm / c.h2_norm - 1.0;
-            assert!((-1e-9..=1e-6).contains(&rel), "N = {}, {information}: {norm} vs {} (rel {rel:e})", c.preview, c.h2_norm);
+            assert!(
+                (-1e-9..=1e-6).contains(&rel),
+                "N = {}, {information}: {norm} vs {} (rel {rel:e})",
+                c.preview,
+                c.h2_norm
+            );
         }
     }
 }
@@ -71,7 +76,12 @@ fn optimal_hinf_level_by_brute_force_matches_the_closed_form() {
         for information in ["full", "output"] {
             let gamma = solve(&siso_design(cz, cp, eps, c.preview, "hinf", information));
             let rel = gamma / c.hinf_gamma - 1.0;
-            assert!((-1e-9..=1.1e-4).contains(&rel), "N = {}, {information}: γ = {gamma} vs {} (rel {rel:e})", c.preview, c.hinf_gamma);
+            assert!(
+                (-1e-9..=1.1e-4).contains(&rel),
+                "N = {}, {information}: γ = {gamma} vs {} (rel {rel:e})",
+                c.preview,
+                c.hinf_gamma
+            );
         }
     }
 }

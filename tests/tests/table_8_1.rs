@@ -10,7 +10,7 @@
 //! (order 204) is solved once.
 
 use preview_core::design::synthesize;
-use preview_tests::{clock, data, table81_design, ErrorWeight};
+use preview_tests::{ErrorWeight, clock, data, table81_design};
 
 const RELATIVE_TOLERANCE: f64 = 1e-5;
 
@@ -24,13 +24,20 @@ fn h2_column_by_brute_force() {
         let expected = case["h2_norm"].as_f64().unwrap();
         let result = synthesize(&table81_design(we, n), &clock()).unwrap_or_else(|e| panic!("{we:?}, N = {n}: {e}"));
         let rel = (result.closed_loop_norm / expected - 1.0).abs();
-        eprintln!("{we:?} N = {n}: {:.6} (reference {expected}, rel {rel:.1e}, {:.2} s)", result.closed_loop_norm, result.seconds);
+        eprintln!(
+            "{we:?} N = {n}: {:.6} (reference {expected}, rel {rel:.1e}, {:.2} s)",
+            result.closed_loop_norm, result.seconds
+        );
         if rel > RELATIVE_TOLERANCE {
             failures.push(format!("{we:?}, N = {n}: {} vs {expected} (rel {rel:.2e})", result.closed_loop_norm));
         }
         // More preview never costs more: the N = 0 reference is the largest.
         let zero = result.h2.as_ref().unwrap().zero_preview;
-        assert!(zero >= result.closed_loop_norm, "{we:?}, N = {n}: zero-preview cost {zero} below {}", result.closed_loop_norm);
+        assert!(
+            zero >= result.closed_loop_norm,
+            "{we:?}, N = {n}: zero-preview cost {zero} below {}",
+            result.closed_loop_norm
+        );
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -2,7 +2,7 @@
 //! object with the synthesised controller and its norms. Bad input gives one line on
 //! stderr naming the field and the fix, and exit status 2.
 
-use preview_core::design::{synthesize, Design};
+use preview_core::design::{Design, synthesize};
 use std::io::Read;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -74,7 +74,9 @@ fn run(args: &[String]) -> Result<String, String> {
         ["synth", path] => synth(path),
         ["synth"] => Err("synth: missing the design file; run `preview synth DESIGN.json` (or `-` for stdin)".into()),
         [] => Err("missing a command; run `preview synth DESIGN.json`, or `preview --help`".into()),
-        [command, ..] => Err(format!("unknown command or arguments starting at \"{command}\"; run `preview synth DESIGN.json`, or `preview --help`")),
+        [command, ..] => Err(format!(
+            "unknown command or arguments starting at \"{command}\"; run `preview synth DESIGN.json`, or `preview --help`"
+        )),
     }
 }
 
@@ -96,6 +98,8 @@ fn read_design(path: &str) -> Result<String, String> {
     } else {
         std::fs::read_to_string(path).map(|t| text = t)
     };
-    read.map_err(|e| format!("{path}: cannot read the design ({e}); give the path of a readable JSON file, or - for stdin"))?;
+    read.map_err(|e| {
+        format!("{path}: cannot read the design ({e}); give the path of a readable JSON file, or - for stdin")
+    })?;
     Ok(text)
 }

@@ -19,10 +19,10 @@ pub use output::{Controller, H2Summary, HinfSummary, SignalBlock, SynthesisResul
 pub use synth::synthesize;
 
 use crate::error::{Error, Result};
-use crate::linalg::{zeros, Matrix};
+use crate::linalg::{Matrix, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::preview::{Channels, PreviewProblem, Weights};
-use parse::{choice, count, join, matrix, number, Object};
+use parse::{Object, choice, count, join, matrix, number};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::Value;
 
@@ -159,23 +159,35 @@ impl Design {
         let top = Object::new(v, "", &TOP_KEYS)?;
         let ts = number(top.required("Ts", "the sample time in seconds, e.g. \"Ts\": 0.001")?, "Ts")?;
         if ts <= 0.0 {
-            return Err(Error::input("Ts", format!("{ts} is not positive"), "give the sample time in seconds, e.g. 0.001"));
+            return Err(Error::input(
+                "Ts",
+                format!("{ts} is not positive"),
+                "give the sample time in seconds, e.g. 0.001",
+            ));
         }
-        let plant = read_plant(top.required("plant", "the plant {\"A\", \"B\", \"C\", \"D\", \"inputs\", \"outputs\"}")?)?;
+        let plant =
+            read_plant(top.required("plant", "the plant {\"A\", \"B\", \"C\", \"D\", \"inputs\", \"outputs\"}")?)?;
         let weights = match top.optional("weights") {
             Some(w) => read_weights(w)?,
             None => DesignWeights::default(),
         };
-        let preview = count(top.required("preview", "the preview length N in samples, e.g. \"preview\": 30")?, "preview", MAX_PREVIEW)?;
+        let preview = count(
+            top.required("preview", "the preview length N in samples, e.g. \"preview\": 30")?,
+            "preview",
+            MAX_PREVIEW,
+        )?;
         let norm = match choice(top.required("norm", "\"norm\": \"h2\" or \"hinf\"")?, "norm", &["h2", "hinf"])? {
             "h2" => Norm::H2,
             _ => Norm::Hinf,
         };
-        let information =
-            match choice(top.required("information", "\"information\": \"output\" or \"full\"")?, "information", &["output", "full"])? {
-                "output" => Information::Output,
-                _ => Information::Full,
-            };
+        let information = match choice(
+            top.required("information", "\"information\": \"output\" or \"full\"")?,
+            "information",
+            &["output", "full"],
+        )? {
+            "output" => Information::Output,
+            _ => Information::Full,
+        };
         let gamma = top.optional("gamma").map(|g| read_gamma(g, norm)).transpose()?;
         let method = match top.optional("method") {
             None => Method::Efficient,
@@ -223,7 +235,9 @@ impl Design {
             shaped(&p.d, "plant.D", q, m, &format!("({outs}) × ({ins})"))?,
             domain,
         )?;
-        let weight = |w: &Option<Weight>, field: &str, dim: usize| w.as_ref().map(|w| w.to_state_space(field, dim, domain)).transpose();
+        let weight = |w: &Option<Weight>, field: &str, dim: usize| {
+            w.as_ref().map(|w| w.to_state_space(field, dim, domain)).transpose()
+        };
         let weights = Weights {
             wz: weight(&self.weights.wz, "weights.Wz", ch.z)?,
             wr: weight(&self.weights.wr, "weights.Wr", ch.r)?,
@@ -237,7 +251,9 @@ impl Weight {
     /// The weight as a `dim × dim` state space in `domain`; `field` names it in errors.
     fn to_state_space(&self, field: &str, dim: usize, domain: TimeDomain) -> Result<StateSpace> {
         match self {
-            Weight::Gain(d) => Ok(StateSpace::gain(shaped(d, field, dim, dim, "square, one row and column per channel")?, domain)),
+            Weight::Gain(d) => {
+                Ok(StateSpace::gain(shaped(d, field, dim, dim, "square, one row and column per channel")?, domain))
+            }
             Weight::StateSpace { a, b, c, d } => {
                 let n = a.len();
                 StateSpace::named(
@@ -275,7 +291,11 @@ fn read_plant(v: &Value) -> Result<Plant> {
     let o = Object::new(v, "plant", &PLANT_KEYS)?;
     let mat = |key: &str| matrix(o.required(key, "a matrix as an array of rows")?, &o.path(key), false);
     let (a, b, c, d) = (mat("A")?, mat("B")?, mat("C")?, mat("D")?);
-    let ins = Object::new(o.required("inputs", "\"inputs\": {\"r\": 1, \"w\": 0, \"u\": 1}")?, "plant.inputs", &["r", "w", "u"])?;
+    let ins = Object::new(
+        o.required("inputs", "\"inputs\": {\"r\": 1, \"w\": 0, \"u\": 1}")?,
+        "plant.inputs",
+        &["r", "w", "u"],
+    )?;
     let outs = Object::new(o.required("outputs", "\"outputs\": {\"z\": 2, \"y\": 1}")?, "plant.outputs", &["z", "y"])?;
     let size = |obj: &Object, key: &str| -> Result<usize> {
         match obj.optional(key) {
@@ -306,10 +326,18 @@ fn read_weight(v: &Value, path: &str) -> Result<Weight> {
 fn read_gamma(v: &Value, norm: Norm) -> Result<f64> {
     let gamma = number(v, "gamma")?;
     if norm == Norm::H2 {
-        return Err(Error::input("gamma", "is only used with \"norm\": \"hinf\"", "remove it or set it to null for an H2 design"));
+        return Err(Error::input(
+            "gamma",
+            "is only used with \"norm\": \"hinf\"",
+            "remove it or set it to null for an H2 design",
+        ));
     }
     if gamma <= 0.0 {
-        return Err(Error::input("gamma", format!("{gamma} is not positive"), "give a positive H∞ level, or null for the optimum"));
+        return Err(Error::input(
+            "gamma",
+            format!("{gamma} is not positive"),
+            "give a positive H∞ level, or null for the optimum",
+        ));
     }
     Ok(gamma)
 }

@@ -1,7 +1,7 @@
 //! The JSON result of `preview synth` (DESIGN §5).
 
 use super::Rows;
-use crate::linalg::{to_rows, Matrix};
+use crate::linalg::{Matrix, to_rows};
 use crate::lti::StateSpace;
 use serde::{Deserialize, Serialize};
 

@@ -69,7 +69,11 @@ impl<'a> Object<'a> {
     /// `v` as an object whose keys are all in `allowed`.
     pub(super) fn new(v: &'a Value, path: &str, allowed: &[&str]) -> Result<Self> {
         let map = v.as_object().ok_or_else(|| {
-            Error::input(display(path), format!("expected an object, found {}", kind(v)), format!("write {} as {{ \"key\": value, … }}", display(path)))
+            Error::input(
+                display(path),
+                format!("expected an object, found {}", kind(v)),
+                format!("write {} as {{ \"key\": value, … }}", display(path)),
+            )
         })?;
         if let Some(key) = map.keys().find(|k| !allowed.contains(&k.as_str())) {
             return Err(Error::input(
@@ -114,9 +118,14 @@ pub(super) fn number(v: &Value, path: &str) -> Result<f64> {
 pub(super) fn count(v: &Value, path: &str, max: u64) -> Result<usize> {
     if let Some(n) = v.as_u64() {
         if n > max {
-            return Err(Error::input(path, format!("{n} is larger than the supported {max}"), format!("use at most {max}")));
+            return Err(Error::input(
+                path,
+                format!("{n} is larger than the supported {max}"),
+                format!("use at most {max}"),
+            ));
         }
-        return usize::try_from(n).map_err(|_| Error::input(path, format!("{n} is too large for this machine"), "use a smaller value"));
+        return usize::try_from(n)
+            .map_err(|_| Error::input(path, format!("{n} is too large for this machine"), "use a smaller value"));
     }
     let problem = match v.as_f64() {
         Some(x) if x < 0.0 => format!("{x} is negative"),
@@ -128,12 +137,14 @@ pub(super) fn count(v: &Value, path: &str, max: u64) -> Result<usize> {
 
 /// `v` as one of the string choices in `allowed`.
 pub(super) fn choice<'b>(v: &Value, path: &str, allowed: &[&'b str]) -> Result<&'b str> {
-    let given = v.as_str().ok_or_else(|| {
-        Error::input(path, format!("expected a string, found {}", kind(v)), suggestion("", allowed))
-    })?;
-    allowed.iter().find(|a| **a == given).copied().ok_or_else(|| {
-        Error::input(path, format!("\"{given}\" is not a valid choice"), suggestion(given, allowed))
-    })
+    let given = v
+        .as_str()
+        .ok_or_else(|| Error::input(path, format!("expected a string, found {}", kind(v)), suggestion("", allowed)))?;
+    allowed
+        .iter()
+        .find(|a| **a == given)
+        .copied()
+        .ok_or_else(|| Error::input(path, format!("\"{given}\" is not a valid choice"), suggestion(given, allowed)))
 }
 
 /// `v` as a matrix written as an array of rows of numbers (`[]` for an empty matrix,
@@ -145,14 +156,19 @@ pub(super) fn matrix(v: &Value, path: &str, allow_scalar: bool) -> Result<Vec<Ve
         return Ok(vec![vec![number(v, path)?]]);
     }
     let rows_fix = "write a matrix as an array of rows, e.g. [[1, 0], [0, 1]]";
-    let rows = v.as_array().ok_or_else(|| Error::input(path, format!("expected a matrix, found {}", kind(v)), rows_fix))?;
+    let rows =
+        v.as_array().ok_or_else(|| Error::input(path, format!("expected a matrix, found {}", kind(v)), rows_fix))?;
     let mut out = Vec::with_capacity(rows.len());
     for (i, row) in rows.iter().enumerate() {
         let row_path = format!("{path}[{i}]");
         let entries = row.as_array().ok_or_else(|| {
             Error::input(&row_path, format!("expected a row (an array of numbers), found {}", kind(row)), rows_fix)
         })?;
-        let parsed = entries.iter().enumerate().map(|(j, x)| number(x, &format!("{row_path}[{j}]"))).collect::<Result<Vec<_>>>()?;
+        let parsed = entries
+            .iter()
+            .enumerate()
+            .map(|(j, x)| number(x, &format!("{row_path}[{j}]")))
+            .collect::<Result<Vec<_>>>()?;
         if let Some(first) = out.first().map(Vec::len) {
             if parsed.len() != first {
                 return Err(Error::dimension(

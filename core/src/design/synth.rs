@@ -9,8 +9,8 @@ use super::{Controller, Design, H2Summary, HinfSummary, Information, Method, Nor
 use crate::error::{Error, Result};
 use crate::preview::{AugmentedDims, PreviewProblem};
 use crate::regulator::{
-    h2_full_information, h2_output_feedback, hinf_full_information, hinf_output_feedback, optimal_hinf_full_information,
-    optimal_hinf_output_feedback, GeneralizedPlant, GAMMA_RELATIVE_TOLERANCE,
+    GAMMA_RELATIVE_TOLERANCE, GeneralizedPlant, h2_full_information, h2_output_feedback, hinf_full_information,
+    hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 
 /// Synthesises the controller a design asks for. `clock` returns the time in seconds

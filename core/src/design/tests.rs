@@ -57,7 +57,10 @@ fn without(path: &[&str]) -> Value {
 #[test]
 fn valid_design_becomes_a_problem() {
     let d = Design::from_value(&valid()).unwrap();
-    assert_eq!((d.preview, d.norm, d.information, d.gamma, d.method), (5, Norm::Hinf, Information::Output, Some(3.5), Method::BruteForce));
+    assert_eq!(
+        (d.preview, d.norm, d.information, d.gamma, d.method),
+        (5, Norm::Hinf, Information::Output, Some(3.5), Method::BruteForce)
+    );
     let p = d.to_problem().unwrap();
     assert_eq!(p.channels, Channels { r: 1, w: 1, u: 1, z: 2, y: 1 });
     // Ww = 2 scales the w column; Wz = diag(10, 1) scales the first z row.
@@ -118,7 +121,10 @@ fn each_bad_field_is_named() {
         (with(&["weights", "Wr"], json!({"A": [[1.5]], "B": [[1.0]], "C": [[1.0]], "D": [[1.0]]})), "Wr"),
         (with(&["weights", "Wr"], json!({"A": [[0.5]], "B": [[1.0]], "C": [[1.0]], "D": [[0.0]]})), "Wr"),
         (with(&["weights", "Wz"], json!([[1.0]])), "weights.Wz"),
-        (with(&["weights", "Ww"], json!({"A": [[0.5]], "B": [[1.0, 0.0]], "C": [[1.0]], "D": [[1.0]]})), "weights.Ww.B"),
+        (
+            with(&["weights", "Ww"], json!({"A": [[0.5]], "B": [[1.0, 0.0]], "C": [[1.0]], "D": [[1.0]]})),
+            "weights.Ww.B",
+        ),
         (with(&["weights", "Wy"], json!(1.0)), "weights.Wy"),
         (with(&["preveiw"], json!(3)), "preveiw"),
         (without(&["plant", "D"]), "plant.D"),

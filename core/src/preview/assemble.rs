@@ -18,7 +18,7 @@
 
 use super::PreviewProblem;
 use crate::error::{Error, Result};
-use crate::linalg::{block, zeros, Matrix};
+use crate::linalg::{Matrix, block, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::regulator::GeneralizedPlant;
 
@@ -205,16 +205,8 @@ impl PreviewProblem {
         let c2 = block(&[&[&p.c2g, &(&p.d21gr * &d.cd1)], &[&zeros(lr, ng), &d.cd2]]);
         let d21 = block(&[&[&(&p.d21gr * &d.dd1), &p.d21gw], &[&d.dr, &zeros(lr, lw)]]);
         let d22 = block(&[&[&p.d22g], &[&zeros(lr, m)]]);
-        let dims = AugmentedDims {
-            ng,
-            np: self.preview * lr,
-            nr: self.wr.order(),
-            eta_r: lr,
-            w: lw,
-            u: m,
-            z: ch.z,
-            y: q,
-        };
+        let dims =
+            AugmentedDims { ng, np: self.preview * lr, nr: self.wr.order(), eta_r: lr, w: lw, u: m, z: ch.z, y: q };
         debug_assert_eq!(dims.order(), a.nrows());
         Ok(AugmentedPlant { a, b1, b2, c1, c2, d11, d12: p.d12, d21, d22, domain: self.g.domain, dims })
     }
@@ -225,8 +217,8 @@ mod tests {
     use super::*;
     use crate::linalg::{c64, from_row_slice, max_abs};
     use crate::preview::{Channels, Weights};
-    use faer::linalg::solvers::Solve;
     use faer::Mat;
+    use faer::linalg::solvers::Solve;
 
     const TS: TimeDomain = TimeDomain::Discrete { ts: 0.01 };
 
@@ -248,15 +240,24 @@ mod tests {
 
     fn max_diff(a: &Mat<c64>, b: &Mat<c64>) -> f64 {
         assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
-        (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |j| (i, j))).map(|(i, j)| (a[(i, j)] - b[(i, j)]).norm()).fold(0.0, f64::max)
+        (0..a.nrows())
+            .flat_map(|i| (0..a.ncols()).map(move |j| (i, j)))
+            .map(|(i, j)| (a[(i, j)] - b[(i, j)]).norm())
+            .fold(0.0, f64::max)
     }
 
     fn ss(n: usize, m: usize, p: usize, data: &[f64]) -> StateSpace {
         let (a, rest) = data.split_at(n * n);
         let (b, rest) = rest.split_at(n * m);
         let (c, d) = rest.split_at(p * n);
-        StateSpace::new(from_row_slice(n, n, a), from_row_slice(n, m, b), from_row_slice(p, n, c), from_row_slice(p, m, d), TS)
-            .unwrap()
+        StateSpace::new(
+            from_row_slice(n, n, a),
+            from_row_slice(n, m, b),
+            from_row_slice(p, n, c),
+            from_row_slice(p, m, d),
+            TS,
+        )
+        .unwrap()
     }
 
     /// An unstable 2-state plant with lr = 2, lw = 1, m = 1, p = 2, q = 1, every
@@ -295,7 +296,10 @@ mod tests {
     }
 
     fn points() -> Vec<c64> {
-        [(0.3, 0.4), (1.0, 0.0), (0.0, 1.0), (-0.6, 0.8), (1.7, -0.9)].iter().map(|&(re, im)| c64::new(re, im)).collect()
+        [(0.3, 0.4), (1.0, 0.0), (0.0, 1.0), (-0.6, 0.8), (1.7, -0.9)]
+            .iter()
+            .map(|&(re, im)| c64::new(re, im))
+            .collect()
     }
 
     /// Every block of P equals its hand composition of G, z^-N and Wr.
@@ -317,7 +321,10 @@ mod tests {
             let scale = 1.0 + tg.norm_max() * twr.norm_max();
             let tol = 1e-12 * scale * (1.0 + delay.norm());
             assert!(max_diff(&rows(&tp, 0, pz + q, 0, lr), &expect_zy_eta) < tol, "η_r → [z; y] at {z}");
-            assert!(max_diff(&rows(&tp, 0, pz + q, lr, lw + m), &rows(&tg, 0, pz + q, lr, lw + m)) < tol, "[w, u] → [z; y] at {z}");
+            assert!(
+                max_diff(&rows(&tp, 0, pz + q, lr, lw + m), &rows(&tg, 0, pz + q, lr, lw + m)) < tol,
+                "[w, u] → [z; y] at {z}"
+            );
             assert!(max_diff(&rows(&tp, pz + q, lr, 0, lr), &twr) < tol, "η_r → r(k) at {z}");
             let zero = Mat::<c64>::zeros(lr, lw + m);
             assert!(max_diff(&rows(&tp, pz + q, lr, lr, lw + m), &zero) < tol, "[w, u] → r(k) at {z}");
@@ -346,7 +353,10 @@ mod tests {
             let (tw, tg) = (response(&problem.g, z), response(&g, z));
             let (twz, tww) = (response(&wz, z), response(&ww, z));
             let expect_zw = &twz * rows(&tg, 0, 2, 2, 1) * &tww;
-            assert!(max_diff(&rows(&tw, 0, 2, 2, 1), &expect_zw) < 1e-12 * (1.0 + expect_zw.norm_max()), "w → z at {z}");
+            assert!(
+                max_diff(&rows(&tw, 0, 2, 2, 1), &expect_zw) < 1e-12 * (1.0 + expect_zw.norm_max()),
+                "w → z at {z}"
+            );
             let expect_yu = rows(&tg, 2, 1, 3, 1);
             assert!(max_diff(&rows(&tw, 2, 1, 3, 1), &expect_yu) < 1e-12, "u → y at {z}");
         }
@@ -398,7 +408,8 @@ mod tests {
     #[test]
     fn new_rejects_bad_problems_by_field() {
         let (g, ch) = plant();
-        let err = |g: StateSpace, ch: Channels, w: StateSpace| PreviewProblem::new(g, ch, w, 2).unwrap_err().to_string();
+        let err =
+            |g: StateSpace, ch: Channels, w: StateSpace| PreviewProblem::new(g, ch, w, 2).unwrap_err().to_string();
         assert!(err(g.clone(), Channels { w: 2, ..ch }, wr()).contains("plant.inputs"));
         assert!(err(g.clone(), Channels { y: 0, ..ch }, wr()).contains("plant.outputs"));
         assert!(err(g.clone(), Channels { r: 0, w: 3, ..ch }, wr()).contains("plant.inputs.r"));

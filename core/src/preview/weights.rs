@@ -1,14 +1,11 @@
 //! The weights of the preview problem (DESIGN §1): absorbing Wz and Ww into the plant,
 //! G ← diag(Wz, I)·G·diag(I, Ww, I), and checking that Wr is outer.
-//!
-//! The two interconnections needed here — a series product and a block-diagonal
-//! append — are written once, for discrete state spaces, as the minimal products the
-//! absorption needs.
+//! The products are [`crate::lti::series`] and [`crate::lti::append`].
 
 use super::Channels;
 use crate::error::{Error, Result};
-use crate::linalg::{block, block_diag, eye, spectral_radius, zeros, Lu, Matrix};
-use crate::lti::{StateSpace, TimeDomain};
+use crate::linalg::{Lu, eye, spectral_radius};
+use crate::lti::{StateSpace, TimeDomain, append, series};
 
 /// The shaping weights of a preview problem. `None` means the identity.
 #[derive(Debug, Clone, Default)]
@@ -19,33 +16,6 @@ pub struct Weights {
     pub wr: Option<StateSpace>,
     /// Ww (lw × lw), on the non-previewable input w.
     pub ww: Option<StateSpace>,
-}
-
-/// `second ∘ first`: the input goes through `first`, then `second`. State `[x₁; x₂]`:
-///
-/// ```text
-/// A = [A₁, 0; B₂C₁, A₂],  B = [B₁; B₂D₁],  C = [D₂C₁, C₂],  D = D₂D₁.
-/// ```
-pub(crate) fn series(first: &StateSpace, second: &StateSpace) -> StateSpace {
-    assert_eq!(first.outputs(), second.inputs(), "series: inner dimensions differ");
-    let (n1, n2) = (first.order(), second.order());
-    let a = block(&[&[&first.a, &zeros(n1, n2)], &[&(&second.b * &first.c), &second.a]]);
-    let b = block(&[&[&first.b], &[&(&second.b * &first.d)]]);
-    let c = block(&[&[&(&second.d * &first.c), &second.c]]);
-    let d = &second.d * &first.d;
-    StateSpace { a, b, c, d, domain: first.domain }
-}
-
-/// `diag(S₁, S₂, …)`: the systems side by side, inputs and outputs stacked.
-pub(crate) fn append(systems: &[&StateSpace], domain: TimeDomain) -> StateSpace {
-    let parts = |f: fn(&StateSpace) -> &Matrix| systems.iter().map(|s| f(s)).collect::<Vec<_>>();
-    StateSpace {
-        a: block_diag(&parts(|s| &s.a)),
-        b: block_diag(&parts(|s| &s.b)),
-        c: block_diag(&parts(|s| &s.c)),
-        d: block_diag(&parts(|s| &s.d)),
-        domain,
-    }
 }
 
 /// Checks that a weight is `dim × dim` and, when it has states, discrete with the
@@ -71,18 +41,25 @@ pub(crate) fn check_weight(w: &StateSpace, dim: usize, domain: TimeDomain, field
 
 /// Absorbs Wz and Ww into the plant: `G ← diag(Wz, I_q)·G·diag(I_lr, Ww, I_m)` (DESIGN §1).
 /// The state of the result is `[x_Ww; x_G; x_Wz]`.
-pub fn absorb(g: &StateSpace, channels: Channels, wz: Option<&StateSpace>, ww: Option<&StateSpace>) -> Result<StateSpace> {
+pub fn absorb(
+    g: &StateSpace,
+    channels: Channels,
+    wz: Option<&StateSpace>,
+    ww: Option<&StateSpace>,
+) -> Result<StateSpace> {
     let Channels { r, w, u, z, y } = channels;
     let domain = g.domain;
     let identity = |n: usize| StateSpace::gain(eye(n), domain);
+    // A static weight carries no dynamics, so it takes the plant's domain whatever it says.
+    let in_domain = |w: &StateSpace| StateSpace { domain: if w.order() == 0 { domain } else { w.domain }, ..w.clone() };
     let mut out = g.clone();
     if let Some(ww) = ww {
         check_weight(ww, w, domain, "weights.Ww", "lw × lw, lw = plant.inputs.w")?;
-        out = series(&append(&[&identity(r), ww, &identity(u)], domain), &out);
+        out = series(&append(&[&identity(r), &in_domain(ww), &identity(u)])?, &out)?;
     }
     if let Some(wz) = wz {
         check_weight(wz, z, domain, "weights.Wz", "p × p, p = plant.outputs.z")?;
-        out = series(&out, &append(&[wz, &identity(y)], domain));
+        out = series(&out, &append(&[&in_domain(wz), &identity(y)])?)?;
     }
     Ok(out)
 }
@@ -99,9 +76,8 @@ pub fn check_outer(wr: &StateSpace, lr: usize, domain: TimeDomain) -> Result<()>
             "weights.Wr is not stable (a pole has modulus {rho:.6} ≥ 1); move its poles inside the unit circle"
         )));
     }
-    let d_lu = Lu::new(&wr.d, "weights.Wr.D").map_err(|_| {
-        not_outer("weights.Wr.D is singular; give Wr an invertible feed-through D".to_string())
-    })?;
+    let d_lu = Lu::new(&wr.d, "weights.Wr.D")
+        .map_err(|_| not_outer("weights.Wr.D is singular; give Wr an invertible feed-through D".to_string()))?;
     let zeros_matrix = &wr.a - &wr.b * d_lu.solve(&wr.c);
     let rho_zero = spectral_radius(&zeros_matrix)?;
     if rho_zero >= 1.0 {
@@ -130,29 +106,6 @@ mod tests {
             ts(),
         )
         .unwrap()
-    }
-
-    /// Markov parameters h₀ = D, h_k = C A^{k−1} B of a SISO system.
-    fn markov(s: &StateSpace, count: usize) -> Vec<f64> {
-        let mut out = vec![s.d[(0, 0)]];
-        let mut ak_b = s.b.clone();
-        for _ in 1..count {
-            out.push((&s.c * &ak_b)[(0, 0)]);
-            ak_b = &s.a * &ak_b;
-        }
-        out
-    }
-
-    #[test]
-    fn series_convolves_impulse_responses() {
-        let f = first_order(0.5, 1.0, 1.0, 2.0);
-        let g = first_order(-0.3, 2.0, 0.5, 1.0);
-        let s = series(&f, &g);
-        let (hf, hg, hs) = (markov(&f, 6), markov(&g, 6), markov(&s, 6));
-        for k in 0..6 {
-            let conv: f64 = (0..=k).map(|i| hf[i] * hg[k - i]).sum();
-            assert!((hs[k] - conv).abs() < 1e-12, "k = {k}: {} vs {conv}", hs[k]);
-        }
     }
 
     #[test]
