@@ -68,14 +68,19 @@ pub fn tustin(s: &StateSpace, ts: f64) -> StateSpace {
     StateSpace::new(a, b, c, d, TimeDomain::Discrete { ts }).expect("finite discretisation")
 }
 
-/// C(xI − A)⁻¹B + D of a SISO system at the complex point x.
-pub fn siso_response(s: &StateSpace, x: c64) -> c64 {
+/// C(xI − A)⁻¹B + D at the complex point x.
+pub fn response_matrix(s: &StateSpace, x: c64) -> faer::Mat<c64> {
+    use faer::linalg::solvers::Solve;
     let n = s.order();
     let cx = |m: &Matrix| faer::Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
     let pencil = faer::Mat::<c64>::from_fn(n, n, |i, j| if i == j { x } else { c64::new(0.0, 0.0) }) - cx(&s.a);
-    use faer::linalg::solvers::Solve;
     let sol = pencil.partial_piv_lu().solve(cx(&s.b));
-    (cx(&s.c) * sol)[(0, 0)] + c64::new(s.d[(0, 0)], 0.0)
+    cx(&s.c) * sol + cx(&s.d)
+}
+
+/// The (1, 1) entry of [`response_matrix`]: the response of a SISO system.
+pub fn siso_response(s: &StateSpace, x: c64) -> c64 {
+    response_matrix(s, x)[(0, 0)]
 }
 
 /// The tracking-error weight of the Table 8.1 cases.
