@@ -19,6 +19,7 @@ use crate::regulator::{
 pub fn synthesize(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisResult> {
     let start = clock();
     let problem = design.to_problem()?;
+    // The method-specific routes leave `seconds` at 0; it is set here, once, for all.
     let mut result = match design.method {
         Method::Efficient => Err(Error::input(
             "method",
