@@ -75,6 +75,8 @@ const STABILITY_MARGIN: f64 = 1.0 - 1e-10;
 /// solvers have failed.
 const UNIT_CIRCLE_TOLERANCE: f64 = 1e-6;
 const MAX_NEWTON_STEPS: usize = 6;
+/// Relative shifts of `H` tried when plain doubling fails (see [`Balanced::doubling`]).
+const REGULARISATION_SHIFTS: [f64; 2] = [1e-8, 1e-4];
 /// Relative size below which ∇ and X eigenvalues count as zero in the sign tests.
 const SIGN_TOLERANCE: f64 = 1e-10;
 
@@ -234,12 +236,19 @@ impl<'a> Dare<'a> {
         let balanced = Balanced::new(*self, scaling);
         let mut failures = Vec::new();
         if reduced.is_some() {
-            match balanced.doubling() {
-                Ok((x, steps)) => match balanced.refine_and_check(x, steps, DareMethod::Doubling) {
-                    Ok(solution) => return Ok(solution),
+            for shift in std::iter::once(0.0).chain(REGULARISATION_SHIFTS) {
+                // Shifted starts only repair a doubling that converged to a
+                // non-stabilising solution (see `Balanced::doubling`).
+                if shift > 0.0 && !matches!(failures.last(), Some(RiccatiFailure::NotStabilising { .. })) {
+                    break;
+                }
+                match balanced.doubling(shift) {
+                    Ok((x, steps)) => match balanced.refine_and_check(x, steps, DareMethod::Doubling) {
+                        Ok(solution) => return Ok(solution),
+                        Err(failure) => failures.push(failure),
+                    },
                     Err(failure) => failures.push(failure),
-                },
-                Err(failure) => failures.push(failure),
+                }
             }
         }
         let (m, z) = balanced.pencil();
@@ -325,10 +334,26 @@ impl<'a> Balanced<'a> {
         Dare { a: &self.a, b: &self.b, q: &self.q, r: self.original.r, l: &self.l }
     }
 
-    fn doubling(&self) -> Result<(Matrix, usize), RiccatiFailure> {
-        let Ok(Some((a_hat, g, h))) = self.dare().doubling_data() else {
+    /// Doubling on the balanced data with `H` replaced by `H + δI`, where
+    /// `δ = shift · max(‖H‖, 1/‖G‖)` (`shift = 0`: the equation itself).
+    ///
+    /// The shifted start matters when `(H, Â)` is not detectable, e.g. `H = Q − L'R⁻¹L = 0`
+    /// with `Â` unstable (a square invertible D12 or D21): doubling then converges to the
+    /// non-stabilising `X = 0`. The shifted equation's solution has a stabilising gain
+    /// and lies close to the wanted one, and the Newton refinement of
+    /// [`Balanced::refine_and_check`], which works on the unshifted equation, converges
+    /// from it to the stabilising solution.
+    fn doubling(&self, shift: f64) -> Result<(Matrix, usize), RiccatiFailure> {
+        let Ok(Some((a_hat, g, mut h))) = self.dare().doubling_data() else {
             return Err(RiccatiFailure::BadScaling { detail: "the balanced doubling data are not representable".into() });
         };
+        if shift > 0.0 {
+            let g_size = norm_fro(&g);
+            let scale = norm_fro(&h).max(if g_size > 0.0 { 1.0 / g_size } else { 1.0 });
+            for i in 0..h.nrows() {
+                h[(i, i)] += shift * scale;
+            }
+        }
         doubling(&a_hat, &g, &h).map_err(|failure| match failure {
             DoublingFailure::Singular { step } => {
                 RiccatiFailure::Breakdown { detail: format!("I + GₖHₖ became singular in doubling step {step}") }

@@ -167,7 +167,12 @@ fn hinf_fi_dare_solves_above_the_optimum_and_fails_below() {
     assert!(sol.diagnostics.relative_residual < 1e-13 && sol.diagnostics.spectral_radius < 1.0, "{:?}", sol.diagnostics);
     sol.ensure_feasible(1, "H∞ FI DARE").unwrap();
     sol.ensure_nonnegative("H∞ FI DARE").unwrap();
-    assert_unit_circle(hinf_data(&a, &b1, &b2, &c1, &d12, 999.5));
+    // Below the optimum there is no stabilising solution. At N = 30 the pencil also has
+    // 60 eigenvalues at 0 and ∞ (the delay line), and whether QZ reports the critical
+    // pair as on the unit circle or miscounts the stable subspace is not robust, so only
+    // the verdict is checked here; N = 5 above checks the classification.
+    let err = hinf_data(&a, &b1, &b2, &c1, &d12, 999.5).dare().solve("H∞ FI DARE").unwrap_err();
+    assert!(matches!(err, crate::error::Error::Riccati { .. }), "{err}");
 }
 
 fn assert_unit_circle(data: Data) {

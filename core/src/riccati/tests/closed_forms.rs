@@ -151,3 +151,19 @@ fn singular_r_uses_the_pencil() {
     assert!((sol.x[(0, 0)] - 1.0).abs() < 1e-12 && (sol.gain[(0, 0)] - 2.0).abs() < 1e-12, "{:?}", sol.x);
     assert!(sol.diagnostics.spectral_radius < 1e-12);
 }
+
+/// No state weight on a mixed plant: A = diag(2, 0.5, 3), B = I, Q = 0, R = I, L = 0.
+/// The modes decouple into scalar DAREs x = a²x − a²x²/(1 + x), i.e. x² + (1 − a²)x = 0,
+/// whose stabilising root is x = a² − 1 for |a| > 1 (closed loop 1/a) and x = 0 for
+/// |a| < 1. With H = Q − L'R⁻¹L = 0, plain doubling stays at the non-stabilising X = 0;
+/// the regularised start must recover X = diag(3, 0, 8). (This is the estimation DARE of
+/// every preview problem with a square, invertible D21 and an unstable plant.)
+#[test]
+fn undetectable_zero_weight_recovers_the_stabilising_solution() {
+    let a = from_row_slice(3, 3, &[2.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 3.0]);
+    let data = Data { a, b: eye(3), q: zeros(3, 3), r: eye(3), l: zeros(3, 3) };
+    let sol = data.solve();
+    let exact = from_row_slice(3, 3, &[3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 8.0]);
+    assert!(max_abs(&(&sol.x - &exact)) < 1e-10, "{:?}", sol.x);
+    assert!(sol.diagnostics.spectral_radius < 1.0);
+}
