@@ -174,7 +174,7 @@ fn wr_not_outer() {
 fn unknown_or_unavailable_method() {
     let out = synth(&set(siso(), &["method"], json!("fast")));
     assert_bad_input(&out, "method");
-    let efficient = synth(&set(siso(), &["method"], json!("efficient")));
+    let efficient = synth(&set(set(siso(), &["method"], json!("efficient")), &["norm"], json!("hinf")));
     assert_bad_input(&efficient, "method");
     assert!(String::from_utf8_lossy(&efficient.stderr).contains("brute-force"));
 }

@@ -2,11 +2,14 @@
 //!
 //! `"method": "brute-force"` assembles the augmented plant P of DESIGN §1 and runs the
 //! generalised regulator of [`crate::regulator`] on it (thesis §4.2.1, §4.3.1, §6.2.1,
-//! §6.3.1). `"method": "efficient"` (chapters 4 and 6) is not part of this build yet and
-//! is refused with an error that says to use brute force.
+//! §6.3.1). `"method": "efficient"` runs the H2 synthesis of chapter 4 ([`crate::h2`]:
+//! plant-sized Riccati equations, the low-order controller K̄ of (4.42) and the cost
+//! analysis of §4.5); for H∞ (chapter 6) it is not part of this build yet and is refused
+//! with an error that says to use brute force.
 
 use super::{Controller, Design, H2Summary, HinfSummary, Information, Method, Norm, SignalBlock, SynthesisResult};
 use crate::error::{Error, Result};
+use crate::h2;
 use crate::preview::{AugmentedDims, PreviewProblem};
 use crate::regulator::{
     h2_full_information, h2_output_feedback, hinf_full_information, hinf_output_feedback, optimal_hinf_full_information,
@@ -20,11 +23,14 @@ pub fn synthesize(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisR
     let start = clock();
     let problem = design.to_problem()?;
     let mut result = match design.method {
-        Method::Efficient => Err(Error::input(
-            "method",
-            "\"efficient\" (the default) is not available in this build yet",
-            "set \"method\": \"brute-force\" (practical up to an augmented order of about 1000)",
-        )),
+        Method::Efficient => match design.norm {
+            Norm::H2 => efficient_h2(design, &problem),
+            Norm::Hinf => Err(Error::input(
+                "method",
+                "\"efficient\" (the default) is not available for \"norm\": \"hinf\" in this build yet",
+                "set \"method\": \"brute-force\" (practical up to an augmented order of about 1000)",
+            )),
+        },
         Method::BruteForce => brute_force(design, &problem),
     }?;
     result.seconds = clock() - start;
@@ -51,6 +57,50 @@ fn full_information_inputs(d: &AugmentedDims) -> Vec<SignalBlock> {
 /// The input blocks of the full-order output-feedback controller: `[y; r(k)]`.
 fn output_feedback_inputs(d: &AugmentedDims) -> Vec<SignalBlock> {
     vec![SignalBlock::new("y", d.y), SignalBlock::new("r(k)", d.eta_r)]
+}
+
+/// The input blocks of the low-order controller K̄ of (4.42): `[y; r(k−N); …; r(k)]`.
+fn low_order_inputs(problem: &PreviewProblem) -> Vec<SignalBlock> {
+    let ch = problem.channels;
+    vec![SignalBlock::new("y", ch.y), SignalBlock::new("r(k-N);...;r(k)", (problem.preview + 1) * ch.r)]
+}
+
+/// The efficient H2 synthesis of chapter 4 with the §4.5 analysis.
+fn efficient_h2(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
+    let information = match design.information {
+        Information::Full => h2::Information::Full,
+        Information::Output => h2::Information::Output,
+    };
+    let d = h2::synthesize(problem, information)?;
+    let controller = match &d.output_feedback {
+        None => {
+            let ch = problem.channels;
+            let dims = AugmentedDims {
+                ng: problem.g.order(),
+                np: problem.preview * ch.r,
+                nr: problem.wr.order(),
+                eta_r: ch.r,
+                w: ch.w,
+                u: ch.u,
+                z: ch.z,
+                y: ch.y,
+            };
+            Controller::full_information(&d.full_information.gain(), full_information_inputs(&dims))
+        }
+        Some(of) => Controller::output_feedback(&of.controller.state_space(), low_order_inputs(problem)),
+    };
+    Ok(SynthesisResult {
+        closed_loop_norm: d.norm,
+        h2: Some(H2Summary {
+            zero_preview: d.analysis.zero_preview_norm(),
+            infinite_preview: Some(d.analysis.infinite_preview_norm()),
+            gamma_imp_percent: Some(d.gamma_imp_percent()),
+        }),
+        hinf: None,
+        controller,
+        seconds: 0.0,
+        notes: Vec::new(),
+    })
 }
 
 fn brute_force(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
