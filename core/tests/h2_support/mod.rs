@@ -289,3 +289,37 @@ pub fn with_unit(first: &StateSpace) -> StateSpace {
     d[(1, 1)] = 1.0;
     StateSpace::new(first.a.clone(), b, c, d, first.domain).unwrap()
 }
+
+/// K̄ of (4.42) (inputs [y; r(k−N); …; r(k)]) as a controller on [y; r(k)]: its shift
+/// register r(k−N) … r(k−1) becomes N·lr extra states.
+pub fn with_shift_register(kbar: &StateSpace, q: usize, lr: usize, n: usize) -> StateSpace {
+    let (nk, np) = (kbar.order(), n * lr);
+    let col = |mat: &Matrix, c0: usize, w: usize| sub(mat, 0, c0, mat.nrows(), w);
+    let (by, bp, bnew) = (col(&kbar.b, 0, q), col(&kbar.b, q, np), col(&kbar.b, q + np, lr));
+    let (dy, dp, dnew) = (col(&kbar.d, 0, q), col(&kbar.d, q, np), col(&kbar.d, q + np, lr));
+    let ap = Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
+    let bpr = Matrix::from_fn(np, lr, |i, j| if i + lr == np + j { 1.0 } else { 0.0 });
+    use preview_core::linalg::{block, hstack};
+    let a = block(&[&[&kbar.a, &bp], &[&zeros(np, nk), &ap]]);
+    let b = block(&[&[&by, &bnew], &[&zeros(np, q), &bpr]]);
+    let c = hstack(&[&kbar.c, &dp]);
+    let d = hstack(&[&dy, &dnew]);
+    StateSpace::new(a, b, c, d, kbar.domain).unwrap()
+}
+
+/// The H2 norm of a stable discrete system, √Tr(D'D + B'WoB) with Wo = A'WoA + C'C.
+pub fn h2_norm(sys: &StateSpace) -> f64 {
+    use preview_core::linalg::transpose;
+    assert!(spectral_radius(&sys.a).unwrap() < 1.0, "closed loop unstable");
+    let wo = preview_core::riccati::solve_stein(&sys.a, &(transpose(&sys.c) * &sys.c), "Wo").unwrap().x;
+    let t = transpose(&sys.d) * &sys.d + transpose(&sys.b) * wo * &sys.b;
+    (0..t.nrows()).map(|i| t[(i, i)]).sum::<f64>().sqrt()
+}
+
+/// ‖Fl(P, K)‖₂ for the efficient output-feedback design of `pr`, evaluated on the closed
+/// loop of the augmented plant (independent of both estimation DAREs).
+pub fn closed_loop_norm(pr: &PreviewProblem, kbar: &StateSpace) -> f64 {
+    let k = with_shift_register(kbar, pr.channels.y, pr.channels.r, pr.preview);
+    let p = augmented(pr).generalized_plant().unwrap();
+    h2_norm(&preview_core::regulator::closed_loop(&p, &k).unwrap())
+}
