@@ -52,6 +52,15 @@ fn runtime_outputs(k: &h2::PreviewController, inputs: &Matrix, q: usize) -> Matr
     out
 }
 
+/// The relative error of a norm, measured on its square against the larger of the
+/// brute-force value and 1e-5 of the size of G's output matrices (a problem whose optimal
+/// cost is zero, e.g. a square minimum-phase plant that tracks perfectly, has norms that
+/// are rounding noise of order √ε).
+fn norm_error(efficient: f64, brute: f64, pr: &PreviewProblem) -> f64 {
+    let scale = pr.g.c.norm_l2().powi(2) + pr.g.d.norm_l2().powi(2);
+    (efficient * efficient - brute * brute).abs() / (brute * brute).max(1e-5 * scale)
+}
+
 #[derive(Default)]
 struct Worst {
     norm: f64,
@@ -82,12 +91,12 @@ fn efficient_equals_brute_force_on_random_problems() {
             let e = rel(&design.full_information.gain(), &hstack(&[&brute.f2, &brute.f0]));
             assert!(e < 1e-8, "{label}: gain error {e:.2e}");
             worst.gain = worst.gain.max(e);
-            let e = rel_f(design.norm, brute.norm);
+            let e = norm_error(design.norm, brute.norm, &pr);
             assert!(e < 1e-8, "{label}: norm error {e:.2e}");
             worst.norm = worst.norm.max(e);
         } else {
             let brute = brute_of(&aug);
-            let e = rel_f(design.norm, brute.norm);
+            let e = norm_error(design.norm, brute.norm, &pr);
             assert!(e < 1e-8, "{label}: norm error {e:.2e}");
             worst.norm = worst.norm.max(e);
             let (q, lr) = (pr.channels.y, pr.channels.r);

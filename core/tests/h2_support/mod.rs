@@ -62,12 +62,12 @@ pub struct Shape {
 
 impl Shape {
     pub fn random(rng: &mut Rng, measured: bool) -> Self {
-        // z has more channels than u: with D12 square, Q − L'R⁻¹L = 0 and the riccati
-        // module's doubling iteration cannot leave X = 0 when G has unstable zeros (a
-        // known solver limitation reported to the riccati branch).
+        // z has more channels than u: with D12 square (Q − L'R⁻¹L = 0) the riccati
+        // module's solver fails on the brute-force DARE (4.4) of the augmented plant
+        // ("pencil not disconjugate"), although the efficient ng-sized one solves.
         let u = rng.int(1, 2);
         let z = rng.int(u + 1, 3);
-        // Likewise w has more channels than y (D21gw not square).
+        // Likewise w has more channels than y (D21gw not square), for the DARE (4.32).
         let y = if measured { rng.int(1, 2) } else { 0 };
         let w = if measured { rng.int(y + 1, 3) } else { rng.int(0, 2) };
         let ch = Channels { r: rng.int(1, 3), w, u, z, y };
