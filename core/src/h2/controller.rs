@@ -149,6 +149,10 @@ impl PreviewController {
 /// The controller as a running object (Fig. 4.1): IIR state ξ plus a ring buffer holding
 /// r(k−N) … r(k−1). [`ControllerRuntime::step`] allocates nothing and costs
 /// O((ng + nr)·(ng + nr + q + 2lr + m) + N·lr·m).
+///
+/// The ring buffer is stored twice over (slot s and s + N hold the same sample), so the
+/// window r(k−N) … r(k−1) is always one contiguous slice and the FIR part is m dot
+/// products of length N·lr.
 #[derive(Debug, Clone)]
 pub struct ControllerRuntime {
     n_state: usize,
@@ -159,8 +163,9 @@ pub struct ControllerRuntime {
     taps: usize,
     /// [A, B; C, D] row-major, (nξ + m) × (nξ + nζ).
     abcd: Vec<f64>,
-    /// FIR taps, tap-major, each m × lr block row-major.
+    /// F2p row-major (m × N·lr).
     fir: Vec<f64>,
+    /// 2·N·lr values: the window starts at `head·lr`.
     ring: Vec<f64>,
     head: usize,
     /// [ξ; ζ] scratch.
@@ -168,20 +173,30 @@ pub struct ControllerRuntime {
     next: Vec<f64>,
 }
 
+/// Σ aᵢbᵢ with four partial sums (lets the compiler vectorise the long FIR products).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for i in 0..4 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// The rows of `m` concatenated (row-major storage).
+fn row_major(m: &Matrix) -> Vec<f64> {
+    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
+}
+
 impl ControllerRuntime {
     fn new(k: &PreviewController) -> Self {
         let (n_state, m) = (k.a.nrows(), k.c.nrows());
         let n_zeta = k.b.ncols();
-        let top = hstack(&[&k.a, &k.b]);
-        let bottom = hstack(&[&k.c, &k.d]);
-        let abcd_m = vstack(&[&top, &bottom]);
-        let cols = n_state + n_zeta;
-        let abcd = (0..n_state + m).flat_map(|i| (0..cols).map(move |j| (i, j))).map(|(i, j)| abcd_m[(i, j)]).collect();
+        let abcd = row_major(&vstack(&[&hstack(&[&k.a, &k.b]), &hstack(&[&k.c, &k.d])]));
         let (lr, taps) = (k.previewed, k.preview);
-        let fir = (0..taps)
-            .flat_map(|t| (0..m).flat_map(move |a| (0..lr).map(move |i| (t, a, i))))
-            .map(|(t, a, i)| k.fir[(a, t * lr + i)])
-            .collect();
         ControllerRuntime {
             n_state,
             n_zeta,
@@ -190,10 +205,10 @@ impl ControllerRuntime {
             lr,
             taps,
             abcd,
-            fir,
-            ring: vec![0.0; taps * lr],
+            fir: row_major(&k.fir),
+            ring: vec![0.0; 2 * taps * lr],
             head: 0,
-            xz: vec![0.0; cols],
+            xz: vec![0.0; n_state + n_zeta],
             next: vec![0.0; n_state + m],
         }
     }
@@ -220,35 +235,28 @@ impl ControllerRuntime {
                 ));
             }
         }
+        let np = self.taps * lr;
+        let window = &self.ring[self.head * lr..self.head * lr + np];
         // ζ = [y; r(k−N); r(k); v] after ξ in `xz`.
         let (zy, rest) = self.xz[ns..].split_at_mut(q);
         zy.copy_from_slice(y);
         let (z_old, rest) = rest.split_at_mut(lr);
         let (z_new, z_v) = rest.split_at_mut(lr);
         z_new.copy_from_slice(r_newest);
-        if self.taps == 0 {
-            z_old.copy_from_slice(r_newest);
-        } else {
-            z_old.copy_from_slice(&self.ring[self.head * lr..(self.head + 1) * lr]);
-        }
-        z_v.fill(0.0);
-        let block = m * lr;
-        let order = (self.head..self.taps).chain(0..self.head);
-        for (t, slot) in order.enumerate() {
-            let r = &self.ring[slot * lr..(slot + 1) * lr];
-            let f = &self.fir[t * block..(t + 1) * block];
-            for (a, va) in z_v.iter_mut().enumerate() {
-                *va += f[a * lr..(a + 1) * lr].iter().zip(r).map(|(x, y)| x * y).sum::<f64>();
-            }
+        z_old.copy_from_slice(if self.taps == 0 { r_newest } else { &window[..lr] });
+        for (a, va) in z_v.iter_mut().enumerate() {
+            *va = dot(&self.fir[a * np..(a + 1) * np], window);
         }
         let cols = ns + self.n_zeta;
         for (i, out) in self.next.iter_mut().enumerate() {
-            *out = self.abcd[i * cols..(i + 1) * cols].iter().zip(&self.xz).map(|(x, y)| x * y).sum();
+            *out = dot(&self.abcd[i * cols..(i + 1) * cols], &self.xz);
         }
         u.copy_from_slice(&self.next[ns..]);
         self.xz[..ns].copy_from_slice(&self.next[..ns]);
         if self.taps > 0 {
-            self.ring[self.head * lr..(self.head + 1) * lr].copy_from_slice(r_newest);
+            let (h, n) = (self.head * lr, np);
+            self.ring[h..h + lr].copy_from_slice(r_newest);
+            self.ring[h + n..h + n + lr].copy_from_slice(r_newest);
             self.head = (self.head + 1) % self.taps;
         }
         Ok(())
