@@ -62,12 +62,12 @@ pub struct Shape {
 
 impl Shape {
     pub fn random(rng: &mut Rng, measured: bool) -> Self {
-        // z has more channels than u: with D12 square, Q − L'R⁻¹L = 0 and the riccati
-        // module's doubling iteration cannot leave X = 0 when G has unstable zeros (a
-        // known solver limitation reported to the riccati branch).
+        // z has more channels than u: with D12 square (Q − L'R⁻¹L = 0) the riccati
+        // module's solver fails on the brute-force DARE (4.4) of the augmented plant
+        // ("pencil not disconjugate"), although the efficient ng-sized one solves.
         let u = rng.int(1, 2);
         let z = rng.int(u + 1, 3);
-        // Likewise w has more channels than y (D21gw not square).
+        // Likewise w has more channels than y (D21gw not square), for the DARE (4.32).
         let y = if measured { rng.int(1, 2) } else { 0 };
         let w = if measured { rng.int(y + 1, 3) } else { rng.int(0, 2) };
         let ch = Channels { r: rng.int(1, 3), w, u, z, y };
@@ -288,4 +288,38 @@ pub fn with_unit(first: &StateSpace) -> StateSpace {
     d[(0, 0)] = first.d[(0, 0)];
     d[(1, 1)] = 1.0;
     StateSpace::new(first.a.clone(), b, c, d, first.domain).unwrap()
+}
+
+/// K̄ of (4.42) (inputs [y; r(k−N); …; r(k)]) as a controller on [y; r(k)]: its shift
+/// register r(k−N) … r(k−1) becomes N·lr extra states.
+pub fn with_shift_register(kbar: &StateSpace, q: usize, lr: usize, n: usize) -> StateSpace {
+    let (nk, np) = (kbar.order(), n * lr);
+    let col = |mat: &Matrix, c0: usize, w: usize| sub(mat, 0, c0, mat.nrows(), w);
+    let (by, bp, bnew) = (col(&kbar.b, 0, q), col(&kbar.b, q, np), col(&kbar.b, q + np, lr));
+    let (dy, dp, dnew) = (col(&kbar.d, 0, q), col(&kbar.d, q, np), col(&kbar.d, q + np, lr));
+    let ap = Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
+    let bpr = Matrix::from_fn(np, lr, |i, j| if i + lr == np + j { 1.0 } else { 0.0 });
+    use preview_core::linalg::{block, hstack};
+    let a = block(&[&[&kbar.a, &bp], &[&zeros(np, nk), &ap]]);
+    let b = block(&[&[&by, &bnew], &[&zeros(np, q), &bpr]]);
+    let c = hstack(&[&kbar.c, &dp]);
+    let d = hstack(&[&dy, &dnew]);
+    StateSpace::new(a, b, c, d, kbar.domain).unwrap()
+}
+
+/// The H2 norm of a stable discrete system, √Tr(D'D + B'WoB) with Wo = A'WoA + C'C.
+pub fn h2_norm(sys: &StateSpace) -> f64 {
+    use preview_core::linalg::transpose;
+    assert!(spectral_radius(&sys.a).unwrap() < 1.0, "closed loop unstable");
+    let wo = preview_core::riccati::solve_stein(&sys.a, &(transpose(&sys.c) * &sys.c), "Wo").unwrap().x;
+    let t = transpose(&sys.d) * &sys.d + transpose(&sys.b) * wo * &sys.b;
+    (0..t.nrows()).map(|i| t[(i, i)]).sum::<f64>().sqrt()
+}
+
+/// ‖Fl(P, K)‖₂ for the efficient output-feedback design of `pr`, evaluated on the closed
+/// loop of the augmented plant (independent of both estimation DAREs).
+pub fn closed_loop_norm(pr: &PreviewProblem, kbar: &StateSpace) -> f64 {
+    let k = with_shift_register(kbar, pr.channels.y, pr.channels.r, pr.preview);
+    let p = augmented(pr).generalized_plant().unwrap();
+    h2_norm(&preview_core::regulator::closed_loop(&p, &k).unwrap())
 }
