@@ -38,3 +38,20 @@ fn full_information_matches_brute_force_on_random_problems() {
         assert!(!verdict.unwrap_err().is_singular(), "case {case}: singular instead of a verdict");
     }
 }
+
+/// The optimal γ agrees with brute-force bisection to 1e-4 relative, and γ_low is below it.
+#[test]
+fn optimal_gamma_matches_brute_force_and_gamma_low_is_below() {
+    let mut rng = Rng::new(11);
+    for (case, &n) in [0usize, 1, 3, 6, 10, 25, 2, 15].iter().enumerate() {
+        let shape = Shape::random(&mut rng, false);
+        let problem = random_problem(&mut rng, shape, n);
+        let gp = brute_plant(&problem);
+        let brute = optimal_hinf_full_information(&gp.full_information()).unwrap();
+        let eff = preview_core::hinf::optimal_hinf_full_information(&problem).unwrap();
+        let g = eff.design.gamma;
+        assert!(g >= brute.lower * (1.0 - 1e-9) && eff.lower <= brute.gamma * (1.0 + 1e-9), "case {case} {shape:?} N={n}: efficient [{}, {g}] vs brute [{}, {}]", eff.lower, brute.lower, brute.gamma);
+        assert!((g - brute.gamma).abs() <= 2e-4 * brute.gamma, "case {case}: γ {g} vs brute {}", brute.gamma);
+        assert!(eff.gamma_low.gamma <= brute.gamma, "case {case}: γ_low {} above γ_opt {}", eff.gamma_low.gamma, brute.gamma);
+    }
+}

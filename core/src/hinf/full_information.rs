@@ -9,7 +9,7 @@
 //! L̄ = L̄(N)β(N)' − R̄·Σ_j W(j)T2(j)'β(j)'. With β(j) of Lemma 6.10 this is one backward
 //! sweep over the steps, O(N) plant-sized products ([`gain`]).
 
-use super::reduction::{DareData, Recursion, SingularStep, Sizes, WeightData, final_dare, weight_data, zero_preview_dare};
+use super::reduction::{DareData, Recursion, SingularStep, Sizes, WeightData, ZeroPreviewPlant, final_dare, weight_data};
 use crate::error::{Error, Result, RiccatiFailure};
 use crate::linalg::{Lu, Matrix, hstack, spectral_radius, sub, symmetric_eigenvalues, symmetrize, zeros};
 use crate::preview::{PlantPartitions, PreviewProblem};
@@ -130,7 +130,7 @@ pub fn existence(data: &PreviewData, rec: &mut Recursion, n: usize) -> Result<st
     }
     let (s, gamma) = (data.sizes, rec.gamma);
     let dare = if n == 0 {
-        zero_preview_dare(&data.parts, &data.wr, s, gamma)
+        ZeroPreviewPlant::new(&data.parts, &data.wr, s).dare(s, gamma)
     } else {
         final_dare(&rec.heads[n - 1], &rec.steps[n - 1], &data.wr, s, gamma)
     };

@@ -1,10 +1,18 @@
 //! Efficient H∞ preview synthesis (thesis chapters 6–7): the recursive reduction of the
 //! full-information DARE to a plant-sized one ([`reduction`], Lemmas 6.3–6.8), the
 //! full-information existence test and controller ([`full_information`], Lemmas
-//! 6.9–6.12, Algorithm 6.1).
+//! 6.9–6.12, Algorithm 6.1), the lower bound γ_low ([`bounds`], Lemma 7.5) and the
+//! optimal-γ search with point-set failures stepped around ([`gamma`], §7.3).
 
+pub mod bounds;
 pub mod full_information;
+pub mod gamma;
 pub mod reduction;
 
+pub use bounds::{GammaLow, gamma_low};
 pub use full_information::{Existence, Failure, PreviewData, existence, gain, l_bar};
+pub use gamma::{
+    FullInformationDesign, GAMMA_RELATIVE_TOLERANCE, OptimalFullInformation, PointSetFailure, hinf_full_information,
+    optimal_hinf_full_information,
+};
 pub use reduction::{KERNEL_CONDITION_LIMIT, Recursion, SingularStep, Sizes};

@@ -221,22 +221,39 @@ pub fn final_dare(head: &Head, step: &Step, wr: &WeightData, s: Sizes, gamma: f6
     DareData { a, b, q, r, l }
 }
 
-/// The DARE of the preview problem for N = 0 (no shift register; r reaches G through
-/// Wr): state [x_g; x_r], `A = [Ag, B1gr Cr; 0, Ar]`, `B = [B1gr Dr, B1gw, B2g; Br, 0, 0]`,
-/// `C1 = [C1g, D11gr Cr]`, `D1 = [D11gr Dr, D11gw, D12]`, as in (6.1).
-pub fn zero_preview_dare(p: &PlantPartitions, wr: &WeightData, s: Sizes, gamma: f64) -> DareData {
-    let (ng, nr) = (s.ng, wr.a.nrows());
-    let a = block(&[&[&p.ag, &(&p.b1gr * &wr.c)], &[&zeros(nr, ng), &wr.a]]);
-    let b = block(&[
-        &[&(&p.b1gr * &wr.d), &p.b1gw, &p.b2g],
-        &[&wr.b, &zeros(nr, s.lw), &zeros(nr, s.m)],
-    ]);
-    let c1 = hstack(&[&p.c1g, &(&p.d11gr * &wr.c)]);
-    let d1 = hstack(&[&(&p.d11gr * &wr.d), &p.d11gw, &p.d12]);
-    let q = c1.transpose() * &c1;
-    let l = d1.transpose() * &c1;
-    let r = d1.transpose() * &d1 - gamma_block(s.lr + s.lw, s.m, gamma);
-    DareData { a, b, q, r, l }
+/// The plant of the preview problem for N = 0 (no shift register; r reaches G through
+/// Wr): state [x_g; x_r], inputs `[η_r, w, u]`, output z,
+/// `A = [Ag, B1gr Cr; 0, Ar]`, `B = [B1gr Dr, B1gw, B2g; Br, 0, 0]`,
+/// `C1 = [C1g, D11gr Cr]`, `D1 = [D11gr Dr, D11gw, D12]`.
+#[derive(Debug, Clone)]
+pub struct ZeroPreviewPlant {
+    pub a: Matrix,
+    pub b: Matrix,
+    pub c1: Matrix,
+    pub d1: Matrix,
+}
+
+impl ZeroPreviewPlant {
+    pub fn new(p: &PlantPartitions, wr: &WeightData, s: Sizes) -> Self {
+        let (ng, nr) = (s.ng, wr.a.nrows());
+        let a = block(&[&[&p.ag, &(&p.b1gr * &wr.c)], &[&zeros(nr, ng), &wr.a]]);
+        let b = block(&[
+            &[&(&p.b1gr * &wr.d), &p.b1gw, &p.b2g],
+            &[&wr.b, &zeros(nr, s.lw), &zeros(nr, s.m)],
+        ]);
+        let c1 = hstack(&[&p.c1g, &(&p.d11gr * &wr.c)]);
+        let d1 = hstack(&[&(&p.d11gr * &wr.d), &p.d11gw, &p.d12]);
+        ZeroPreviewPlant { a, b, c1, d1 }
+    }
+
+    /// The data of the full-information DARE (6.1) of this plant at level γ:
+    /// `Q = C1'C1`, `L = D1'C1`, `R = D1'D1 − diag(γ²I, 0)`.
+    pub fn dare(&self, s: Sizes, gamma: f64) -> DareData {
+        let q = self.c1.transpose() * &self.c1;
+        let l = self.d1.transpose() * &self.c1;
+        let r = self.d1.transpose() * &self.d1 - gamma_block(s.lr + s.lw, s.m, gamma);
+        DareData { a: self.a.clone(), b: self.b.clone(), q, r, l }
+    }
 }
 
 /// The N-independent recursion at one γ (Lemma 6.7, 6.10, 6.12): for every step j the

@@ -1,0 +1,93 @@
+//! The thesis' published H∞ results, reproduced by the efficient full-information
+//! synthesis: §1.2 (γ_opt = cz^−N) and Table 8.1's H∞ column.
+
+use preview_core::hinf::optimal_hinf_full_information;
+use preview_core::linalg::{Lu, Matrix, eye, from_row_slice, hstack, vstack, zeros};
+use preview_core::lti::{StateSpace, TimeDomain};
+use preview_core::preview::{Channels, PreviewProblem};
+
+/// The plant `[r, u] → z` as a preview problem with Wr = 1 and no w, y.
+fn problem(a: Matrix, b: Matrix, c: Matrix, d: Matrix, ts: f64, n: usize) -> PreviewProblem {
+    let domain = TimeDomain::Discrete { ts };
+    let z = c.nrows();
+    let g = StateSpace::new(a, b, c, d, domain).unwrap();
+    let wr = StateSpace::gain(eye(1), domain);
+    PreviewProblem::new(g, Channels { r: 1, w: 0, u: 1, z, y: 0 }, wr, n).unwrap()
+}
+
+/// §1.2: G = (Z − cz)/(Z − 0.5), e = Φr − G·u, z = [e; 1e-5·u], Wr = 1: γ_opt = cz^−N.
+#[test]
+fn siso_example_gamma_is_cz_to_the_minus_n() {
+    let cz = 1.05;
+    for n in [0usize, 1, 5, 20, 60] {
+        // G = 1 + (0.5 − cz)/(Z − 0.5): x⁺ = 0.5x + u, G·u = (0.5 − cz)x + u.
+        let a = from_row_slice(1, 1, &[0.5]);
+        let b = from_row_slice(1, 2, &[0.0, 1.0]);
+        let c = from_row_slice(2, 1, &[-(0.5 - cz), 0.0]);
+        let d = from_row_slice(2, 2, &[1.0, -1.0, 0.0, 1e-5]);
+        let opt = optimal_hinf_full_information(&problem(a, b, c, d, 1.0, n)).unwrap();
+        let expected = cz.powi(-(n as i32));
+        let g = opt.design.gamma;
+        assert!((g - expected).abs() <= 2e-4 * expected, "N = {n}: γ_opt = {g}, expected cz^-N = {expected}");
+        assert!(opt.gamma_low.gamma <= g, "N = {n}: γ_low {} above γ_opt {g}", opt.gamma_low.gamma);
+    }
+}
+
+/// The exact Tustin discretisation at `ts` of 101/(s(s² + 2s + 101)) (thesis (8.1)),
+/// realised as an integrator after the second-order lag: state (position, velocity,
+/// acceleration).
+fn example_plant(ts: f64) -> (Matrix, Matrix, Matrix, Matrix) {
+    let a = from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -101.0, -2.0]);
+    let b = from_row_slice(3, 1, &[0.0, 0.0, 101.0]);
+    let c = from_row_slice(1, 3, &[1.0, 0.0, 0.0]);
+    let half = faer::Scale(0.5 * ts) * &a;
+    let lu = Lu::new(&(eye(3) - &half), "I − A·Ts/2").unwrap();
+    let ad = lu.solve(&(eye(3) + &half));
+    let bd = faer::Scale(ts) * lu.solve(&b);
+    let cd = lu.solve_right(&c);
+    let dd = faer::Scale(0.5 * ts) * (&cd * &b);
+    (ad, bd, cd, dd)
+}
+
+/// Table 8.1, We = 1000: z = [We(Φr − zg); u]; γ_opt = 1000.0 for N = 30, 50, 200.
+#[test]
+fn table_8_1_static_error_weight() {
+    let (ad, bd, cd, dd) = example_plant(0.001);
+    let we = 1000.0;
+    for n in [30usize, 50, 200] {
+        let b = hstack(&[&zeros(3, 1), &bd]);
+        let c = vstack(&[&(faer::Scale(-we) * &cd), &zeros(1, 3)]);
+        let d = from_row_slice(2, 2, &[we, -we * dd[(0, 0)], 0.0, 1.0]);
+        let opt = optimal_hinf_full_information(&problem(ad.clone(), b, c, d, 0.001, n)).unwrap();
+        let g = opt.design.gamma;
+        assert!((g - 1000.0).abs() < 0.05, "N = {n}: γ_opt = {g}, Table 8.1 prints 1000.0");
+        assert!(opt.gamma_low.gamma <= g && opt.gamma_low.gamma > 999.95, "γ_low = {}", opt.gamma_low.gamma);
+    }
+}
+
+/// Table 8.1, We = 100/(1 − Z): the thesis prints γ_opt = 1536.3, 1330.2, 1326.2 for
+/// N = 30, 50, 200.
+///
+/// N = 30 is reproduced (brute force on the augmented plant gives γ_opt ∈ [1536.13,
+/// 1536.24]); our efficient value lies up to 3e-4 above it, because near γ_opt the
+/// reduced DARE's solution is ~1e10 and nearly rank one and the Riccati solver rejects
+/// it as inaccurate (a conservative verdict). N = 50 and 200 are *not* reproducible
+/// with the exact Tustin plant: for any N, γ_opt ≥ sup_θ σ̄((I − P_u)G_d) = 1331.74
+/// (Lemma 7.5; here the supremum is 1/√(|G|² + |We|⁻²) at θ ≈ 0.065), and brute force
+/// at N = 50 agrees (γ_opt ∈ [1331.65, 1331.75]). The printed 1330.2 and 1326.2 lie below
+/// that bound; we check that γ_opt reaches the bound, as Conjecture 7.1 predicts.
+#[test]
+fn table_8_1_integrating_error_weight() {
+    let (ad, bd, cd, dd) = example_plant(0.001);
+    for (n, expected, tolerance) in [(30usize, 1536.3, 3e-4), (50, 1331.74, 1e-4), (200, 1331.74, 1e-4)] {
+        // x_e⁺ = x_e + e, e = r(k−N) − zg, z1 = −100 x_e (We = −100/(Z − 1)), z2 = u.
+        let a = vstack(&[&hstack(&[&ad, &zeros(3, 1)]), &hstack(&[&(-&cd), &eye(1)])]);
+        let b = vstack(&[&hstack(&[&zeros(3, 1), &bd]), &from_row_slice(1, 2, &[1.0, -dd[(0, 0)]])]);
+        let c = from_row_slice(2, 4, &[0.0, 0.0, 0.0, -100.0, 0.0, 0.0, 0.0, 0.0]);
+        let d = from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0]);
+        let opt = optimal_hinf_full_information(&problem(a, b, c, d, 0.001, n)).unwrap();
+        let g = opt.design.gamma;
+        assert!((g - expected).abs() < tolerance * expected, "N = {n}: γ_opt = {g}, expected {expected}");
+        assert!(opt.gamma_low.gamma <= g && (opt.gamma_low.gamma - 1331.74).abs() < 0.01, "γ_low = {}", opt.gamma_low.gamma);
+    }
+}
