@@ -25,6 +25,14 @@ pub enum Failure {
     NotFeasible { max_eigenvalue: f64 },
     /// Condition 2 of Lemma 6.9 fails: Ag − B2g(D12'D12 + B2g'XggB2g)⁻¹(…) is not stable.
     NotStabilising { spectral_radius: f64 },
+    /// The estimation DARE (6.76) has no stabilising solution.
+    FilterRiccati(RiccatiFailure),
+    /// Yg ≥ 0 fails.
+    FilterNotNonnegative { min_eigenvalue: f64 },
+    /// S̄g1 − S̄g2 S̄g3⁻¹ S̄g2' < 0 fails for (6.76).
+    FilterNotFeasible { max_eigenvalue: f64 },
+    /// ρ(Xgg·Yg) < γ² fails (Algorithm 6.2, step 5).
+    Coupling { spectral_radius: f64, gamma_squared: f64 },
     /// A reduction step or the reduced DARE is singular at this γ (a point-set failure,
     /// §7.3): the verdict is unknown, try a nearby γ.
     Singular { detail: String },
@@ -48,6 +56,16 @@ impl std::fmt::Display for Failure {
                 f,
                 "condition 2 of Lemma 6.9 fails (spectral radius {spectral_radius:.6e}): X would not be non-negative"
             ),
+            Failure::FilterRiccati(e) => write!(f, "the estimation DARE (6.76) has no stabilising solution: {e}"),
+            Failure::FilterNotNonnegative { min_eigenvalue } => {
+                write!(f, "Yg ≥ 0 fails for (6.76) (smallest eigenvalue {min_eigenvalue:.6e})")
+            }
+            Failure::FilterNotFeasible { max_eigenvalue } => {
+                write!(f, "the feasibility condition of (6.76) fails (largest eigenvalue {max_eigenvalue:.6e})")
+            }
+            Failure::Coupling { spectral_radius, gamma_squared } => {
+                write!(f, "ρ(Xgg·Yg) = {spectral_radius:.6e} is not below γ² = {gamma_squared:.6e}")
+            }
             Failure::Singular { detail } => write!(f, "{detail}"),
         }
     }

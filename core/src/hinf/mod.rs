@@ -7,6 +7,7 @@
 pub mod bounds;
 pub mod full_information;
 pub mod gamma;
+pub mod output_feedback;
 pub mod reduction;
 
 pub use bounds::{GammaLow, gamma_low};
@@ -14,5 +15,9 @@ pub use full_information::{Existence, Failure, PreviewData, existence, gain, l_b
 pub use gamma::{
     FullInformationDesign, GAMMA_RELATIVE_TOLERANCE, OptimalFullInformation, PointSetFailure, hinf_full_information,
     optimal_hinf_full_information,
+};
+pub use output_feedback::{
+    Estimation, OutputFeedbackExistence, check_output_feedback_assumptions, estimation, low_order_controller,
+    output_feedback_existence,
 };
 pub use reduction::{KERNEL_CONDITION_LIMIT, Recursion, SingularStep, Sizes};

@@ -65,7 +65,7 @@ pub fn closed_loop_full_information(p: &GeneralizedPlant, gain: &FullInformation
 /// With ỹ = y − D22 u the D22 = 0 plant's measurement, u = K0 ỹ closes to
 /// `A = A0 − B0 D22 Δ⁻¹ C0`, `B = B0 (I + D22 D0)⁻¹`, `C = Δ⁻¹ C0`, `D = Δ⁻¹ D0` with
 /// Δ = I + D0 D22. Fails when Δ is singular.
-pub(super) fn absorb_d22(k0: StateSpace, d22: &Matrix) -> Result<StateSpace> {
+pub(crate) fn absorb_d22(k0: StateSpace, d22: &Matrix) -> Result<StateSpace> {
     if crate::linalg::max_abs(d22) == 0.0 {
         return Ok(k0);
     }

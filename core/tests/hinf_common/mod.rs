@@ -54,7 +54,8 @@ impl Shape {
         Shape {
             ng: 1 + rng.below(3),
             lr: 1 + rng.below(2),
-            lw: if output_feedback { 1 + rng.below(2) } else { rng.below(2) },
+            // With output feedback lw > q, so that w cannot be reconstructed from y (Yg ≠ 0).
+            lw: if output_feedback { 2 } else { rng.below(2) },
             m,
             p: m + 1 + rng.below(2),
             q: if output_feedback { 1 } else { 0 },
@@ -119,4 +120,15 @@ pub fn relative_difference(a: &Matrix, b: &Matrix) -> f64 {
 
 pub fn zero(r: usize, c: usize) -> Matrix {
     zeros(r, c)
+}
+
+/// C(zI − A)⁻¹B + D at the complex point `z`.
+pub fn response(s: &StateSpace, z: preview_core::linalg::c64) -> faer::Mat<preview_core::linalg::c64> {
+    use faer::linalg::solvers::Solve;
+    use preview_core::linalg::c64;
+    let cplx = |m: &Matrix| faer::Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
+    let n = s.order();
+    let pencil = faer::Mat::from_fn(n, n, |i, j| if i == j { z } else { c64::new(0.0, 0.0) }) - cplx(&s.a);
+    let x = pencil.partial_piv_lu().solve(cplx(&s.b));
+    cplx(&s.c) * x + cplx(&s.d)
 }

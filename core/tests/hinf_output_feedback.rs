@@ -1,0 +1,59 @@
+//! The efficient H∞ output-feedback synthesis (Algorithm 6.2, low-order controller
+//! (6.79)) against the brute-force central controller on the augmented plant.
+
+mod hinf_common;
+
+use hinf_common::{Rng, Shape, brute_plant, random_problem, response};
+use preview_core::hinf::{PreviewData, Recursion, check_output_feedback_assumptions, low_order_controller, output_feedback_existence};
+use preview_core::linalg::c64;
+use preview_core::regulator::{hinf_output_feedback, optimal_hinf_output_feedback};
+
+/// Verdicts at (1 ± 1e-3)·γ_opt agree with brute force, and the low-order controller,
+/// fed by the delayed r(k−N) … r(k), has the brute-force central controller's transfer
+/// function from [y; r(k)].
+#[test]
+fn output_feedback_matches_brute_force_on_random_problems() {
+    let mut rng = Rng::new(23);
+    for (case, &n) in [0usize, 1, 2, 4, 7, 12, 20, 3].iter().enumerate() {
+        let shape = Shape::random(&mut rng, true);
+        let problem = random_problem(&mut rng, shape, n);
+        let gp = brute_plant(&problem);
+        let opt = optimal_hinf_output_feedback(&gp).unwrap();
+        let data = PreviewData::new(&problem).unwrap();
+        check_output_feedback_assumptions(&problem, &data).unwrap();
+        let above = opt.gamma * (1.0 + 1e-3);
+        let below = opt.lower * (1.0 - 1e-3);
+        let mut rec = Recursion::new(&data.parts, data.sizes, above);
+        let e = output_feedback_existence(&data, &mut rec, n)
+            .unwrap()
+            .unwrap_or_else(|f| panic!("case {case} {shape:?} N={n}: {f} above γ_opt = {}", opt.gamma));
+        let kbar = low_order_controller(&problem, &data, &rec, &e, n).unwrap();
+        assert_eq!(kbar.order(), shape.ng + shape.nr);
+        let brute = hinf_output_feedback(&gp, above).unwrap().unwrap();
+        let (q, lr) = (shape.q, shape.lr);
+        for &(re, im) in &[(0.6, 0.8), (-0.28, 0.96), (1.5, 0.3), (0.0, -1.0)] {
+            let z = c64::new(re, im);
+            let kb = response(&kbar, z);
+            let kf = response(&brute.controller, z);
+            let scale = 1.0 + kf.norm_max();
+            for u in 0..shape.m {
+                for j in 0..q {
+                    let d = (kb[(u, j)] - kf[(u, j)]).norm();
+                    assert!(d < 1e-6 * scale, "case {case} N={n}: y-column differs by {d:.2e} at {z}");
+                }
+                for j in 0..lr {
+                    // r(k−N+i) is column q + i·lr + j, delayed by z^−(N−i).
+                    let mut sum = kb[(u, q + n * lr + j)];
+                    for i in 0..n {
+                        sum += kb[(u, q + i * lr + j)] / z.powi((n - i) as i32);
+                    }
+                    let d = (sum - kf[(u, q + j)]).norm();
+                    assert!(d < 1e-6 * scale, "case {case} N={n}: r-column differs by {d:.2e} at {z}");
+                }
+            }
+        }
+        let mut rec = Recursion::new(&data.parts, data.sizes, below);
+        let verdict = output_feedback_existence(&data, &mut rec, n).unwrap();
+        assert!(verdict.is_err(), "case {case} {shape:?} N={n}: feasible below γ_opt = {}", opt.lower);
+    }
+}
