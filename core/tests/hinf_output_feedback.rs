@@ -57,3 +57,22 @@ fn output_feedback_matches_brute_force_on_random_problems() {
         assert!(verdict.is_err(), "case {case} {shape:?} N={n}: feasible below γ_opt = {}", opt.lower);
     }
 }
+
+/// The optimal output-feedback γ agrees with brute-force bisection to 1e-4 relative,
+/// above γ_low, and brute force accepts the returned controller's level.
+#[test]
+fn optimal_output_feedback_gamma_matches_brute_force() {
+    let mut rng = Rng::new(31);
+    for (case, &n) in [0usize, 2, 5, 9, 16].iter().enumerate() {
+        let shape = Shape::random(&mut rng, true);
+        let problem = random_problem(&mut rng, shape, n);
+        let gp = brute_plant(&problem);
+        let brute = optimal_hinf_output_feedback(&gp).unwrap();
+        let eff = preview_core::hinf::optimal_hinf_output_feedback(&problem).unwrap();
+        let g = eff.design.gamma;
+        assert!(g >= brute.lower * (1.0 - 1e-9) && eff.lower <= brute.gamma * (1.0 + 1e-9), "case {case} {shape:?} N={n}: [{}, {g}] vs brute [{}, {}]", eff.lower, brute.lower, brute.gamma);
+        assert!((g - brute.gamma).abs() <= 2e-4 * brute.gamma, "case {case}: γ {g} vs brute {}", brute.gamma);
+        assert!(eff.gamma_low.gamma <= g);
+        assert_eq!(eff.design.controller.inputs(), shape.q + (n + 1) * shape.lr);
+    }
+}

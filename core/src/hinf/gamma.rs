@@ -12,8 +12,10 @@
 
 use super::bounds::{GammaLow, gamma_low};
 use super::full_information::{Existence, Failure, PreviewData, existence, gain};
+use super::output_feedback::{OutputFeedbackExistence, check_output_feedback_assumptions, low_order_controller, output_feedback_existence};
 use super::reduction::Recursion;
 use crate::error::{Error, Result};
+use crate::lti::StateSpace;
 use crate::preview::PreviewProblem;
 use crate::regulator::FullInformationGain;
 
@@ -60,55 +62,110 @@ pub struct OptimalFullInformation {
     pub stepped_around: Vec<PointSetFailure>,
 }
 
-/// One existence test at γ (or beside it when γ is on the point set).
-struct Trial {
-    gamma: f64,
-    outcome: std::result::Result<(Recursion, Existence), Failure>,
+/// The outcome of one existence test: the level it was decided at and its verdict.
+type Trial<T> = (f64, std::result::Result<T, Failure>);
+
+/// A γ search's bookkeeping.
+struct Log {
+    trials: usize,
+    stepped_around: Vec<PointSetFailure>,
 }
 
-/// The existence test of Lemma 6.9 at `gamma`, stepping aside on point-set failures.
-fn trial(data: &PreviewData, gamma: f64, log: &mut Vec<PointSetFailure>, trials: &mut usize) -> Result<Trial> {
+/// The existence test `test` at `gamma`, stepping aside on point-set failures.
+fn trial<T>(gamma: f64, test: &mut impl FnMut(f64) -> Result<std::result::Result<T, Failure>>, log: &mut Log) -> Result<Trial<T>> {
     let mut level = gamma;
     let mut offsets = ASIDE.iter();
     loop {
-        *trials += 1;
-        let mut rec = Recursion::new(&data.parts, data.sizes, level);
-        match existence(data, &mut rec, data.n)? {
-            Ok(e) => return Ok(Trial { gamma: level, outcome: Ok((rec, e)) }),
+        log.trials += 1;
+        match test(level)? {
             Err(f) if f.is_singular() => {
-                log.push(PointSetFailure { gamma: level, detail: f.to_string() });
+                log.stepped_around.push(PointSetFailure { gamma: level, detail: f.to_string() });
                 match offsets.next() {
                     Some(d) => level = gamma * (1.0 + d),
-                    None => return Ok(Trial { gamma, outcome: Err(f) }),
+                    None => return Ok((gamma, Err(f))),
                 }
             }
-            Err(f) => return Ok(Trial { gamma: level, outcome: Err(f) }),
+            verdict => return Ok((level, verdict)),
         }
     }
 }
 
-/// The design from a feasible trial.
-fn design(data: &PreviewData, t: Trial, log: &[PointSetFailure]) -> Result<FullInformationDesign> {
-    let (rec, e) = t.outcome.map_err(|f| Error::numerical("H∞ full-information design", f.to_string()))?;
+/// The smallest feasible level to [`GAMMA_RELATIVE_TOLERANCE`], bisecting up from the
+/// lower bound `low`: `(γ, design, lower end, log)`.
+fn search<T>(low: f64, mut test: impl FnMut(f64) -> Result<std::result::Result<T, Failure>>) -> Result<(f64, T, f64, Log)> {
+    let mut log = Log { trials: 0, stepped_around: Vec::new() };
+    let mut lo = low;
+    // First just above γ_low: with long preview and no w the optimum is often there
+    // (Conjecture 7.1), and then one trial settles it to 1e-6.
+    let mut hi = if lo > 0.0 { lo * (1.0 + 1e-6) } else { 1.0 };
+    let (mut gamma, mut best) = loop {
+        match trial(hi, &mut test, &mut log)? {
+            (g, Ok(t)) => break (g, t),
+            (g, Err(why)) if log.trials > MAX_DOUBLINGS => {
+                return Err(Error::numerical(
+                    "H∞ γ search",
+                    format!("no feasible γ up to {g:.3e} ({why}); the problem data may be badly scaled"),
+                ));
+            }
+            (g, Err(_)) => {
+                lo = lo.max(g);
+                hi = if lo > 0.0 { 2.0 * lo } else { 2.0 * hi };
+            }
+        }
+    };
+    while gamma - lo > GAMMA_RELATIVE_TOLERANCE * gamma && gamma > f64::MIN_POSITIVE {
+        let mid = if lo > 0.0 && gamma > 4.0 * lo {
+            (lo * gamma).sqrt()
+        } else if lo > 0.0 {
+            0.5 * (lo + gamma)
+        } else {
+            0.25 * gamma
+        };
+        match trial(mid, &mut test, &mut log)? {
+            (g, Ok(t)) => {
+                gamma = g;
+                best = t;
+            }
+            (g, Err(_)) => lo = lo.max(g),
+        }
+    }
+    Ok((gamma, best, lo, log))
+}
+
+/// The full-information existence test at γ, keeping the recursion for the gain.
+fn full_information_test(data: &PreviewData) -> impl FnMut(f64) -> Result<std::result::Result<(Recursion, Existence), Failure>> + '_ {
+    move |gamma| {
+        let mut rec = Recursion::new(&data.parts, data.sizes, gamma);
+        Ok(existence(data, &mut rec, data.n)?.map(|e| (rec, e)))
+    }
+}
+
+/// The full-information design from a feasible test.
+fn full_information_design(data: &PreviewData, gamma: f64, (rec, e): (Recursion, Existence), log: &Log) -> Result<FullInformationDesign> {
     let gain = gain(data, &rec, &e, data.n)?;
-    Ok(FullInformationDesign { gamma: t.gamma, existence: e, gain, stepped_around: log.to_vec() })
+    Ok(FullInformationDesign { gamma, existence: e, gain, stepped_around: log.stepped_around.clone() })
+}
+
+/// γ must be a positive finite number.
+fn validate_gamma(gamma: f64) -> Result<()> {
+    if gamma.is_finite() && gamma > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::input("gamma", format!("γ = {gamma} is not a positive number"), "give a level γ > 0, or null for the optimum"))
+    }
 }
 
 /// The H∞ full-information preview controller at level `gamma` (Algorithm 6.1). When
 /// γ is not achievable the error is [`Error::GammaTooLow`] with the optimal level.
 pub fn hinf_full_information(problem: &PreviewProblem, gamma: f64) -> Result<FullInformationDesign> {
-    if !(gamma.is_finite() && gamma > 0.0) {
-        return Err(Error::input("gamma", format!("γ = {gamma} is not a positive number"), "give a level γ > 0, or null for the optimum"));
-    }
+    validate_gamma(gamma)?;
     let data = PreviewData::new(problem)?;
-    let (mut log, mut trials) = (Vec::new(), 0);
-    let t = trial(&data, gamma, &mut log, &mut trials)?;
-    match &t.outcome {
-        Ok(_) => design(&data, t, &log),
-        Err(why) => {
-            let detail = why.to_string();
-            let achievable = optimal_for(&data)?.design.gamma;
-            Err(Error::GammaTooLow { gamma, achievable: Some(achievable), detail })
+    let mut log = Log { trials: 0, stepped_around: Vec::new() };
+    match trial(gamma, &mut full_information_test(&data), &mut log)? {
+        (g, Ok(found)) => full_information_design(&data, g, found, &log),
+        (_, Err(why)) => {
+            let achievable = optimal_full_information_for(&data)?.design.gamma;
+            Err(Error::GammaTooLow { gamma, achievable: Some(achievable), detail: why.to_string() })
         }
     }
 }
@@ -116,44 +173,93 @@ pub fn hinf_full_information(problem: &PreviewProblem, gamma: f64) -> Result<Ful
 /// The H∞-optimal full-information preview controller, γ_opt to a relative
 /// [`GAMMA_RELATIVE_TOLERANCE`].
 pub fn optimal_hinf_full_information(problem: &PreviewProblem) -> Result<OptimalFullInformation> {
-    optimal_for(&PreviewData::new(problem)?)
+    optimal_full_information_for(&PreviewData::new(problem)?)
 }
 
-fn optimal_for(data: &PreviewData) -> Result<OptimalFullInformation> {
+fn optimal_full_information_for(data: &PreviewData) -> Result<OptimalFullInformation> {
     let low = gamma_low(data)?;
-    let (mut log, mut trials) = (Vec::new(), 0);
-    let mut lo = low.gamma;
-    // First just above γ_low: with long preview and no w the optimum is often there
-    // (Conjecture 7.1), and then one trial settles it to 1e-6.
-    let mut hi = if lo > 0.0 { lo * (1.0 + 1e-6) } else { 1.0 };
-    let mut best = loop {
-        let t = trial(data, hi, &mut log, &mut trials)?;
-        if t.outcome.is_ok() {
-            break t;
-        }
-        if trials > MAX_DOUBLINGS {
-            return Err(Error::numerical(
-                "H∞ γ search",
-                format!("no feasible γ up to {hi:.3e}; the problem data may be badly scaled"),
-            ));
-        }
-        lo = lo.max(hi);
-        hi = if lo > 0.0 { 2.0 * lo } else { 2.0 * hi };
-    };
-    hi = best.gamma;
-    while hi - lo > GAMMA_RELATIVE_TOLERANCE * hi {
-        let mid = if lo > 0.0 && hi > 4.0 * lo { (lo * hi).sqrt() } else if lo > 0.0 { 0.5 * (lo + hi) } else { 0.25 * hi };
-        let t = trial(data, mid, &mut log, &mut trials)?;
-        if t.outcome.is_ok() {
-            hi = t.gamma;
-            best = t;
-        } else {
-            lo = lo.max(t.gamma);
-        }
-        if hi <= f64::MIN_POSITIVE {
-            break;
+    let (gamma, found, lower, log) = search(low.gamma, full_information_test(data))?;
+    let design = full_information_design(data, gamma, found, &log)?;
+    Ok(OptimalFullInformation { design, lower, gamma_low: low, trials: log.trials, stepped_around: log.stepped_around })
+}
+
+/// The low-order output-feedback controller at one level.
+#[derive(Debug, Clone)]
+pub struct OutputFeedbackDesign {
+    /// The level the design was computed at: ‖T[η_r; w]→z‖∞ < γ.
+    pub gamma: f64,
+    pub existence: OutputFeedbackExistence,
+    /// K̄ of (6.79): state [x̂_g; x̂_r], inputs `[y; r(k−N); …; r(k)]`, output u.
+    pub controller: StateSpace,
+    /// Levels stepped around before this one was reached.
+    pub stepped_around: Vec<PointSetFailure>,
+}
+
+/// The optimal output-feedback design.
+#[derive(Debug, Clone)]
+pub struct OptimalOutputFeedback {
+    pub design: OutputFeedbackDesign,
+    /// The largest level found infeasible (or γ_low): γ_opt ∈ [lower, design.gamma].
+    pub lower: f64,
+    /// γ_low of Lemma 7.5 (a bound for full information, hence for output feedback).
+    pub gamma_low: GammaLow,
+    pub trials: usize,
+    pub stepped_around: Vec<PointSetFailure>,
+}
+
+/// The output-feedback existence test (Algorithm 6.2) at γ, keeping the recursion.
+fn output_feedback_test(
+    data: &PreviewData,
+) -> impl FnMut(f64) -> Result<std::result::Result<(Recursion, OutputFeedbackExistence), Failure>> + '_ {
+    move |gamma| {
+        let mut rec = Recursion::new(&data.parts, data.sizes, gamma);
+        Ok(output_feedback_existence(data, &mut rec, data.n)?.map(|e| (rec, e)))
+    }
+}
+
+fn output_feedback_design(
+    problem: &PreviewProblem,
+    data: &PreviewData,
+    gamma: f64,
+    (rec, e): (Recursion, OutputFeedbackExistence),
+    log: &Log,
+) -> Result<OutputFeedbackDesign> {
+    let controller = low_order_controller(problem, data, &rec, &e, data.n)?;
+    Ok(OutputFeedbackDesign { gamma, existence: e, controller, stepped_around: log.stepped_around.clone() })
+}
+
+/// The checked data of an output-feedback problem ((A1)–(A6)).
+fn output_feedback_data(problem: &PreviewProblem) -> Result<PreviewData> {
+    let data = PreviewData::new(problem)?;
+    check_output_feedback_assumptions(problem, &data)?;
+    Ok(data)
+}
+
+/// The low-order H∞ output-feedback preview controller at level `gamma`
+/// (Algorithm 6.2, (6.79)). When γ is not achievable the error is
+/// [`Error::GammaTooLow`] with the optimal level.
+pub fn hinf_output_feedback(problem: &PreviewProblem, gamma: f64) -> Result<OutputFeedbackDesign> {
+    validate_gamma(gamma)?;
+    let data = output_feedback_data(problem)?;
+    let mut log = Log { trials: 0, stepped_around: Vec::new() };
+    match trial(gamma, &mut output_feedback_test(&data), &mut log)? {
+        (g, Ok(found)) => output_feedback_design(problem, &data, g, found, &log),
+        (_, Err(why)) => {
+            let achievable = optimal_output_feedback_for(problem, &data)?.design.gamma;
+            Err(Error::GammaTooLow { gamma, achievable: Some(achievable), detail: why.to_string() })
         }
     }
-    let design = design(data, best, &log)?;
-    Ok(OptimalFullInformation { design, lower: lo, gamma_low: low, trials, stepped_around: log })
+}
+
+/// The H∞-optimal low-order output-feedback preview controller, γ_opt to a relative
+/// [`GAMMA_RELATIVE_TOLERANCE`].
+pub fn optimal_hinf_output_feedback(problem: &PreviewProblem) -> Result<OptimalOutputFeedback> {
+    optimal_output_feedback_for(problem, &output_feedback_data(problem)?)
+}
+
+fn optimal_output_feedback_for(problem: &PreviewProblem, data: &PreviewData) -> Result<OptimalOutputFeedback> {
+    let low = gamma_low(data)?;
+    let (gamma, found, lower, log) = search(low.gamma, output_feedback_test(data))?;
+    let design = output_feedback_design(problem, data, gamma, found, &log)?;
+    Ok(OptimalOutputFeedback { design, lower, gamma_low: low, trials: log.trials, stepped_around: log.stepped_around })
 }

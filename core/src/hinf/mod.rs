@@ -2,7 +2,8 @@
 //! full-information DARE to a plant-sized one ([`reduction`], Lemmas 6.3–6.8), the
 //! full-information existence test and controller ([`full_information`], Lemmas
 //! 6.9–6.12, Algorithm 6.1), the lower bound γ_low ([`bounds`], Lemma 7.5) and the
-//! optimal-γ search with point-set failures stepped around ([`gamma`], §7.3).
+//! optimal-γ search with point-set failures stepped around ([`gamma`], §7.3), and output
+//! feedback with the low-order controller ([`output_feedback`], Algorithm 6.2, (6.79)).
 
 pub mod bounds;
 pub mod full_information;
@@ -13,8 +14,9 @@ pub mod reduction;
 pub use bounds::{GammaLow, gamma_low};
 pub use full_information::{Existence, Failure, PreviewData, existence, gain, l_bar};
 pub use gamma::{
-    FullInformationDesign, GAMMA_RELATIVE_TOLERANCE, OptimalFullInformation, PointSetFailure, hinf_full_information,
-    optimal_hinf_full_information,
+    FullInformationDesign, GAMMA_RELATIVE_TOLERANCE, OptimalFullInformation, OptimalOutputFeedback, OutputFeedbackDesign,
+    PointSetFailure, hinf_full_information, hinf_output_feedback, optimal_hinf_full_information,
+    optimal_hinf_output_feedback,
 };
 pub use output_feedback::{
     Estimation, OutputFeedbackExistence, check_output_feedback_assumptions, estimation, low_order_controller,
