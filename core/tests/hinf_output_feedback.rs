@@ -76,3 +76,41 @@ fn optimal_output_feedback_gamma_matches_brute_force() {
         assert_eq!(eff.design.controller.inputs(), shape.q + (n + 1) * shape.lr);
     }
 }
+
+/// Feedforward (§6.4, Lemma 6.15): no measurement y, a stable plant; the same routes with
+/// q = 0 give the brute-force γ_opt and controller (fed by r(k−N) … r(k) only).
+#[test]
+fn feedforward_matches_brute_force() {
+    let mut rng = Rng::new(41);
+    let mut done = 0;
+    for (case, &n) in [0usize, 3, 8, 1, 14, 6, 2, 10].iter().enumerate() {
+        let shape = Shape { q: 0, ..Shape::random(&mut rng, true) };
+        let problem = random_problem(&mut rng, shape, n);
+        if preview_core::linalg::spectral_radius(&problem.g.a).unwrap() >= 0.95 {
+            continue;
+        }
+        done += 1;
+        let gp = brute_plant(&problem);
+        let brute = optimal_hinf_output_feedback(&gp).unwrap();
+        let eff = preview_core::hinf::optimal_hinf_output_feedback(&problem).unwrap();
+        let g = eff.design.gamma;
+        assert!((g - brute.gamma).abs() <= 2e-4 * brute.gamma, "case {case} {shape:?} N={n}: γ {g} vs brute {}", brute.gamma);
+        let k = &eff.design.controller;
+        assert_eq!(k.inputs(), (n + 1) * shape.lr);
+        let kf = hinf_output_feedback(&gp, g * (1.0 + 1e-3)).unwrap().unwrap().controller;
+        let kb = preview_core::hinf::hinf_output_feedback(&problem, g * (1.0 + 1e-3)).unwrap().controller;
+        let z = c64::new(0.6, 0.8);
+        let (rb, rf) = (response(&kb, z), response(&kf, z));
+        for u in 0..shape.m {
+            for j in 0..shape.lr {
+                let mut sum = rb[(u, n * shape.lr + j)];
+                for i in 0..n {
+                    sum += rb[(u, i * shape.lr + j)] / z.powi((n - i) as i32);
+                }
+                let d = (sum - rf[(u, j)]).norm();
+                assert!(d < 1e-6 * (1.0 + rf.norm_max()), "case {case}: feedforward controller differs by {d:.2e}");
+            }
+        }
+    }
+    assert!(done >= 3, "too few stable random plants ({done})");
+}

@@ -263,3 +263,51 @@ fn optimal_output_feedback_for(problem: &PreviewProblem, data: &PreviewData) -> 
     let design = output_feedback_design(problem, data, gamma, found, &log)?;
     Ok(OptimalOutputFeedback { design, lower, gamma_low: low, trials: log.trials, stepped_around: log.stepped_around })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A synthetic existence test: feasible above `opt`, singular (point-set failure)
+    /// inside `hole`.
+    fn synthetic(opt: f64, hole: (f64, f64)) -> impl FnMut(f64) -> Result<std::result::Result<f64, Failure>> {
+        move |g| {
+            Ok(if g > hole.0 && g < hole.1 {
+                Err(Failure::Singular { detail: format!("synthetic point-set failure at {g}") })
+            } else if g >= opt {
+                Ok(g)
+            } else {
+                Err(Failure::NotFeasible { max_eigenvalue: opt - g })
+            })
+        }
+    }
+
+    #[test]
+    fn search_brackets_the_optimum_to_the_tolerance() {
+        let (gamma, found, lower, log) = search(0.5, synthetic(3.7, (0.0, 0.0))).unwrap();
+        assert!(gamma >= 3.7 && gamma - lower <= GAMMA_RELATIVE_TOLERANCE * gamma && lower < 3.7);
+        assert_eq!(found, gamma);
+        assert!(log.stepped_around.is_empty());
+    }
+
+    #[test]
+    fn point_set_failures_are_stepped_around_and_recorded() {
+        // The first trial, just above γ_low = 2, is on the point set; the level beside it
+        // is feasible.
+        let low = 2.0;
+        let first = low * (1.0 + 1e-6);
+        let hole = (first * (1.0 - 1e-9), first * (1.0 + 1e-9));
+        let (gamma, _, _, log) = search(low, synthetic(1.0, hole)).unwrap();
+        assert_eq!(log.stepped_around.len(), 1);
+        assert_eq!(log.stepped_around[0].gamma, first);
+        assert!(gamma > hole.1 || gamma < hole.0, "returned γ {gamma} lies on the point set");
+    }
+
+    #[test]
+    fn a_level_without_verdict_is_never_returned() {
+        // Everything near 3 is singular; the optimum 2.5 lies in the hole.
+        let (gamma, found, _, log) = search(1.0, synthetic(2.5, (2.4, 3.2))).unwrap();
+        assert!(gamma >= 3.2 && found == gamma, "γ {gamma}");
+        assert!(!log.stepped_around.is_empty());
+    }
+}
