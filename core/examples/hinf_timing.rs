@@ -1,0 +1,56 @@
+//! Informal timings of the efficient H∞ synthesis (run with
+//! `cargo run --release -p preview-core --example hinf_timing`): the existence test per γ
+//! and the whole optimal output-feedback design against N, on a plant of the size of the
+//! thesis' §1.3 example (ng = 4, lr = 3).
+
+use preview_core::hinf::{PreviewData, Recursion, existence, optimal_hinf_output_feedback, output_feedback_existence};
+use preview_core::linalg::{Matrix, eye};
+use preview_core::lti::{StateSpace, TimeDomain};
+use preview_core::preview::{Channels, PreviewProblem};
+use std::time::Instant;
+
+fn plant() -> (StateSpace, Channels) {
+    let ts = TimeDomain::Discrete { ts: 0.01 };
+    let (ng, lr, lw, m, p, q) = (4, 3, 2, 2, 4, 1);
+    let f = |i: usize, j: usize, s: f64| s * (((i * 7 + j * 13 + 3) % 11) as f64 / 5.0 - 1.0);
+    let a = Matrix::from_fn(ng, ng, |i, j| if i == j { 0.9 } else { f(i, j, 0.15) });
+    let b = Matrix::from_fn(ng, lr + lw + m, |i, j| f(i, j, 1.0));
+    let c = Matrix::from_fn(p + q, ng, |i, j| f(i + 3, j, 1.0));
+    let d = Matrix::from_fn(p + q, lr + lw + m, |i, j| {
+        let base = f(i, j + 2, 0.3);
+        match (i < p, j) {
+            (true, j) if j >= lr + lw => base + if i == j - lr - lw { 1.0 } else { 0.0 },
+            (false, j) if j >= lr + lw => 0.0,
+            (false, j) if j == lr => base + 1.0,
+            _ => base,
+        }
+    });
+    (StateSpace::new(a, b, c, d, ts).unwrap(), Channels { r: lr, w: lw, u: m, z: p, y: q })
+}
+
+fn main() {
+    let (g, ch) = plant();
+    println!("{:>6} {:>14} {:>14} {:>16} {:>10}", "N", "FI test [ms]", "OF test [ms]", "optimal OF [ms]", "γ_opt");
+    for n in [10usize, 100, 1000, 10000] {
+        let problem = PreviewProblem::new(g.clone(), ch, StateSpace::gain(eye(ch.r), g.domain), n).unwrap();
+        let data = PreviewData::new(&problem).unwrap();
+        let t0 = Instant::now();
+        let opt = optimal_hinf_output_feedback(&problem).unwrap();
+        let t_opt = t0.elapsed().as_secs_f64() * 1e3;
+        let gamma = opt.design.gamma * 1.01;
+        let reps = if n >= 10000 { 2 } else { 10 };
+        let t0 = Instant::now();
+        for _ in 0..reps {
+            let mut rec = Recursion::new(&data.parts, data.sizes, gamma);
+            assert!(existence(&data, &mut rec, n).unwrap().is_ok());
+        }
+        let t_fi = t0.elapsed().as_secs_f64() * 1e3 / reps as f64;
+        let t0 = Instant::now();
+        for _ in 0..reps {
+            let mut rec = Recursion::new(&data.parts, data.sizes, gamma);
+            assert!(output_feedback_existence(&data, &mut rec, n).unwrap().is_ok());
+        }
+        let t_of = t0.elapsed().as_secs_f64() * 1e3 / reps as f64;
+        println!("{n:>6} {t_fi:>14.2} {t_of:>14.2} {t_opt:>16.1} {:>10.5} ({} trials)", opt.design.gamma, opt.trials);
+    }
+}
