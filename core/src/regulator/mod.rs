@@ -30,8 +30,8 @@ mod h2;
 mod hinf;
 
 pub use assumptions::{
-    FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, RANK_TOLERANCE, UNIT_CIRCLE_TOLERANCE,
-    check_assumption, check_assumptions,
+    FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, RANK_TOLERANCE, UNIT_CIRCLE_TOLERANCE, check_assumption,
+    check_assumptions,
 };
 pub use connect::{closed_loop, closed_loop_full_information};
 pub(crate) use connect::absorb_d22;
@@ -40,7 +40,10 @@ pub use gamma::{
     optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 pub use h2::{H2FullInformation, H2OutputFeedback, h2_full_information, h2_output_feedback};
-pub use hinf::{HinfFullInformation, HinfOutputFeedback, Infeasibility, hinf_full_information, hinf_output_feedback};
+pub use hinf::{
+    HinfFullInformation, HinfOutputFeedback, Infeasibility, NONNEGATIVITY_TOLERANCE, hinf_full_information,
+    hinf_output_feedback,
+};
 
 use crate::error::{Error, Result};
 use crate::linalg::{Matrix, eye, sub, vstack, zeros};
