@@ -13,12 +13,16 @@ mod realize;
 mod simulate;
 #[cfg(test)]
 mod test_support;
+mod analysis;
+mod norms;
 mod tf;
 mod zpk;
 
 pub use connect::{FeedbackSign, append, feedback, lft, parallel, series, stack_inputs, stack_outputs};
 pub use discretise::DiscretisationMethod;
 pub use simulate::Simulation;
+pub use analysis::{Bode, BodeChannel, STABILITY_MARGIN, log_frequency_grid};
+pub use norms::HinfNorm;
 pub use tf::TransferFunction;
 pub use zpk::ZeroPoleGain;
 
