@@ -114,3 +114,39 @@ fn feedforward_matches_brute_force() {
     }
     assert!(done >= 3, "too few stable random plants ({done})");
 }
+
+/// K̄ behind a shift register that turns r(k) into [r(k−N); …; r(k)]: a controller on the
+/// brute-force plant's measurement [y; r(k)].
+fn with_shift_register(k: &preview_core::lti::StateSpace, q: usize, lr: usize, n: usize) -> preview_core::lti::StateSpace {
+    use preview_core::linalg::{block, sub, zeros};
+    let (nk, m, np) = (k.order(), k.outputs(), n * lr);
+    let ap = preview_core::linalg::Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
+    let bp = preview_core::linalg::Matrix::from_fn(np, lr, |i, j| if i + lr == np + j { 1.0 } else { 0.0 });
+    let (bky, bkp, bkr) = (sub(&k.b, 0, 0, nk, q), sub(&k.b, 0, q, nk, np), sub(&k.b, 0, q + np, nk, lr));
+    let (dky, dkp, dkr) = (sub(&k.d, 0, 0, m, q), sub(&k.d, 0, q, m, np), sub(&k.d, 0, q + np, m, lr));
+    let a = block(&[&[&k.a, &bkp], &[&zeros(np, nk), &ap]]);
+    let b = block(&[&[&bky, &bkr], &[&zeros(np, q), &bp]]);
+    let c = block(&[&[&k.c, &dkp]]);
+    let d = block(&[&[&dky, &dkr]]);
+    preview_core::lti::StateSpace::new(a, b, c, d, k.domain).unwrap()
+}
+
+/// The returned optimal low-order controller, connected to the augmented plant, gives a
+/// stable closed loop whose H∞ norm (lti::hinf_norm) is below the returned γ.
+#[test]
+fn optimal_controller_closed_loop_is_below_gamma() {
+    let mut rng = Rng::new(53);
+    for (case, &n) in [0usize, 3, 8, 15].iter().enumerate() {
+        let shape = Shape::random(&mut rng, true);
+        let problem = random_problem(&mut rng, shape, n);
+        let gp = brute_plant(&problem);
+        let opt = preview_core::hinf::optimal_hinf_output_feedback(&problem).unwrap();
+        let k = with_shift_register(&opt.design.controller, shape.q, shape.lr, n);
+        let cl = preview_core::regulator::closed_loop(&gp, &k).unwrap();
+        let rho = preview_core::linalg::spectral_radius(&cl.a).unwrap();
+        assert!(rho < 1.0, "case {case}: closed loop unstable (ρ = {rho})");
+        let norm = cl.hinf_norm(1e-6).unwrap().value;
+        assert!(norm < opt.design.gamma, "case {case} N={n}: ‖T‖∞ = {norm} ≥ γ = {}", opt.design.gamma);
+        assert!(norm > opt.lower * (1.0 - 1e-3), "case {case}: ‖T‖∞ = {norm} below the infeasible level {}", opt.lower);
+    }
+}
