@@ -3,7 +3,9 @@
 //! and the whole optimal output-feedback design against N, on a plant of the size of the
 //! thesis' §1.3 example (ng = 4, lr = 3).
 
-use preview_core::hinf::{PreviewData, Recursion, existence, optimal_hinf_output_feedback, output_feedback_existence};
+use preview_core::hinf::{
+    PreviewData, Recursion, existence, optimal_hinf_output_feedback, output_feedback_existence,
+};
 use preview_core::linalg::{Matrix, eye};
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::preview::{Channels, PreviewProblem};
@@ -25,14 +27,27 @@ fn plant() -> (StateSpace, Channels) {
             _ => base,
         }
     });
-    (StateSpace::new(a, b, c, d, ts).unwrap(), Channels { r: lr, w: lw, u: m, z: p, y: q })
+    (
+        StateSpace::new(a, b, c, d, ts).unwrap(),
+        Channels {
+            r: lr,
+            w: lw,
+            u: m,
+            z: p,
+            y: q,
+        },
+    )
 }
 
 fn main() {
     let (g, ch) = plant();
-    println!("{:>6} {:>14} {:>14} {:>16} {:>10}", "N", "FI test [ms]", "OF test [ms]", "optimal OF [ms]", "γ_opt");
+    println!(
+        "{:>6} {:>14} {:>14} {:>16} {:>10}",
+        "N", "FI test [ms]", "OF test [ms]", "optimal OF [ms]", "γ_opt"
+    );
     for n in [10usize, 100, 1000, 10000] {
-        let problem = PreviewProblem::new(g.clone(), ch, StateSpace::gain(eye(ch.r), g.domain), n).unwrap();
+        let problem =
+            PreviewProblem::new(g.clone(), ch, StateSpace::gain(eye(ch.r), g.domain), n).unwrap();
         let data = PreviewData::new(&problem).unwrap();
         let t0 = Instant::now();
         let opt = optimal_hinf_output_feedback(&problem).unwrap();
@@ -48,9 +63,16 @@ fn main() {
         let t0 = Instant::now();
         for _ in 0..reps {
             let mut rec = Recursion::new(&data.parts, data.sizes, gamma);
-            assert!(output_feedback_existence(&data, &mut rec, n).unwrap().is_ok());
+            assert!(
+                output_feedback_existence(&data, &mut rec, n)
+                    .unwrap()
+                    .is_ok()
+            );
         }
         let t_of = t0.elapsed().as_secs_f64() * 1e3 / reps as f64;
-        println!("{n:>6} {t_fi:>14.2} {t_of:>14.2} {t_opt:>16.1} {:>10.5} ({} trials)", opt.design.gamma, opt.trials);
+        println!(
+            "{n:>6} {t_fi:>14.2} {t_of:>14.2} {t_opt:>16.1} {:>10.5} ({} trials)",
+            opt.design.gamma, opt.trials
+        );
     }
 }

@@ -12,7 +12,19 @@ fn problem(a: Matrix, b: Matrix, c: Matrix, d: Matrix, ts: f64, n: usize) -> Pre
     let z = c.nrows();
     let g = StateSpace::new(a, b, c, d, domain).unwrap();
     let wr = StateSpace::gain(eye(1), domain);
-    PreviewProblem::new(g, Channels { r: 1, w: 0, u: 1, z, y: 0 }, wr, n).unwrap()
+    PreviewProblem::new(
+        g,
+        Channels {
+            r: 1,
+            w: 0,
+            u: 1,
+            z,
+            y: 0,
+        },
+        wr,
+        n,
+    )
+    .unwrap()
 }
 
 /// §1.2: G = (Z − cz)/(Z − 0.5), e = Φr − G·u, z = [e; 1e-5·u], Wr = 1: γ_opt = cz^−N.
@@ -28,8 +40,15 @@ fn siso_example_gamma_is_cz_to_the_minus_n() {
         let opt = optimal_hinf_full_information(&problem(a, b, c, d, 1.0, n)).unwrap();
         let expected = cz.powi(-(n as i32));
         let g = opt.design.gamma;
-        assert!((g - expected).abs() <= 2e-4 * expected, "N = {n}: γ_opt = {g}, expected cz^-N = {expected}");
-        assert!(opt.gamma_low.gamma <= g, "N = {n}: γ_low {} above γ_opt {g}", opt.gamma_low.gamma);
+        assert!(
+            (g - expected).abs() <= 2e-4 * expected,
+            "N = {n}: γ_opt = {g}, expected cz^-N = {expected}"
+        );
+        assert!(
+            opt.gamma_low.gamma <= g,
+            "N = {n}: γ_low {} above γ_opt {g}",
+            opt.gamma_low.gamma
+        );
     }
 }
 
@@ -60,8 +79,15 @@ fn table_8_1_static_error_weight() {
         let d = from_row_slice(2, 2, &[we, -we * dd[(0, 0)], 0.0, 1.0]);
         let opt = optimal_hinf_full_information(&problem(ad.clone(), b, c, d, 0.001, n)).unwrap();
         let g = opt.design.gamma;
-        assert!((g - 1000.0).abs() < 0.05, "N = {n}: γ_opt = {g}, Table 8.1 prints 1000.0");
-        assert!(opt.gamma_low.gamma <= g && opt.gamma_low.gamma > 999.95, "γ_low = {}", opt.gamma_low.gamma);
+        assert!(
+            (g - 1000.0).abs() < 0.05,
+            "N = {n}: γ_opt = {g}, Table 8.1 prints 1000.0"
+        );
+        assert!(
+            opt.gamma_low.gamma <= g && opt.gamma_low.gamma > 999.95,
+            "γ_low = {}",
+            opt.gamma_low.gamma
+        );
     }
 }
 
@@ -79,15 +105,29 @@ fn table_8_1_static_error_weight() {
 #[test]
 fn table_8_1_integrating_error_weight() {
     let (ad, bd, cd, dd) = example_plant(0.001);
-    for (n, expected, tolerance) in [(30usize, 1536.3, 3e-4), (50, 1331.74, 1e-4), (200, 1331.74, 1e-4)] {
+    for (n, expected, tolerance) in [
+        (30usize, 1536.3, 3e-4),
+        (50, 1331.74, 1e-4),
+        (200, 1331.74, 1e-4),
+    ] {
         // x_e⁺ = x_e + e, e = r(k−N) − zg, z1 = −100 x_e (We = −100/(Z − 1)), z2 = u.
         let a = vstack(&[&hstack(&[&ad, &zeros(3, 1)]), &hstack(&[&(-&cd), &eye(1)])]);
-        let b = vstack(&[&hstack(&[&zeros(3, 1), &bd]), &from_row_slice(1, 2, &[1.0, -dd[(0, 0)]])]);
+        let b = vstack(&[
+            &hstack(&[&zeros(3, 1), &bd]),
+            &from_row_slice(1, 2, &[1.0, -dd[(0, 0)]]),
+        ]);
         let c = from_row_slice(2, 4, &[0.0, 0.0, 0.0, -100.0, 0.0, 0.0, 0.0, 0.0]);
         let d = from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0]);
         let opt = optimal_hinf_full_information(&problem(a, b, c, d, 0.001, n)).unwrap();
         let g = opt.design.gamma;
-        assert!((g - expected).abs() < tolerance * expected, "N = {n}: γ_opt = {g}, expected {expected}");
-        assert!(opt.gamma_low.gamma <= g && (opt.gamma_low.gamma - 1331.74).abs() < 0.01, "γ_low = {}", opt.gamma_low.gamma);
+        assert!(
+            (g - expected).abs() < tolerance * expected,
+            "N = {n}: γ_opt = {g}, expected {expected}"
+        );
+        assert!(
+            opt.gamma_low.gamma <= g && (opt.gamma_low.gamma - 1331.74).abs() < 0.01,
+            "γ_low = {}",
+            opt.gamma_low.gamma
+        );
     }
 }

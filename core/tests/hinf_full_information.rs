@@ -23,19 +23,36 @@ fn full_information_matches_brute_force_on_random_problems() {
         let above = opt.gamma * (1.0 + 1e-3);
         let below = opt.lower * (1.0 - 1e-3);
         let mut rec = Recursion::new(&data.parts, data.sizes, above);
-        let e = existence(&data, &mut rec, n).unwrap().unwrap_or_else(|f| panic!("case {case} {shape:?} N={n}: {f} at γ above γ_opt"));
+        let e = existence(&data, &mut rec, n)
+            .unwrap()
+            .unwrap_or_else(|f| panic!("case {case} {shape:?} N={n}: {f} at γ above γ_opt"));
         let brute = hinf_full_information(&gp, above).unwrap().unwrap();
         let k = gain(&data, &rec, &e, n).unwrap();
         let ng = shape.ng;
         let xgg = sub(&brute.x, 0, 0, ng, ng);
-        assert!(relative_difference(&e.xgg, &xgg) < 1e-6, "case {case} N={n}: Xgg {:?} vs {:?}", e.xgg, xgg);
+        assert!(
+            relative_difference(&e.xgg, &xgg) < 1e-6,
+            "case {case} N={n}: Xgg {:?} vs {:?}",
+            e.xgg,
+            xgg
+        );
         let dx = relative_difference(&k.fx, &brute.gain.fx);
         let dw = relative_difference(&k.fw, &brute.gain.fw);
-        assert!(dx < 1e-6 && dw < 1e-6, "case {case} {shape:?} N={n}: gain differs by {dx:.2e}, {dw:.2e}");
+        assert!(
+            dx < 1e-6 && dw < 1e-6,
+            "case {case} {shape:?} N={n}: gain differs by {dx:.2e}, {dw:.2e}"
+        );
         let mut rec = Recursion::new(&data.parts, data.sizes, below);
         let verdict = existence(&data, &mut rec, n).unwrap();
-        assert!(verdict.is_err(), "case {case} {shape:?} N={n}: feasible at γ below γ_opt = {}", opt.lower);
-        assert!(!verdict.unwrap_err().is_singular(), "case {case}: singular instead of a verdict");
+        assert!(
+            verdict.is_err(),
+            "case {case} {shape:?} N={n}: feasible at γ below γ_opt = {}",
+            opt.lower
+        );
+        assert!(
+            !verdict.unwrap_err().is_singular(),
+            "case {case}: singular instead of a verdict"
+        );
     }
 }
 
@@ -50,8 +67,23 @@ fn optimal_gamma_matches_brute_force_and_gamma_low_is_below() {
         let brute = optimal_hinf_full_information(&gp.full_information()).unwrap();
         let eff = preview_core::hinf::optimal_hinf_full_information(&problem).unwrap();
         let g = eff.design.gamma;
-        assert!(g >= brute.lower * (1.0 - 1e-9) && eff.lower <= brute.gamma * (1.0 + 1e-9), "case {case} {shape:?} N={n}: efficient [{}, {g}] vs brute [{}, {}]", eff.lower, brute.lower, brute.gamma);
-        assert!((g - brute.gamma).abs() <= 2e-4 * brute.gamma, "case {case}: γ {g} vs brute {}", brute.gamma);
-        assert!(eff.gamma_low.gamma <= brute.gamma, "case {case}: γ_low {} above γ_opt {}", eff.gamma_low.gamma, brute.gamma);
+        assert!(
+            g >= brute.lower * (1.0 - 1e-9) && eff.lower <= brute.gamma * (1.0 + 1e-9),
+            "case {case} {shape:?} N={n}: efficient [{}, {g}] vs brute [{}, {}]",
+            eff.lower,
+            brute.lower,
+            brute.gamma
+        );
+        assert!(
+            (g - brute.gamma).abs() <= 2e-4 * brute.gamma,
+            "case {case}: γ {g} vs brute {}",
+            brute.gamma
+        );
+        assert!(
+            eff.gamma_low.gamma <= brute.gamma,
+            "case {case}: γ_low {} above γ_opt {}",
+            eff.gamma_low.gamma,
+            brute.gamma
+        );
     }
 }

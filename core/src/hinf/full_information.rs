@@ -9,11 +9,17 @@
 //! L̄ = L̄(N)β(N)' − R̄·Σ_j W(j)T2(j)'β(j)'. With β(j) of Lemma 6.10 this is one backward
 //! sweep over the steps, O(N) plant-sized products ([`gain`]).
 
-use super::reduction::{DareData, Recursion, SingularStep, Sizes, WeightData, ZeroPreviewPlant, final_dare, weight_data};
+use super::reduction::{
+    DareData, Recursion, SingularStep, Sizes, WeightData, ZeroPreviewPlant, final_dare, weight_data,
+};
 use crate::error::{Error, Result, RiccatiFailure};
-use crate::linalg::{Lu, Matrix, hstack, spectral_radius, sub, symmetric_eigenvalues, symmetrize, zeros};
+use crate::linalg::{
+    Lu, Matrix, hstack, spectral_radius, sub, symmetric_eigenvalues, symmetrize, zeros,
+};
 use crate::preview::{PlantPartitions, PreviewProblem};
-use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, FullInformationGain, GeneralizedPlant, check_assumptions};
+use crate::regulator::{
+    FULL_INFORMATION_ASSUMPTIONS, FullInformationGain, GeneralizedPlant, check_assumptions,
+};
 use crate::riccati::{Dare, DareSolution};
 
 /// Why the efficient full-information test rejects a level γ.
@@ -32,7 +38,10 @@ pub enum Failure {
     /// S̄g1 − S̄g2 S̄g3⁻¹ S̄g2' < 0 fails for (6.76).
     FilterNotFeasible { max_eigenvalue: f64 },
     /// ρ(Xgg·Yg) < γ² fails (Algorithm 6.2, step 5).
-    Coupling { spectral_radius: f64, gamma_squared: f64 },
+    Coupling {
+        spectral_radius: f64,
+        gamma_squared: f64,
+    },
     /// A reduction step or the reduced DARE is singular at this γ (a point-set failure,
     /// §7.3): the verdict is unknown, try a nearby γ.
     Singular { detail: String },
@@ -48,23 +57,44 @@ impl Failure {
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Failure::Riccati(e) => write!(f, "the reduced full-information DARE (6.59) has no stabilising solution: {e}"),
+            Failure::Riccati(e) => write!(
+                f,
+                "the reduced full-information DARE (6.59) has no stabilising solution: {e}"
+            ),
             Failure::NotFeasible { max_eigenvalue } => {
-                write!(f, "∇ < 0 (6.4) fails (largest eigenvalue {max_eigenvalue:.6e})")
+                write!(
+                    f,
+                    "∇ < 0 (6.4) fails (largest eigenvalue {max_eigenvalue:.6e})"
+                )
             }
             Failure::NotStabilising { spectral_radius } => write!(
                 f,
                 "condition 2 of Lemma 6.9 fails (spectral radius {spectral_radius:.6e}): X would not be non-negative"
             ),
-            Failure::FilterRiccati(e) => write!(f, "the estimation DARE (6.76) has no stabilising solution: {e}"),
+            Failure::FilterRiccati(e) => write!(
+                f,
+                "the estimation DARE (6.76) has no stabilising solution: {e}"
+            ),
             Failure::FilterNotNonnegative { min_eigenvalue } => {
-                write!(f, "Yg ≥ 0 fails for (6.76) (smallest eigenvalue {min_eigenvalue:.6e})")
+                write!(
+                    f,
+                    "Yg ≥ 0 fails for (6.76) (smallest eigenvalue {min_eigenvalue:.6e})"
+                )
             }
             Failure::FilterNotFeasible { max_eigenvalue } => {
-                write!(f, "the feasibility condition of (6.76) fails (largest eigenvalue {max_eigenvalue:.6e})")
+                write!(
+                    f,
+                    "the feasibility condition of (6.76) fails (largest eigenvalue {max_eigenvalue:.6e})"
+                )
             }
-            Failure::Coupling { spectral_radius, gamma_squared } => {
-                write!(f, "ρ(Xgg·Yg) = {spectral_radius:.6e} is not below γ² = {gamma_squared:.6e}")
+            Failure::Coupling {
+                spectral_radius,
+                gamma_squared,
+            } => {
+                write!(
+                    f,
+                    "ρ(Xgg·Yg) = {spectral_radius:.6e} is not below γ² = {gamma_squared:.6e}"
+                )
             }
             Failure::Singular { detail } => write!(f, "{detail}"),
         }
@@ -73,7 +103,9 @@ impl std::fmt::Display for Failure {
 
 impl From<SingularStep> for Failure {
     fn from(s: SingularStep) -> Self {
-        Failure::Singular { detail: s.to_string() }
+        Failure::Singular {
+            detail: s.to_string(),
+        }
     }
 }
 
@@ -92,10 +124,23 @@ impl PreviewData {
     /// and Wr are stable and not driven by u).
     pub fn new(problem: &PreviewProblem) -> Result<Self> {
         let parts = problem.partitions();
-        check_assumptions(&plant_with_previewable_disturbance(&parts, problem)?, &FULL_INFORMATION_ASSUMPTIONS)?;
+        check_assumptions(
+            &plant_with_previewable_disturbance(&parts, problem)?,
+            &FULL_INFORMATION_ASSUMPTIONS,
+        )?;
         let ch = problem.channels;
-        let sizes = Sizes { ng: problem.g.order(), lr: ch.r, lw: ch.w, m: ch.u };
-        Ok(PreviewData { parts, sizes, wr: weight_data(&problem.wr)?, n: problem.preview })
+        let sizes = Sizes {
+            ng: problem.g.order(),
+            lr: ch.r,
+            lw: ch.w,
+            m: ch.u,
+        };
+        Ok(PreviewData {
+            parts,
+            sizes,
+            wr: weight_data(&problem.wr)?,
+            n: problem.preview,
+        })
     }
 
     /// The order ng + nr of the reduced DARE.
@@ -110,7 +155,10 @@ impl PreviewData {
 }
 
 /// G as a generalised plant with exogenous input `[r, w]`, for the assumption checks.
-fn plant_with_previewable_disturbance(p: &PlantPartitions, problem: &PreviewProblem) -> Result<GeneralizedPlant> {
+fn plant_with_previewable_disturbance(
+    p: &PlantPartitions,
+    problem: &PreviewProblem,
+) -> Result<GeneralizedPlant> {
     GeneralizedPlant::from_blocks(
         p.ag.clone(),
         hstack(&[&p.b1gr, &p.b1gw]),
@@ -142,7 +190,11 @@ pub struct Existence {
 
 /// The existence test of Lemma 6.9 at the recursion's γ for preview N = `n`, extending
 /// `rec` as needed (steps 2–6 of Algorithm 6.1).
-pub fn existence(data: &PreviewData, rec: &mut Recursion, n: usize) -> Result<std::result::Result<Existence, Failure>> {
+pub fn existence(
+    data: &PreviewData,
+    rec: &mut Recursion,
+    n: usize,
+) -> Result<std::result::Result<Existence, Failure>> {
     if let Err(s) = rec.extend_to(n) {
         return Ok(Err(s.into()));
     }
@@ -158,9 +210,16 @@ pub fn existence(data: &PreviewData, rec: &mut Recursion, n: usize) -> Result<st
     };
     let nabla = match sol.nabla(s.lr + s.lw) {
         Ok(nabla) => nabla,
-        Err(e) => return Ok(Err(Failure::Singular { detail: e.to_string() })),
+        Err(e) => {
+            return Ok(Err(Failure::Singular {
+                detail: e.to_string(),
+            }));
+        }
     };
-    let max_eigenvalue = symmetric_eigenvalues(&nabla)?.last().copied().unwrap_or(f64::NEG_INFINITY);
+    let max_eigenvalue = symmetric_eigenvalues(&nabla)?
+        .last()
+        .copied()
+        .unwrap_or(f64::NEG_INFINITY);
     if max_eigenvalue >= 0.0 {
         return Ok(Err(Failure::NotFeasible { max_eigenvalue }));
     }
@@ -170,14 +229,26 @@ pub fn existence(data: &PreviewData, rec: &mut Recursion, n: usize) -> Result<st
     let l2 = p.d12.transpose() * &p.c1g + p.b2g.transpose() * &xgg * &p.ag;
     let r3_lu = match Lu::new(&r3, "D12'D12 + B2g'XggB2g in Lemma 6.9") {
         Ok(lu) => lu,
-        Err(e) => return Ok(Err(Failure::Singular { detail: e.to_string() })),
+        Err(e) => {
+            return Ok(Err(Failure::Singular {
+                detail: e.to_string(),
+            }));
+        }
     };
     let closed = &p.ag - &p.b2g * r3_lu.solve(&l2);
     let rho = spectral_radius(&closed)?;
     if rho >= 1.0 {
-        return Ok(Err(Failure::NotStabilising { spectral_radius: rho }));
+        return Ok(Err(Failure::NotStabilising {
+            spectral_radius: rho,
+        }));
     }
-    Ok(Ok(Existence { gamma, reduced: sol, nabla, xgg, spectral_radius: rho }))
+    Ok(Ok(Existence {
+        gamma,
+        reduced: sol,
+        nabla,
+        xgg,
+        spectral_radius: rho,
+    }))
 }
 
 /// Xgg = Ψgg(N) + β̂g(N)·X(N)ξξ·β̂g(N)' (6.73).
@@ -191,10 +262,20 @@ fn xgg(x_reduced: &Matrix, beta_g: &Matrix, psi_gg: &Matrix, ng: usize) -> Matri
 /// The stabilising solution of the reduced DARE; a singular R (a point-set failure) is
 /// told apart from a DARE without stabilising solution.
 fn solve(d: &DareData) -> std::result::Result<DareSolution, Failure> {
-    match (Dare { a: &d.a, b: &d.b, q: &d.q, r: &d.r, l: &d.l }).solve("reduced H∞ full-information DARE (6.59)") {
+    match (Dare {
+        a: &d.a,
+        b: &d.b,
+        q: &d.q,
+        r: &d.r,
+        l: &d.l,
+    })
+    .solve("reduced H∞ full-information DARE (6.59)")
+    {
         Ok(sol) => Ok(sol),
         Err(Error::Riccati { failure, .. }) => Err(Failure::Riccati(failure)),
-        Err(other) => Err(Failure::Singular { detail: other.to_string() }),
+        Err(other) => Err(Failure::Singular {
+            detail: other.to_string(),
+        }),
     }
 }
 
@@ -218,17 +299,26 @@ pub fn l_bar(data: &PreviewData, rec: &Recursion, e: &Existence, n: usize) -> Ma
         let (t21, t22) = (sub(&st.t2, 0, 0, ng, lr), sub(&st.t2, ng, 0, lr, lr));
         let rw = &r_wu * &st.w;
         let col = &acc * t12.transpose() - &rw * t22.transpose();
-        out.as_mut().submatrix_mut(0, ng + i * lr, k, lr).copy_from(&col);
+        out.as_mut()
+            .submatrix_mut(0, ng + i * lr, k, lr)
+            .copy_from(&col);
         acc = &acc * t11.transpose() - &rw * t21.transpose();
     }
     out.as_mut().submatrix_mut(0, 0, k, ng).copy_from(&acc);
-    out.as_mut().submatrix_mut(0, ng + n * lr, k, nr).copy_from(sub(lb, 0, ng, k, nr));
+    out.as_mut()
+        .submatrix_mut(0, ng + n * lr, k, nr)
+        .copy_from(sub(lb, 0, ng, k, nr));
     out
 }
 
 /// The full-information controller (6.5), u = −R̄3⁻¹(L̄2 x + R̄2 [η_r; w]) with
 /// x = [x_g; x_p; x_r] (step 7 of Algorithm 6.1).
-pub fn gain(data: &PreviewData, rec: &Recursion, e: &Existence, n: usize) -> Result<FullInformationGain> {
+pub fn gain(
+    data: &PreviewData,
+    rec: &Recursion,
+    e: &Existence,
+    n: usize,
+) -> Result<FullInformationGain> {
     let s = data.sizes;
     let l = s.lr + s.lw;
     let lb = l_bar(data, rec, e, n);

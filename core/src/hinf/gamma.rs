@@ -12,7 +12,10 @@
 
 use super::bounds::{GammaLow, gamma_low};
 use super::full_information::{Existence, Failure, PreviewData, existence, gain};
-use super::output_feedback::{OutputFeedbackExistence, check_output_feedback_assumptions, low_order_controller, output_feedback_existence};
+use super::output_feedback::{
+    OutputFeedbackExistence, check_output_feedback_assumptions, low_order_controller,
+    output_feedback_existence,
+};
 use super::reduction::Recursion;
 use crate::error::{Error, Result};
 use crate::lti::StateSpace;
@@ -72,14 +75,21 @@ struct Log {
 }
 
 /// The existence test `test` at `gamma`, stepping aside on point-set failures.
-fn trial<T>(gamma: f64, test: &mut impl FnMut(f64) -> Result<std::result::Result<T, Failure>>, log: &mut Log) -> Result<Trial<T>> {
+fn trial<T>(
+    gamma: f64,
+    test: &mut impl FnMut(f64) -> Result<std::result::Result<T, Failure>>,
+    log: &mut Log,
+) -> Result<Trial<T>> {
     let mut level = gamma;
     let mut offsets = ASIDE.iter();
     loop {
         log.trials += 1;
         match test(level)? {
             Err(f) if f.is_singular() => {
-                log.stepped_around.push(PointSetFailure { gamma: level, detail: f.to_string() });
+                log.stepped_around.push(PointSetFailure {
+                    gamma: level,
+                    detail: f.to_string(),
+                });
                 match offsets.next() {
                     Some(d) => level = gamma * (1.0 + d),
                     None => return Ok((gamma, Err(f))),
@@ -92,8 +102,14 @@ fn trial<T>(gamma: f64, test: &mut impl FnMut(f64) -> Result<std::result::Result
 
 /// The smallest feasible level to [`GAMMA_RELATIVE_TOLERANCE`], bisecting up from the
 /// lower bound `low`: `(γ, design, lower end, log)`.
-fn search<T>(low: f64, mut test: impl FnMut(f64) -> Result<std::result::Result<T, Failure>>) -> Result<(f64, T, f64, Log)> {
-    let mut log = Log { trials: 0, stepped_around: Vec::new() };
+fn search<T>(
+    low: f64,
+    mut test: impl FnMut(f64) -> Result<std::result::Result<T, Failure>>,
+) -> Result<(f64, T, f64, Log)> {
+    let mut log = Log {
+        trials: 0,
+        stepped_around: Vec::new(),
+    };
     let mut lo = low;
     // First just above γ_low: with long preview and no w the optimum is often there
     // (Conjecture 7.1), and then one trial settles it to 1e-6.
@@ -104,7 +120,9 @@ fn search<T>(low: f64, mut test: impl FnMut(f64) -> Result<std::result::Result<T
             (g, Err(why)) if log.trials > MAX_DOUBLINGS => {
                 return Err(Error::numerical(
                     "H∞ γ search",
-                    format!("no feasible γ up to {g:.3e} ({why}); the problem data may be badly scaled"),
+                    format!(
+                        "no feasible γ up to {g:.3e} ({why}); the problem data may be badly scaled"
+                    ),
                 ));
             }
             (g, Err(_)) => {
@@ -133,7 +151,9 @@ fn search<T>(low: f64, mut test: impl FnMut(f64) -> Result<std::result::Result<T
 }
 
 /// The full-information existence test at γ, keeping the recursion for the gain.
-fn full_information_test(data: &PreviewData) -> impl FnMut(f64) -> Result<std::result::Result<(Recursion, Existence), Failure>> + '_ {
+fn full_information_test(
+    data: &PreviewData,
+) -> impl FnMut(f64) -> Result<std::result::Result<(Recursion, Existence), Failure>> + '_ {
     move |gamma| {
         let mut rec = Recursion::new(&data.parts, data.sizes, gamma);
         Ok(existence(data, &mut rec, data.n)?.map(|e| (rec, e)))
@@ -141,9 +161,19 @@ fn full_information_test(data: &PreviewData) -> impl FnMut(f64) -> Result<std::r
 }
 
 /// The full-information design from a feasible test.
-fn full_information_design(data: &PreviewData, gamma: f64, (rec, e): (Recursion, Existence), log: &Log) -> Result<FullInformationDesign> {
+fn full_information_design(
+    data: &PreviewData,
+    gamma: f64,
+    (rec, e): (Recursion, Existence),
+    log: &Log,
+) -> Result<FullInformationDesign> {
     let gain = gain(data, &rec, &e, data.n)?;
-    Ok(FullInformationDesign { gamma, existence: e, gain, stepped_around: log.stepped_around.clone() })
+    Ok(FullInformationDesign {
+        gamma,
+        existence: e,
+        gain,
+        stepped_around: log.stepped_around.clone(),
+    })
 }
 
 /// γ must be a positive finite number.
@@ -151,21 +181,35 @@ fn validate_gamma(gamma: f64) -> Result<()> {
     if gamma.is_finite() && gamma > 0.0 {
         Ok(())
     } else {
-        Err(Error::input("gamma", format!("γ = {gamma} is not a positive number"), "give a level γ > 0, or null for the optimum"))
+        Err(Error::input(
+            "gamma",
+            format!("γ = {gamma} is not a positive number"),
+            "give a level γ > 0, or null for the optimum",
+        ))
     }
 }
 
 /// The H∞ full-information preview controller at level `gamma` (Algorithm 6.1). When
 /// γ is not achievable the error is [`Error::GammaTooLow`] with the optimal level.
-pub fn hinf_full_information(problem: &PreviewProblem, gamma: f64) -> Result<FullInformationDesign> {
+pub fn hinf_full_information(
+    problem: &PreviewProblem,
+    gamma: f64,
+) -> Result<FullInformationDesign> {
     validate_gamma(gamma)?;
     let data = PreviewData::new(problem)?;
-    let mut log = Log { trials: 0, stepped_around: Vec::new() };
+    let mut log = Log {
+        trials: 0,
+        stepped_around: Vec::new(),
+    };
     match trial(gamma, &mut full_information_test(&data), &mut log)? {
         (g, Ok(found)) => full_information_design(&data, g, found, &log),
         (_, Err(why)) => {
             let achievable = optimal_full_information_for(&data)?.design.gamma;
-            Err(Error::GammaTooLow { gamma, achievable: Some(achievable), detail: why.to_string() })
+            Err(Error::GammaTooLow {
+                gamma,
+                achievable: Some(achievable),
+                detail: why.to_string(),
+            })
         }
     }
 }
@@ -180,7 +224,13 @@ fn optimal_full_information_for(data: &PreviewData) -> Result<OptimalFullInforma
     let low = gamma_low(data)?;
     let (gamma, found, lower, log) = search(low.gamma, full_information_test(data))?;
     let design = full_information_design(data, gamma, found, &log)?;
-    Ok(OptimalFullInformation { design, lower, gamma_low: low, trials: log.trials, stepped_around: log.stepped_around })
+    Ok(OptimalFullInformation {
+        design,
+        lower,
+        gamma_low: low,
+        trials: log.trials,
+        stepped_around: log.stepped_around,
+    })
 }
 
 /// The low-order output-feedback controller at one level.
@@ -210,7 +260,8 @@ pub struct OptimalOutputFeedback {
 /// The output-feedback existence test (Algorithm 6.2) at γ, keeping the recursion.
 fn output_feedback_test(
     data: &PreviewData,
-) -> impl FnMut(f64) -> Result<std::result::Result<(Recursion, OutputFeedbackExistence), Failure>> + '_ {
+) -> impl FnMut(f64) -> Result<std::result::Result<(Recursion, OutputFeedbackExistence), Failure>> + '_
+{
     move |gamma| {
         let mut rec = Recursion::new(&data.parts, data.sizes, gamma);
         Ok(output_feedback_existence(data, &mut rec, data.n)?.map(|e| (rec, e)))
@@ -225,7 +276,12 @@ fn output_feedback_design(
     log: &Log,
 ) -> Result<OutputFeedbackDesign> {
     let controller = low_order_controller(problem, data, &rec, &e, data.n)?;
-    Ok(OutputFeedbackDesign { gamma, existence: e, controller, stepped_around: log.stepped_around.clone() })
+    Ok(OutputFeedbackDesign {
+        gamma,
+        existence: e,
+        controller,
+        stepped_around: log.stepped_around.clone(),
+    })
 }
 
 /// The checked data of an output-feedback problem ((A1)–(A6)).
@@ -241,12 +297,19 @@ fn output_feedback_data(problem: &PreviewProblem) -> Result<PreviewData> {
 pub fn hinf_output_feedback(problem: &PreviewProblem, gamma: f64) -> Result<OutputFeedbackDesign> {
     validate_gamma(gamma)?;
     let data = output_feedback_data(problem)?;
-    let mut log = Log { trials: 0, stepped_around: Vec::new() };
+    let mut log = Log {
+        trials: 0,
+        stepped_around: Vec::new(),
+    };
     match trial(gamma, &mut output_feedback_test(&data), &mut log)? {
         (g, Ok(found)) => output_feedback_design(problem, &data, g, found, &log),
         (_, Err(why)) => {
             let achievable = optimal_output_feedback_for(problem, &data)?.design.gamma;
-            Err(Error::GammaTooLow { gamma, achievable: Some(achievable), detail: why.to_string() })
+            Err(Error::GammaTooLow {
+                gamma,
+                achievable: Some(achievable),
+                detail: why.to_string(),
+            })
         }
     }
 }
@@ -257,11 +320,20 @@ pub fn optimal_hinf_output_feedback(problem: &PreviewProblem) -> Result<OptimalO
     optimal_output_feedback_for(problem, &output_feedback_data(problem)?)
 }
 
-fn optimal_output_feedback_for(problem: &PreviewProblem, data: &PreviewData) -> Result<OptimalOutputFeedback> {
+fn optimal_output_feedback_for(
+    problem: &PreviewProblem,
+    data: &PreviewData,
+) -> Result<OptimalOutputFeedback> {
     let low = gamma_low(data)?;
     let (gamma, found, lower, log) = search(low.gamma, output_feedback_test(data))?;
     let design = output_feedback_design(problem, data, gamma, found, &log)?;
-    Ok(OptimalOutputFeedback { design, lower, gamma_low: low, trials: log.trials, stepped_around: log.stepped_around })
+    Ok(OptimalOutputFeedback {
+        design,
+        lower,
+        gamma_low: low,
+        trials: log.trials,
+        stepped_around: log.stepped_around,
+    })
 }
 
 #[cfg(test)]
@@ -270,14 +342,21 @@ mod tests {
 
     /// A synthetic existence test: feasible above `opt`, singular (point-set failure)
     /// inside `hole`.
-    fn synthetic(opt: f64, hole: (f64, f64)) -> impl FnMut(f64) -> Result<std::result::Result<f64, Failure>> {
+    fn synthetic(
+        opt: f64,
+        hole: (f64, f64),
+    ) -> impl FnMut(f64) -> Result<std::result::Result<f64, Failure>> {
         move |g| {
             Ok(if g > hole.0 && g < hole.1 {
-                Err(Failure::Singular { detail: format!("synthetic point-set failure at {g}") })
+                Err(Failure::Singular {
+                    detail: format!("synthetic point-set failure at {g}"),
+                })
             } else if g >= opt {
                 Ok(g)
             } else {
-                Err(Failure::NotFeasible { max_eigenvalue: opt - g })
+                Err(Failure::NotFeasible {
+                    max_eigenvalue: opt - g,
+                })
             })
         }
     }
@@ -300,7 +379,10 @@ mod tests {
         let (gamma, _, _, log) = search(low, synthetic(1.0, hole)).unwrap();
         assert_eq!(log.stepped_around.len(), 1);
         assert_eq!(log.stepped_around[0].gamma, first);
-        assert!(gamma > hole.1 || gamma < hole.0, "returned γ {gamma} lies on the point set");
+        assert!(
+            gamma > hole.1 || gamma < hole.0,
+            "returned γ {gamma} lies on the point set"
+        );
     }
 
     #[test]

@@ -140,9 +140,15 @@ pub fn kernel_step(head: &Head, s: Sizes, index: usize) -> std::result::Result<S
     let q = wide.transpose().to_owned().qr().compute_Q();
     let kernel = sub(&q, 0, rows, nh + nwu, s.lr);
     let (zt, zw) = (sub(&kernel, 0, 0, nh, s.lr), sub(&kernel, nh, 0, nwu, s.lr));
-    let conditioning = singular_values(&zt).ok().and_then(|v| v.last().copied()).unwrap_or(0.0);
+    let conditioning = singular_values(&zt)
+        .ok()
+        .and_then(|v| v.last().copied())
+        .unwrap_or(0.0);
     if !(conditioning >= KERNEL_CONDITION_LIMIT) {
-        return Err(SingularStep { step: index, conditioning });
+        return Err(SingularStep {
+            step: index,
+            conditioning,
+        });
     }
     let qr = zt.qr();
     let qt = qr.compute_Q();
@@ -150,12 +156,22 @@ pub fn kernel_step(head: &Head, s: Sizes, index: usize) -> std::result::Result<S
     let t2 = sub(&qt, 0, 0, nh, s.lr);
     let t1 = sub(&qt, 0, s.lr, nh, ng);
     // Ŵ = Zw·Rt⁻¹ (Rt upper triangular, well conditioned by the check above).
-    let rt_lu = crate::linalg::Lu::new(&rt, "Rt in the kernel (6.34)").map_err(|_| SingularStep { step: index, conditioning })?;
+    let rt_lu =
+        crate::linalg::Lu::new(&rt, "Rt in the kernel (6.34)").map_err(|_| SingularStep {
+            step: index,
+            conditioning,
+        })?;
     let w = rt_lu.solve_right(&zw);
     let v = &head.q * &t2 + head.l.transpose() * &w;
     let mut h = &t2 * v.transpose() * &t1 * t1.transpose() + &v * t2.transpose();
     symmetrize(&mut h);
-    Ok(Step { t1, t2, w, h, conditioning })
+    Ok(Step {
+        t1,
+        t2,
+        w,
+        h,
+        conditioning,
+    })
 }
 
 /// The next head (6.39)–(6.44): with Ât = [Â T̂1, E] and T̄1 = [T̂1, 0],
@@ -210,8 +226,13 @@ pub fn final_dare(head: &Head, step: &Step, wr: &WeightData, s: Sizes, gamma: f6
     let t1bar = hstack(&[&step.t1, &zeros(nh, nr)]);
     let bf = hstack(&[&(&e * &wr.d), &head.b]);
     let hat = &step.h * &atf;
-    let a = t1bar.transpose() * &atf + block(&[&[&zeros(ng, ng), &zeros(ng, nr)], &[&zeros(nr, ng), &wr.a]]);
-    let b = t1bar.transpose() * &bf + vstack(&[&zeros(ng, lr + s.wu()), &hstack(&[&wr.b, &zeros(nr, s.wu())])]);
+    let a = t1bar.transpose() * &atf
+        + block(&[&[&zeros(ng, ng), &zeros(ng, nr)], &[&zeros(nr, ng), &wr.a]]);
+    let b = t1bar.transpose() * &bf
+        + vstack(&[
+            &zeros(ng, lr + s.wu()),
+            &hstack(&[&wr.b, &zeros(nr, s.wu())]),
+        ]);
     let mut q = t1bar.transpose() * &head.q * &t1bar + atf.transpose() * &hat;
     let l = vstack(&[&zeros(lr, ng + nr), &(&head.l * &t1bar)]) + bf.transpose() * &hat;
     let r0 = crate::linalg::block_diag(&[&(Scale(-gamma * gamma) * eye(lr)), &head.r]);
@@ -252,7 +273,13 @@ impl ZeroPreviewPlant {
         let q = self.c1.transpose() * &self.c1;
         let l = self.d1.transpose() * &self.c1;
         let r = self.d1.transpose() * &self.d1 - gamma_block(s.lr + s.lw, s.m, gamma);
-        DareData { a: self.a.clone(), b: self.b.clone(), q, r, l }
+        DareData {
+            a: self.a.clone(),
+            b: self.b.clone(),
+            q,
+            r,
+            l,
+        }
     }
 }
 
@@ -321,7 +348,16 @@ impl Recursion {
 /// Checks that Wr's realisation is finite and square where the reduction needs it.
 pub fn weight_data(wr: &crate::lti::StateSpace) -> Result<WeightData> {
     if wr.inputs() != wr.outputs() {
-        return Err(Error::input("weights.Wr", "Wr is not square", "give Wr with as many inputs as outputs (lr)"));
+        return Err(Error::input(
+            "weights.Wr",
+            "Wr is not square",
+            "give Wr with as many inputs as outputs (lr)",
+        ));
     }
-    Ok(WeightData { a: wr.a.clone(), b: wr.b.clone(), c: wr.c.clone(), d: wr.d.clone() })
+    Ok(WeightData {
+        a: wr.a.clone(),
+        b: wr.b.clone(),
+        c: wr.c.clone(),
+        d: wr.d.clone(),
+    })
 }
