@@ -29,7 +29,7 @@ pub fn closed_loop_full_information(p: &GeneralizedPlant, gain: &FullInformation
 /// The D22 = 0 plant measures ỹ = y − D22 u, so the controller is u = K0(y − D22 u): the
 /// negative feedback of K0 around the static gain D22, K = K0 (I + D22 K0)⁻¹. Fails when
 /// I + D22 D_K0 is singular.
-pub(super) fn absorb_d22(k0: StateSpace, d22: &Matrix) -> Result<StateSpace> {
+pub(crate) fn absorb_d22(k0: StateSpace, d22: &Matrix) -> Result<StateSpace> {
     if max_abs(d22) == 0.0 {
         return Ok(k0);
     }
