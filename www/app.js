@@ -35,15 +35,21 @@ function clearError() {
 
 const number = new Intl.NumberFormat('en', { maximumSignificantDigits: 5 });
 
-/** A list of roots, conjugate pairs written once as `a ± bj`. */
+/** Whether `x` is rounding noise next to a root of modulus `size`. */
+const negligible = (x, size) => Math.abs(x) <= 1e-12 * Math.max(1, size);
+
+/** A list of roots in ascending real part, conjugate pairs written once as `a ± bj`. */
 function formatRoots(roots) {
-  if (roots.length === 0) return 'none';
-  const parts = [];
+  const shown = [];
   for (const { re, im } of roots) {
-    if (im < 0) continue; // written with its conjugate
-    parts.push(im === 0 ? number.format(re) : `${number.format(re)} ± ${number.format(im)}j`);
+    const size = Math.hypot(re, im);
+    const r = negligible(re, size) ? 0 : re;
+    const i = negligible(im, size) ? 0 : im;
+    if (i >= 0) shown.push({ r, i }); // i < 0: written with its conjugate
   }
-  return parts.join(', ');
+  shown.sort((a, b) => a.r - b.r || a.i - b.i);
+  const text = ({ r, i }) => (i === 0 ? number.format(r) : `${number.format(r)} ± ${number.format(i)}j`);
+  return shown.length === 0 ? 'none' : shown.map(text).join(', ');
 }
 
 function draw(input) {
