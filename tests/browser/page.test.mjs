@@ -26,18 +26,19 @@ before(async () => {
   assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
   mkdirSync(artifacts, { recursive: true });
   profile = mkdtempSync(join(tmpdir(), 'preview-lab-chromium-'));
-  browser = await chromium.launch({
+  // A fresh profile (user-data-dir) per run, and a HiDPI screen so that the
+  // devicePixelRatio scaling is exercised.
+  browser = await chromium.launchPersistentContext(profile, {
     executablePath: chromiumPath,
     // On this machine's closed network Chromium's background connections only fail.
     args: [
       '--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
       '--disable-component-update', '--disable-sync', '--disable-quic', '--no-first-run',
-      `--user-data-dir=${profile}`,
     ],
+    viewport: { width: 1100, height: 800 },
+    deviceScaleFactor: 2,
   });
-  // A HiDPI screen, so that the devicePixelRatio scaling is exercised.
-  const context = await browser.newContext({ viewport: { width: 1100, height: 800 }, deviceScaleFactor: 2 });
-  page = await context.newPage();
+  page = browser.pages()[0] ?? await browser.newPage();
   page.on('console', (msg) => { if (msg.type() === 'error') consoleErrors.push(msg.text()); });
   page.on('pageerror', (err) => consoleErrors.push(`uncaught: ${err.message}`));
   page.on('requestfailed', (req) => consoleErrors.push(`request failed: ${req.url()}`));
