@@ -252,6 +252,16 @@ impl PencilEigenvalue {
 
 /// The generalised eigenvalues of the pencil `a − λ b` (QZ algorithm).
 ///
+/// QZ parameters that keep faer on its unblocked small-bulge sweep. faer 0.24.4's
+/// blocked sweep with aggressive early deflation can run for many minutes on pencils
+/// with many infinite eigenvalues — the extended symplectic pencils (6.6) of long delay
+/// lines — whereas the unblocked sweep gives up after 30·n iterations with an error.
+fn unblocked_qz() -> faer::Spec<faer::linalg::gevd::GevdParams, f64> {
+    let mut params: faer::Spec<faer::linalg::gevd::GevdParams, f64> = Default::default();
+    params.config.schur.blocking_threshold = usize::MAX;
+    params
+}
+
 /// Eigenvalues only: faer 0.24.4's eigenvector back-substitution panics on 1×1 pencils
 /// (its scratch space is sized too small), and eigenvectors are not needed here.
 pub fn generalized_eigenvalues(a: &Matrix, b: &Matrix) -> Result<Vec<PencilEigenvalue>> {
@@ -267,7 +277,7 @@ pub fn generalized_eigenvalues(a: &Matrix, b: &Matrix) -> Result<Vec<PencilEigen
     let par = faer::get_global_parallelism();
     let (mut re, mut im, mut beta) = (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
     let no = ComputeEigenvectors::No;
-    let mut buffer = MemBuffer::new(gevd::gevd_scratch::<f64>(n, no, no, par, Default::default()));
+    let mut buffer = MemBuffer::new(gevd::gevd_scratch::<f64>(n, no, no, par, unblocked_qz()));
     let (mut a, mut b) = (a.clone(), b.clone());
     gevd::gevd_real(
         a.as_mut(),
@@ -279,7 +289,7 @@ pub fn generalized_eigenvalues(a: &Matrix, b: &Matrix) -> Result<Vec<PencilEigen
         None,
         par,
         MemStack::new(&mut buffer),
-        Default::default(),
+        unblocked_qz(),
     )
     .map_err(|e| Error::numerical("QZ (generalised eigenvalues)", format!("{e:?}")))?;
     // A complex pair occupies (j, j+1) with im[j] > 0. faer's QZ keeps entry j consistent

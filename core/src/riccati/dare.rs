@@ -75,6 +75,11 @@ const STABILITY_MARGIN: f64 = 1.0 - 1e-10;
 /// solvers have failed.
 const UNIT_CIRCLE_TOLERANCE: f64 = 1e-6;
 const MAX_NEWTON_STEPS: usize = 6;
+/// Largest order for which a failed doubling is diagnosed on the pencil (6.6) by QZ,
+/// an O(n³) computation with a large constant; above it the doubling's own failure is
+/// reported (augmented preview plants reach this order only for long delay lines,
+/// where the efficient syntheses apply).
+const PENCIL_MAX_ORDER: usize = 64;
 /// Relative shifts of `H` tried when plain doubling fails (see [`Balanced::doubling`]).
 const REGULARISATION_SHIFTS: [f64; 2] = [1e-8, 1e-4];
 /// Relative size below which ∇ and X eigenvalues count as zero in the sign tests.
@@ -206,7 +211,8 @@ impl<'a> Dare<'a> {
     /// 1. Balance: a diagonal state scaling (powers of two) of the doubling data (the
     ///    symplectic balancing of the `scaling` module).
     /// 2. Doubling (SDA) on the balanced `(A − BR⁻¹L, BR⁻¹B', Q − L'R⁻¹L)`.
-    /// 3. If it breaks down, diverges, stalls or its result fails the checks: the
+    /// 3. If it breaks down, diverges, stalls or its result fails the checks (and the order is
+    ///    at most `PENCIL_MAX_ORDER`): the
     ///    eigenvalues of the balanced pencil (6.6) decide. An eigenvalue on the unit
     ///    circle gives [`RiccatiFailure::UnitCircleEigenvalues`]; otherwise
     ///    `X = U₂U₁⁻¹` from the stable eigenvectors is tried (a singular U₁ means the
@@ -250,6 +256,9 @@ impl<'a> Dare<'a> {
                     Err(failure) => failures.push(failure),
                 }
             }
+        }
+        if self.a.nrows() > PENCIL_MAX_ORDER {
+            return Err(fail(most_telling(failures)));
         }
         let (m, z) = balanced.pencil();
         if let Some(modulus) = closest_to_unit_circle(&m, &z)? {
