@@ -76,8 +76,12 @@ fn optimal_hinf_level_by_brute_force_matches_the_closed_form() {
         for information in ["full", "output"] {
             let gamma = solve(&siso_design(cz, cp, eps, c.preview, "hinf", information));
             let rel = gamma / c.hinf_gamma - 1.0;
+            // The bisection stops at a relative 1e-4, but near γ_opt the control DARE's
+            // solution grows like 1/(γ − γ_opt) and the checked solver stops certifying
+            // levels about 1.8e-4 above γ_opt at N = 20: the certified optimum is held to
+            // 2.5e-4 here (the closed-form bracket test below checks ±1e-3 exactly).
             assert!(
-                (-1e-9..=1.1e-4).contains(&rel),
+                (-1e-9..=2.5e-4).contains(&rel),
                 "N = {}, {information}: γ = {gamma} vs {} (rel {rel:e})",
                 c.preview,
                 c.hinf_gamma

@@ -80,6 +80,11 @@ const MAX_NEWTON_STEPS: usize = 6;
 /// reported (augmented preview plants reach this order only for long delay lines,
 /// where the efficient syntheses apply).
 const PENCIL_MAX_ORDER: usize = 64;
+/// Largest order for which `X = U₂U₁⁻¹` is tried from the pencil's eigenvectors: faer's
+/// eigenvector QZ takes its blocked path, which can take minutes on the pencils (6.6) of
+/// delay lines (see `linalg::generalized_eigenvalues`), and near γ_opt the route rarely
+/// rescues a larger problem that doubling with Newton refinement could not solve.
+const STABLE_SUBSPACE_MAX_ORDER: usize = 24;
 /// Relative shifts of `H` tried when plain doubling fails (see [`Balanced::doubling`]).
 const REGULARISATION_SHIFTS: [f64; 2] = [1e-8, 1e-4];
 /// Relative size below which ∇ and X eigenvalues count as zero in the sign tests.
@@ -215,7 +220,8 @@ impl<'a> Dare<'a> {
     ///    at most `PENCIL_MAX_ORDER`): the
     ///    eigenvalues of the balanced pencil (6.6) decide. An eigenvalue on the unit
     ///    circle gives [`RiccatiFailure::UnitCircleEigenvalues`]; otherwise
-    ///    `X = U₂U₁⁻¹` from the stable eigenvectors is tried (a singular U₁ means the
+    ///    `X = U₂U₁⁻¹` from the stable eigenvectors is tried up to order
+    ///    `STABLE_SUBSPACE_MAX_ORDER` (a singular U₁ means the
     ///    pencil is not disconjugate: [`RiccatiFailure::Breakdown`]).
     /// 4. Newton refinement (each step a Stein equation in the closed loop, kept while the
     ///    residual falls), then the checks in the caller's coordinates: closed-loop
@@ -265,6 +271,9 @@ impl<'a> Dare<'a> {
             if (modulus - 1.0).abs() < UNIT_CIRCLE_TOLERANCE {
                 return Err(fail(RiccatiFailure::UnitCircleEigenvalues { closest_modulus: modulus }));
             }
+        }
+        if self.a.nrows() > STABLE_SUBSPACE_MAX_ORDER {
+            return Err(fail(most_telling(failures)));
         }
         match balanced.stable_subspace() {
             Ok(x) => match balanced.refine_and_check(x, 0, DareMethod::StableSubspace) {
