@@ -196,3 +196,22 @@ fn too_large_for_brute_force_names_n() {
     assert_bad_input(&out, "N = 5000");
     assert!(String::from_utf8_lossy(&out.stderr).contains("efficient"));
 }
+
+/// A square, invertible D21 with an unstable plant: the estimation DARE has
+/// Q − L'R⁻¹L = 0 and plain doubling stops at the non-stabilising X = 0 (regression for
+/// the regularised doubling start). Brute force and the efficient synthesis must agree.
+#[test]
+fn output_feedback_with_square_d21_and_unstable_plant() {
+    let design = json!({
+        "Ts": 1.0,
+        "plant": {
+            "A": [[2.0]], "B": [[0.0, 1.0, 1.0]], "C": [[1.0], [0.0], [1.0]],
+            "D": [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 2.0, 0.0]],
+            "inputs": {"r": 1, "w": 1, "u": 1}, "outputs": {"z": 2, "y": 1}
+        },
+        "preview": 0, "norm": "h2", "information": "output", "method": "brute-force"
+    });
+    let brute = stdout_json(&synth(&design))["closed_loop_norm"].as_f64().unwrap();
+    let efficient = stdout_json(&synth(&set(design, &["method"], json!("efficient"))))["closed_loop_norm"].as_f64().unwrap();
+    assert!((brute / efficient - 1.0).abs() < 1e-9, "brute force {brute} vs efficient {efficient}");
+}
