@@ -6,7 +6,7 @@
 use plotters::prelude::*;
 use plotters_svg::SVGBackend;
 use preview_core::linalg::c64;
-use preview_core::lti::{TimeDomain, TransferFunction};
+use preview_core::lti::TransferFunction;
 use preview_wasm::charts::pole_zero::{self, PoleZeroMap};
 use preview_wasm::charts::{Style, palette};
 

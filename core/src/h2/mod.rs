@@ -31,7 +31,7 @@ pub use output_feedback::{Estimator, OutputFeedback};
 use crate::error::{Assumption, Result};
 use crate::linalg::{Lu, Matrix};
 use crate::preview::{PlantPartitions, PreviewProblem, check_outer};
-use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, GeneralizedPlant, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
+use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
 
 /// Which measurements the controller has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -118,18 +118,7 @@ impl OuterWeight {
 pub(crate) fn checked_partitions(problem: &PreviewProblem, information: Information) -> Result<PlantPartitions> {
     PreviewProblem::new(problem.g.clone(), problem.channels, problem.wr.clone(), problem.preview)?;
     let p = problem.partitions();
-    let g = GeneralizedPlant::from_blocks(
-        p.ag.clone(),
-        p.b1gw.clone(),
-        p.b2g.clone(),
-        p.c1g.clone(),
-        p.c2g.clone(),
-        p.d11gw.clone(),
-        p.d12.clone(),
-        p.d21gw.clone(),
-        p.d22g.clone(),
-        problem.g.domain,
-    )?;
+    let g = p.disturbance_plant(problem.g.domain)?;
     let measured = information == Information::Output && problem.channels.y > 0;
     let list: &[Assumption] = if measured { &OUTPUT_FEEDBACK_ASSUMPTIONS } else { &FULL_INFORMATION_ASSUMPTIONS };
     check_assumptions(&g, list)?;

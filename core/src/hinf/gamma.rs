@@ -20,7 +20,7 @@ use super::reduction::Recursion;
 use crate::error::{Error, Result};
 use crate::lti::StateSpace;
 use crate::preview::PreviewProblem;
-use crate::regulator::FullInformationGain;
+use crate::regulator::{FullInformationGain, validate_gamma};
 
 /// The search stops when (γ_feasible − γ_infeasible) ≤ this × γ_feasible (0.01 %).
 pub const GAMMA_RELATIVE_TOLERANCE: f64 = 1e-4;
@@ -174,19 +174,6 @@ fn full_information_design(
         gain,
         stepped_around: log.stepped_around.clone(),
     })
-}
-
-/// γ must be a positive finite number.
-fn validate_gamma(gamma: f64) -> Result<()> {
-    if gamma.is_finite() && gamma > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::input(
-            "gamma",
-            format!("γ = {gamma} is not a positive number"),
-            "give a level γ > 0, or null for the optimum",
-        ))
-    }
 }
 
 /// The H∞ full-information preview controller at level `gamma` (Algorithm 6.1). When

@@ -31,7 +31,7 @@ use crate::linalg::{
 };
 use crate::lti::StateSpace;
 use crate::preview::PreviewProblem;
-use crate::regulator::{GeneralizedPlant, check_assumptions};
+use crate::regulator::{check_assumptions};
 use crate::riccati::Dare;
 use faer::Scale;
 
@@ -63,18 +63,7 @@ pub fn check_output_feedback_assumptions(
     data: &PreviewData,
 ) -> Result<()> {
     let p = &data.parts;
-    let plant = GeneralizedPlant::from_blocks(
-        p.ag.clone(),
-        p.b1gw.clone(),
-        p.b2g.clone(),
-        p.c1g.clone(),
-        p.c2g.clone(),
-        p.d11gw.clone(),
-        p.d12.clone(),
-        p.d21gw.clone(),
-        p.d22g.clone(),
-        problem.g.domain,
-    )?;
+    let plant = p.disturbance_plant(problem.g.domain)?;
     check_assumptions(&plant, &[Assumption::A4, Assumption::A5, Assumption::A6])
 }
 

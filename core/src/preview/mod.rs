@@ -14,7 +14,8 @@ pub use weights::{absorb, check_outer, Weights};
 
 use crate::error::{Error, Result};
 use crate::linalg::{ensure_finite, eye, sub, Matrix};
-use crate::lti::StateSpace;
+use crate::lti::{StateSpace, TimeDomain};
+use crate::regulator::GeneralizedPlant;
 
 /// Signal dimensions of the preview problem (DESIGN §1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,6 +76,25 @@ pub struct PlantPartitions {
     pub d21gr: Matrix,
     pub d21gw: Matrix,
     pub d22g: Matrix,
+}
+
+impl PlantPartitions {
+    /// G as a generalised plant with `w` as its only exogenous input (inputs `[w, u]`,
+    /// outputs `[z, y]`): the plant on which (A1g)–(A6g) are checked (§4.2.2, §6.3.2).
+    pub fn disturbance_plant(&self, domain: TimeDomain) -> Result<GeneralizedPlant> {
+        GeneralizedPlant::from_blocks(
+            self.ag.clone(),
+            self.b1gw.clone(),
+            self.b2g.clone(),
+            self.c1g.clone(),
+            self.c2g.clone(),
+            self.d11gw.clone(),
+            self.d12.clone(),
+            self.d21gw.clone(),
+            self.d22g.clone(),
+            domain,
+        )
+    }
 }
 
 impl PreviewProblem {

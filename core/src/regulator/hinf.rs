@@ -304,7 +304,7 @@ fn riccati_failure(e: Error) -> RiccatiFailure {
 }
 
 /// γ must be a positive finite number.
-fn validate_gamma(gamma: f64) -> Result<()> {
+pub(crate) fn validate_gamma(gamma: f64) -> Result<()> {
     if gamma.is_finite() && gamma > 0.0 {
         Ok(())
     } else {
