@@ -7,6 +7,7 @@
 pub mod balance;
 pub mod convert;
 pub mod householder;
+pub mod qz;
 
 use crate::error::{Error, Result};
 use faer::linalg::solvers::Solve;

@@ -8,12 +8,20 @@
 //! the range of D12 and the row space of D21 (Parrott's theorem). The upper end doubles
 //! from a start until the existence test passes. Feasibility is monotone in γ, so
 //! bisection then closes the bracket to [`GAMMA_RELATIVE_TOLERANCE`].
+//!
+//! The returned level is certified: the closed loop of the returned controller is formed
+//! and its own H∞ norm (the LTI toolkit's [`crate::lti::StateSpace::hinf_norm`], a
+//! different computation from the Riccati existence tests) must be below it. A
+//! controller that fails that check is a solver failure, reported as such with both
+//! numbers, never returned.
 
 use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
+use super::connect::{closed_loop, closed_loop_full_information};
 use super::hinf::{full_information_at, output_feedback_at};
 use super::{GeneralizedPlant, HinfFullInformation, HinfOutputFeedback, Infeasibility};
 use crate::error::{Error, Result};
 use crate::linalg::{Lu, Matrix, max_abs, norm_fro, singular_values};
+use crate::lti::StateSpace;
 
 /// The bisection stops when (γ_feasible − γ_infeasible) ≤ this × γ_feasible.
 pub const GAMMA_RELATIVE_TOLERANCE: f64 = 1e-4;
@@ -32,7 +40,13 @@ pub struct GammaOptimum<T> {
     pub design: T,
     /// The existence tests run.
     pub trials: usize,
+    /// ‖Fl(P, K)‖∞ of the returned controller (relative accuracy
+    /// [`CERTIFICATE_TOLERANCE`]), below `gamma`: the certificate of the level.
+    pub closed_loop_norm: f64,
 }
+
+/// Relative tolerance of the closed-loop H∞ norm that certifies the returned level.
+pub const CERTIFICATE_TOLERANCE: f64 = 1e-7;
 
 /// The Parrott-type lower bound σ̄((I − P12)D11) on the full-information γ_opt.
 pub fn gamma_lower_bound_full_information(p: &GeneralizedPlant) -> Result<f64> {
@@ -57,14 +71,16 @@ pub fn gamma_lower_bound_output_feedback(p: &GeneralizedPlant) -> Result<f64> {
 /// [`GAMMA_RELATIVE_TOLERANCE`].
 pub fn optimal_hinf_full_information(p: &GeneralizedPlant) -> Result<GammaOptimum<HinfFullInformation>> {
     let lower = gamma_lower_bound_full_information(p)?;
-    bisect(lower, start(p, lower), |g| full_information_at(p, g))
+    let certificate = |d: &HinfFullInformation| closed_loop_full_information(p, &d.gain);
+    bisect(lower, start(p, lower), |g| full_information_at(p, g), certificate)
 }
 
 /// The H∞-optimal output-feedback central controller (thesis §6.3.1), γ_opt to a
 /// relative [`GAMMA_RELATIVE_TOLERANCE`].
 pub fn optimal_hinf_output_feedback(p: &GeneralizedPlant) -> Result<GammaOptimum<HinfOutputFeedback>> {
     let lower = gamma_lower_bound_output_feedback(p)?;
-    bisect(lower, start(p, lower), |g| output_feedback_at(p, g))
+    let certificate = |d: &HinfOutputFeedback| closed_loop(p, &d.controller);
+    bisect(lower, start(p, lower), |g| output_feedback_at(p, g), certificate)
 }
 
 /// The first trial level: above the lower bound, on the scale of the plant's data.
@@ -75,11 +91,13 @@ fn start(p: &GeneralizedPlant, lower: f64) -> f64 {
 }
 
 /// Bisection of the existence test `trial` between an infeasible `lower` and a first
-/// level `first`, doubled until feasible.
+/// level `first`, doubled until feasible; the design at the end is certified by the H∞
+/// norm of its closed loop (`closed`).
 fn bisect<T>(
     lower: f64,
     first: f64,
     mut trial: impl FnMut(f64) -> Result<Result<T, Infeasibility>>,
+    closed: impl Fn(&T) -> Result<StateSpace>,
 ) -> Result<GammaOptimum<T>> {
     let mut trials = 0;
     let mut lo = lower;
@@ -112,7 +130,30 @@ fn bisect<T>(
             Err(_) => lo = mid,
         }
     }
-    Ok(GammaOptimum { gamma: hi, lower: lo, design, trials })
+    let closed_loop_norm = certify(&closed(&design)?, hi)?;
+    Ok(GammaOptimum { gamma: hi, lower: lo, design, trials, closed_loop_norm })
+}
+
+/// ‖`closed`‖∞ when the closed loop is stable with a norm below `gamma` (to the
+/// certificate's accuracy), else the solver failure, with the numbers.
+fn certify(closed: &StateSpace, gamma: f64) -> Result<f64> {
+    let what = "γ search certificate";
+    let norm = closed.hinf_norm(CERTIFICATE_TOLERANCE).map_err(|e| {
+        Error::numerical(
+            what,
+            format!("the controller the existence tests accept at γ = {gamma:.9e} gives a closed loop whose H∞ norm cannot be taken ({e})"),
+        )
+    })?;
+    if norm.value > gamma * (1.0 + CERTIFICATE_TOLERANCE) {
+        return Err(Error::numerical(
+            what,
+            format!(
+                "the controller the existence tests accept at γ = {gamma:.9e} gives ‖Fl(P, K)‖∞ = {:.9e} (at ω = {:.6e}): the Riccati solutions are not accurate enough on this problem",
+                norm.value, norm.frequency
+            ),
+        ));
+    }
+    Ok(norm.value)
 }
 
 /// The orthogonal projector d(d'd)⁻¹d' onto the range of `d` (full column rank).

@@ -120,7 +120,7 @@ pub(super) fn full_information_at(
         Ok(sol) => sol,
         Err(e) => return Ok(Err(Infeasibility::ControlRiccati(riccati_failure(e)))),
     };
-    if let Some(min_eigenvalue) = negative_eigenvalue(&sol.x)? {
+    if let Some(min_eigenvalue) = negative_eigenvalue(&sol.x, &q)? {
         return Ok(Err(Infeasibility::ControlNotNonnegative { min_eigenvalue }));
     }
     let nabla = match sol.nabla(nw) {
@@ -227,7 +227,7 @@ fn filter_riccati(p: &GeneralizedPlant, gamma: f64) -> Result<Result<(Matrix, Di
         Ok(sol) => sol,
         Err(e) => return Ok(Err(Infeasibility::FilterRiccati(riccati_failure(e)))),
     };
-    if let Some(min_eigenvalue) = negative_eigenvalue(&sol.x)? {
+    if let Some(min_eigenvalue) = negative_eigenvalue(&sol.x, &q)? {
         return Ok(Err(Infeasibility::FilterNotNonnegative { min_eigenvalue }));
     }
     let nabla = match sol.nabla(p.nz()) {
@@ -280,10 +280,13 @@ fn gamma_block(k: usize, m: usize, gamma: f64) -> Matrix {
     block_diag(&[&(Scale(gamma * gamma) * eye(k)), &zeros(m, m)])
 }
 
-/// The smallest eigenvalue of `x` when it is below −[`NONNEGATIVITY_TOLERANCE`]·max|x|.
-fn negative_eigenvalue(x: &Matrix) -> Result<Option<f64>> {
+/// The smallest eigenvalue of `x` when it is below −[`NONNEGATIVITY_TOLERANCE`] times
+/// the larger of max|x| and max|q| (the equation's constant term): a solution that is
+/// zero up to rounding (a square, invertible D12 makes X ≈ 0) carries rounding errors
+/// of the size of the equation's terms, not of its own entries.
+fn negative_eigenvalue(x: &Matrix, q: &Matrix) -> Result<Option<f64>> {
     let min = symmetric_eigenvalues(x)?.first().copied().unwrap_or(0.0);
-    Ok((min < -NONNEGATIVITY_TOLERANCE * max_abs(x)).then_some(min))
+    Ok((min < -NONNEGATIVITY_TOLERANCE * max_abs(x).max(max_abs(q))).then_some(min))
 }
 
 /// V with V'V = `m` (upper-triangular Cholesky factor of a positive-definite `m`).

@@ -36,8 +36,8 @@ pub use assumptions::{
 pub(crate) use connect::absorb_d22;
 pub use connect::{closed_loop, closed_loop_full_information};
 pub use gamma::{
-    GAMMA_RELATIVE_TOLERANCE, GammaOptimum, gamma_lower_bound_full_information, gamma_lower_bound_output_feedback,
-    optimal_hinf_full_information, optimal_hinf_output_feedback,
+    CERTIFICATE_TOLERANCE, GAMMA_RELATIVE_TOLERANCE, GammaOptimum, gamma_lower_bound_full_information,
+    gamma_lower_bound_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 pub use h2::{H2FullInformation, H2OutputFeedback, h2_full_information, h2_output_feedback};
 pub(crate) use hinf::validate_gamma;

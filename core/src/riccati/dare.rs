@@ -1,6 +1,6 @@
 //! The DARE `X = D(A, B, Q, R, L; X)` of eq. (6.1) and its checked stabilising solution.
 
-use super::pencil::{SubspaceFailure, closest_to_unit_circle, extended_symplectic_pencil, stable_subspace_solution};
+use super::pencil::{SubspaceFailure, schur_solution};
 use super::scaling::StateScaling;
 use super::sda::{DoublingFailure, doubling};
 use super::solve_stein;
@@ -26,9 +26,10 @@ pub struct Dare<'a> {
 pub enum DareMethod {
     /// Structure-preserving doubling on the balanced data (the normal path).
     Doubling,
-    /// `X = U₂U₁⁻¹` from the stable eigenvectors of the balanced pencil (6.6) (the
-    /// fallback when doubling breaks down, diverges or stalls).
-    StableSubspace,
+    /// The Schur method: `X = U₂U₁⁻¹` from the ordered generalised Schur form of the
+    /// balanced pencil (6.6) with its infinite eigenvalues deflated (the fallback when
+    /// doubling breaks down, diverges, stalls or its result fails the checks).
+    Schur,
 }
 
 /// How well a returned solution satisfies its equation.
@@ -71,22 +72,11 @@ pub struct DareSolution {
 const RESIDUAL_TOLERANCE: f64 = 1e-8;
 /// Closed-loop spectral radius at or above which a solution is not stabilising.
 const STABILITY_MARGIN: f64 = 1.0 - 1e-10;
-/// Distance of a pencil eigenvalue's modulus from 1 within which it counts as on the
-/// unit circle. A semisimple unit-circle pair of the pencil moves by O(√ε) under
-/// rounding, so a stricter test would miss it; this test is only consulted after the
-/// solvers have failed.
-const UNIT_CIRCLE_TOLERANCE: f64 = 1e-6;
 const MAX_NEWTON_STEPS: usize = 6;
-/// Largest order for which a failed doubling is diagnosed on the pencil (6.6) by QZ,
-/// an O(n³) computation with a large constant; above it the doubling's own failure is
-/// reported (augmented preview plants reach this order only for long delay lines,
-/// where the efficient syntheses apply).
-const PENCIL_MAX_ORDER: usize = 64;
-/// Largest order for which `X = U₂U₁⁻¹` is tried from the pencil's eigenvectors: faer's
-/// eigenvector QZ takes its blocked path, which can take minutes on the pencils (6.6) of
-/// delay lines (see `linalg::generalized_eigenvalues`), and near γ_opt the route rarely
-/// rescues a larger problem that doubling with Newton refinement could not solve.
-const STABLE_SUBSPACE_MAX_ORDER: usize = 24;
+/// Largest order for which the Schur method is tried: one complex QZ of order 2n and its
+/// reordering, O(n³) with a large constant (seconds at this order). Above it a failed
+/// doubling is reported as it failed (the efficient syntheses apply to such plants).
+const SCHUR_MAX_ORDER: usize = 320;
 /// Relative shifts of `H` tried when plain doubling fails (see [`Balanced::doubling`]).
 const REGULARISATION_SHIFTS: [f64; 2] = [1e-8, 1e-4];
 /// Relative size below which ∇ and X eigenvalues count as zero in the sign tests.
@@ -219,12 +209,11 @@ impl<'a> Dare<'a> {
     ///    symplectic balancing of the `scaling` module).
     /// 2. Doubling (SDA) on the balanced `(A − BR⁻¹L, BR⁻¹B', Q − L'R⁻¹L)`.
     /// 3. If it breaks down, diverges, stalls or its result fails the checks (and the order is
-    ///    at most `PENCIL_MAX_ORDER`): the
-    ///    eigenvalues of the balanced pencil (6.6) decide. An eigenvalue on the unit
-    ///    circle gives [`RiccatiFailure::UnitCircleEigenvalues`]; otherwise
-    ///    `X = U₂U₁⁻¹` from the stable eigenvectors is tried up to order
-    ///    `STABLE_SUBSPACE_MAX_ORDER` (a singular U₁ means the
-    ///    pencil is not disconjugate: [`RiccatiFailure::Breakdown`]).
+    ///    at most `SCHUR_MAX_ORDER`): the Schur method on the balanced pencil (6.6) with
+    ///    its infinite eigenvalues deflated (`pencil::schur_solution`). Unit-circle
+    ///    eigenvalues give [`RiccatiFailure::UnitCircleEigenvalues`], a wrong count of
+    ///    stable eigenvalues or a singular U₁ (not disconjugate)
+    ///    [`RiccatiFailure::Breakdown`] with the numbers.
     /// 4. Newton refinement (each step a Stein equation in the closed loop, kept while the
     ///    residual falls), then the checks in the caller's coordinates: closed-loop
     ///    spectral radius below 1 − 1e-10 ([`RiccatiFailure::NotStabilising`]) and relative
@@ -265,23 +254,16 @@ impl<'a> Dare<'a> {
                 }
             }
         }
-        if self.a.nrows() > PENCIL_MAX_ORDER {
+        if self.a.nrows() > SCHUR_MAX_ORDER {
             return Err(fail(most_telling(failures)));
         }
-        let (m, z) = balanced.pencil();
-        if let Some(modulus) = closest_to_unit_circle(&m, &z)? {
-            if (modulus - 1.0).abs() < UNIT_CIRCLE_TOLERANCE {
-                return Err(fail(RiccatiFailure::UnitCircleEigenvalues { closest_modulus: modulus }));
-            }
-        }
-        if self.a.nrows() > STABLE_SUBSPACE_MAX_ORDER {
-            return Err(fail(most_telling(failures)));
-        }
-        match balanced.stable_subspace() {
-            Ok(x) => match balanced.refine_and_check(x, 0, DareMethod::StableSubspace) {
+        match balanced.schur() {
+            Ok(x) => match balanced.refine_and_check(x, 0, DareMethod::Schur) {
                 Ok(solution) => return Ok(solution),
                 Err(failure) => failures.push(failure),
             },
+            // The pencil's spectrum decides: no stabilising solution exists.
+            Err(failure @ RiccatiFailure::UnitCircleEigenvalues { .. }) => return Err(fail(failure)),
             Err(failure) => failures.push(failure),
         }
         Err(fail(most_telling(failures)))
@@ -392,23 +374,22 @@ impl<'a> Balanced<'a> {
         })
     }
 
-    fn pencil(&self) -> (Matrix, Matrix) {
-        extended_symplectic_pencil(&self.a, &self.b, &self.q, self.original.r, &self.l)
-    }
-
-    fn stable_subspace(&self) -> Result<Matrix, RiccatiFailure> {
-        stable_subspace_solution(&self.a, &self.b, &self.q, self.original.r, &self.l).map_err(|failure| {
-            let detail = match failure {
-                SubspaceFailure::Qz => "the QZ algorithm failed on the pencil (6.6)".to_string(),
-                SubspaceFailure::WrongDimension { stable, n } => format!(
-                    "the pencil (6.6) has {stable} eigenvalues inside the unit circle instead of {n} (it is singular, Lemma 6.1)"
+    fn schur(&self) -> Result<Matrix, RiccatiFailure> {
+        schur_solution(&self.a, &self.b, &self.q, self.original.r, &self.l).map(|(x, _)| x).map_err(|failure| match failure {
+            SubspaceFailure::UnitCircle { closest_modulus } => RiccatiFailure::UnitCircleEigenvalues { closest_modulus },
+            SubspaceFailure::WrongDimension { stable, n, closest_modulus } => RiccatiFailure::Breakdown {
+                detail: format!(
+                    "the pencil (6.6) has {stable} eigenvalues inside the unit circle instead of {n} (the one nearest the circle has modulus {closest_modulus:.9}): it is singular or not dichotomic (Lemma 6.1)"
                 ),
-                SubspaceFailure::NotDisconjugate => {
-                    "the pencil (6.6) is dichotomic but not disconjugate (U₁ of its stable deflating subspace is singular, Lemma 6.2)"
-                        .to_string()
-                }
-            };
-            RiccatiFailure::Breakdown { detail }
+            },
+            SubspaceFailure::NotDisconjugate { sigma_min } => RiccatiFailure::Breakdown {
+                detail: format!(
+                    "the pencil (6.6) is dichotomic but not disconjugate: U₁ of its stable deflating subspace has σ_min = {sigma_min:.3e} (Lemma 6.2)"
+                ),
+            },
+            SubspaceFailure::Qz(detail) => {
+                RiccatiFailure::Breakdown { detail: format!("the QZ algorithm failed on the deflated pencil (6.6): {detail}") }
+            }
         })
     }
 

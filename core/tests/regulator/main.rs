@@ -9,3 +9,4 @@ mod hinf;
 mod plant;
 mod table81;
 mod timing;
+mod unstable_of;

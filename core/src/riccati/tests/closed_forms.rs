@@ -147,7 +147,7 @@ fn integrator_with_tiny_weight_near_the_unit_circle() {
 fn singular_r_uses_the_pencil() {
     let data = Data { a: scalar(2.0), b: scalar(1.0), q: scalar(1.0), r: scalar(0.0), l: zeros(1, 1) };
     let sol = data.solve();
-    assert_eq!(sol.diagnostics.method, super::super::DareMethod::StableSubspace);
+    assert_eq!(sol.diagnostics.method, super::super::DareMethod::Schur);
     assert!((sol.x[(0, 0)] - 1.0).abs() < 1e-12 && (sol.gain[(0, 0)] - 2.0).abs() < 1e-12, "{:?}", sol.x);
     assert!(sol.diagnostics.spectral_radius < 1e-12);
 }

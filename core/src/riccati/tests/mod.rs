@@ -1,6 +1,6 @@
 //! Tests of the matrix-equation solvers against independent values: closed forms,
 //! constructed problems with a known stabilising solution, a different algorithm (the
-//! stable eigenvectors of the pencil (6.6)), and the published norms of the chapter 8
+//! ordered Schur form of the pencil (6.6)), and the published norms of the chapter 8
 //! example.
 
 mod chapter8;

@@ -1,11 +1,11 @@
 //! Hundreds of seeded random problems: constructed ones with a known stabilising
 //! solution (R > 0 and R indefinite, stable and unstable A), and H2 problems checked
-//! against the stable eigenvectors of the pencil (6.6), an independent algorithm.
+//! against the Schur method on the deflated pencil (6.6), an independent algorithm.
 
 use super::{Data, Rng, relative_error};
 use crate::linalg::{Matrix, eye, spectral_radius, symmetrize};
 use crate::riccati::DareMethod;
-use crate::riccati::pencil::stable_subspace_solution;
+use crate::riccati::pencil::schur_solution;
 
 /// `m` scaled to spectral radius `rho`.
 fn with_spectral_radius(m: Matrix, rho: f64) -> Matrix {
@@ -62,16 +62,16 @@ fn constructed_problems_return_their_known_solution() {
         assert!(d.relative_residual < 1e-12 && d.spectral_radius < 1.0, "seed {seed}: {d:?}");
         solved += 1;
         unstable_a += usize::from(spectral_radius(&data.a).unwrap() > 1.0);
-        fallbacks += usize::from(d.method == DareMethod::StableSubspace);
+        fallbacks += usize::from(d.method == DareMethod::Schur);
     }
     assert!(solved > 300 && unstable_a > 100, "{solved} solved, {unstable_a} with unstable A");
     assert!(fallbacks < solved / 10, "{fallbacks} needed the fallback");
 }
 
 /// H2 problems (Q = C'C + εI, L = D'C, R = D'D + 0.1I, so [Q L'; L R] ≥ 0) with A of spectral radius 0.3 … 2: the doubling
-/// result agrees with X = U₂U₁⁻¹ from the pencil's stable eigenvectors.
+/// result agrees with X = U₂U₁⁻¹ from the ordered Schur form of the deflated pencil.
 #[test]
-fn h2_problems_agree_with_the_stable_eigenvectors() {
+fn h2_problems_agree_with_the_schur_method() {
     let mut rng = Rng::new(7);
     for seed in 0..300 {
         let (n, m, p) = (rng.int(1, 8), rng.int(1, 3), rng.int(1, 3));
@@ -88,9 +88,9 @@ fn h2_problems_agree_with_the_stable_eigenvectors() {
         };
         let sol = data.solve();
         assert_eq!(sol.diagnostics.method, DareMethod::Doubling, "seed {seed}");
-        let oracle = stable_subspace_solution(&data.a, &data.b, &data.q, &data.r, &data.l).unwrap();
+        let oracle = schur_solution(&data.a, &data.b, &data.q, &data.r, &data.l).unwrap().0;
         let err = relative_error(&sol.x, &oracle);
-        assert!(err < 1e-8, "seed {seed} (n {n}): differs from the eigenvector solution by {err:e}");
+        assert!(err < 1e-8, "seed {seed} (n {n}): differs from the Schur solution by {err:e}");
         assert!(
             sol.diagnostics.spectral_radius < 1.0 && sol.diagnostics.relative_residual < 1e-13,
             "{:?}",

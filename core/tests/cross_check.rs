@@ -1,0 +1,342 @@
+//! Randomised cross-check of the efficient syntheses against the brute force, over
+//! committed seeds (a failing seed is a bug).
+//!
+//! Each design (`random_design`): ng 1–6; lr, lw, m 1–3; z p = m + 1 … m + 2 with D12 of full
+//! column rank; y q = 1 … lw with w reaching both z and y (D21 of full row rank);
+//! D11 ≠ 0; A of spectral radius 0.4 … 1.3 (stable and unstable); optional Wr (outer,
+//! first order), Wz and Ww (static gains); N 0–40. For each:
+//!
+//! - H2, full information and output feedback: efficient and brute-force norms agree to
+//!   1e-8 relative, and the brute-force controller closed around the augmented plant by
+//!   the LFT written out here (`closed_loop`) has that H2 norm (Stein equation).
+//! - H∞ optimum, full information and output feedback, by the efficient search: the brute
+//!   force accepts (1 + 3·10⁻⁴)γ and its controller's closed loop (formed here) has an H∞
+//!   norm below that level; the brute force refuses (1 − 3·10⁻⁴)γ. Small problems also
+//!   run the brute force's own search, which must land within the tolerance.
+//! - The same design in other state coordinates of G (in turn: a random diagonal scaling
+//!   over 10⁻⁴ … 10⁴, x = s·x′ with s = 10⁻⁴ and 10⁴, a random orthogonal transform): the
+//!   same H2 norm and H∞ optimum.
+//!
+//! `PREVIEW_CROSS_CHECK=long` runs 4000 designs instead of 500, `PREVIEW_CROSS_CHECK=K`
+//! the first K (docs/numerics.md).
+
+use preview_core::design::{Controller, Design, SynthesisResult, synthesize};
+use preview_core::linalg::{Matrix, eye, from_rows, hstack, inverse, spectral_radius, vstack, zeros};
+use preview_core::lti::{StateSpace, TimeDomain};
+use preview_core::random::SplitMix64;
+use preview_core::regulator::GAMMA_RELATIVE_TOLERANCE;
+use preview_core::riccati::solve_stein;
+use serde_json::{Value, json};
+
+/// Relative distance from the efficient γ_opt at which the brute force is probed: three
+/// times the search tolerance, so both searches' brackets fit inside.
+const PROBE: f64 = 3.0 * GAMMA_RELATIVE_TOLERANCE;
+
+struct Rng(SplitMix64);
+
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.0.unit()
+    }
+    fn int(&mut self, lo: usize, hi: usize) -> usize {
+        lo + (self.0.next_u64() % (hi - lo + 1) as u64) as usize
+    }
+    fn matrix(&mut self, r: usize, c: usize) -> Matrix {
+        Matrix::from_fn(r, c, |_, _| self.uniform(-1.0, 1.0))
+    }
+}
+
+fn rows(m: &Matrix) -> Value {
+    json!((0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>())
+}
+
+fn matrix(v: &Value) -> Matrix {
+    let r: Vec<Vec<f64>> = serde_json::from_value(v.clone()).unwrap();
+    if r.is_empty() {
+        return zeros(0, 0);
+    }
+    from_rows("test", &r).unwrap()
+}
+
+/// A random design as its JSON (see the module docs), `norm`/`information`/`method` to
+/// be filled in.
+fn random_design(rng: &mut Rng) -> Value {
+    let ng = rng.int(1, 6);
+    let (lr, lw, m) = (rng.int(1, 3), rng.int(1, 3), rng.int(1, 3));
+    // p > m: with a square D12, z can be cancelled outright under full information (optimum 0).
+    let p = m + rng.int(1, 2);
+    let q = rng.int(1, lw);
+    // Short previews are common so that the brute force stays cheap; a sixth reach 40.
+    let preview = if rng.int(0, 5) == 0 { rng.int(10, 40) } else { rng.int(0, 8) };
+    let mut a = rng.matrix(ng, ng);
+    let rho = spectral_radius(&a).unwrap().max(1e-3);
+    a = faer::Scale(rng.uniform(0.4, 1.3) / rho) * &a;
+    let b = rng.matrix(ng, lr + lw + m);
+    let c = rng.matrix(p + q, ng);
+    let mut d = rng.matrix(p + q, lr + lw + m);
+    // D21 of full row rank (an identity block on w plus noise); D22 = 0 in half the designs.
+    for i in 0..q {
+        d[(p + i, lr + i)] += 2.0;
+    }
+    if rng.int(0, 1) == 0 {
+        for i in 0..q {
+            for j in 0..m {
+                d[(p + i, lr + lw + j)] = 0.0;
+            }
+        }
+    }
+    // D12 full column rank: an identity block on u plus noise.
+    for j in 0..m {
+        d[(j, lr + lw + j)] += 2.0;
+    }
+    let mut weights = serde_json::Map::new();
+    if rng.int(0, 2) == 0 {
+        // Outer Wr = diag(k (Z − β)/(Z − α)): stable, minimum phase, D = k invertible.
+        let alpha: Vec<f64> = (0..lr).map(|_| rng.uniform(-0.8, 0.8)).collect();
+        let beta: Vec<f64> = (0..lr).map(|_| rng.uniform(-0.8, 0.8)).collect();
+        let k: Vec<f64> = (0..lr).map(|_| rng.uniform(0.5, 2.0)).collect();
+        let diag = |v: &[f64]| Matrix::from_fn(lr, lr, |i, j| if i == j { v[i] } else { 0.0 });
+        let c_w: Vec<f64> = (0..lr).map(|i| k[i] * (alpha[i] - beta[i])).collect();
+        weights.insert(
+            "Wr".into(),
+            json!({"A": rows(&diag(&alpha)), "B": rows(&eye(lr)), "C": rows(&diag(&c_w)), "D": rows(&diag(&k))}),
+        );
+    }
+    if rng.int(0, 2) == 0 {
+        let mut wz = rng.matrix(p, p);
+        for i in 0..p {
+            wz[(i, i)] += 3.0;
+        }
+        weights.insert("Wz".into(), rows(&wz));
+    }
+    if rng.int(0, 2) == 0 {
+        let mut ww = rng.matrix(lw, lw);
+        for i in 0..lw {
+            ww[(i, i)] += 3.0;
+        }
+        weights.insert("Ww".into(), rows(&ww));
+    }
+    json!({
+        "Ts": 0.01,
+        "preview": preview,
+        "weights": Value::Object(weights),
+        "plant": {
+            "A": rows(&a), "B": rows(&b), "C": rows(&c), "D": rows(&d),
+            "inputs": {"r": lr, "w": lw, "u": m}, "outputs": {"z": p, "y": q}
+        }
+    })
+}
+
+/// The design in the state coordinates x = T x′ of G: (T⁻¹AT, T⁻¹B, CT, D).
+fn transformed(v: &Value, t: &Matrix) -> Value {
+    let mut v = v.clone();
+    let plant = &v["plant"];
+    let (a, b, c) = (matrix(&plant["A"]), matrix(&plant["B"]), matrix(&plant["C"]));
+    let ti = inverse(t, "T").unwrap();
+    v["plant"]["A"] = rows(&(&ti * &a * t));
+    v["plant"]["B"] = rows(&(&ti * &b));
+    v["plant"]["C"] = rows(&(&c * t));
+    v
+}
+
+/// The k-th kind of coordinate change for a plant of order n.
+fn coordinates(rng: &mut Rng, n: usize, k: usize) -> (&'static str, Matrix) {
+    match k % 4 {
+        0 => (
+            "diagonal 1e-4…1e4",
+            Matrix::from_fn(n, n, |i, j| if i == j { 10f64.powf(rng.uniform(-4.0, 4.0)) } else { 0.0 }),
+        ),
+        1 => ("x = 1e-4·x′", faer::Scale(1e-4) * eye(n)),
+        2 => ("x = 1e4·x′", faer::Scale(1e4) * eye(n)),
+        _ => ("orthogonal", rng.matrix(n, n).qr().compute_Q()),
+    }
+}
+
+fn with(v: &Value, norm: &str, information: &str, method: &str, gamma: Option<f64>) -> Design {
+    let mut v = v.clone();
+    v["norm"] = json!(norm);
+    v["information"] = json!(information);
+    v["method"] = json!(method);
+    v["gamma"] = json!(gamma);
+    Design::from_value(&v).unwrap()
+}
+
+fn synth(
+    v: &Value,
+    norm: &str,
+    information: &str,
+    method: &str,
+    gamma: Option<f64>,
+) -> preview_core::Result<(Design, SynthesisResult)> {
+    let d = with(v, norm, information, method, gamma);
+    synthesize(&d, &|| 0.0).map(|r| (d, r))
+}
+
+/// The brute-force controller closed around the augmented plant P of the design, by the
+/// LFT written out: u = (I − D_K D22)⁻¹(C_K ξ + D_K(C2 x + D21 w)).
+fn closed_loop(design: &Design, controller: &Controller) -> StateSpace {
+    let p = design.to_problem().unwrap().augmented().unwrap().generalized_plant().unwrap();
+    let p = match design.information {
+        preview_core::design::Information::Full => p.full_information(),
+        preview_core::design::Information::Output => p,
+    };
+    let (ak, bk, ck, dk) = match controller {
+        Controller::FullInformation { d, .. } => {
+            let d = matrix(&json!(d));
+            (zeros(0, 0), zeros(0, d.ncols()), zeros(d.nrows(), 0), d)
+        }
+        Controller::OutputFeedback { a, b, c, d, .. } => {
+            let (b, c, d) = (matrix(&json!(b)), matrix(&json!(c)), matrix(&json!(d)));
+            let a = if a.is_empty() { zeros(0, 0) } else { matrix(&json!(a)) };
+            let nk = a.nrows();
+            (a, if nk == 0 { zeros(0, d.ncols()) } else { b }, if nk == 0 { zeros(d.nrows(), 0) } else { c }, d)
+        }
+    };
+    let nu = p.nu();
+    let e = inverse(&(eye(nu) - &dk * p.d22()), "I − D_K D22").unwrap();
+    // u = Ux x + Uk ξ + Uw w.
+    let ux = &e * &dk * p.c2();
+    let uk = &e * &ck;
+    let uw = &e * &dk * p.d21();
+    // y = C2 x + D21 w + D22 u.
+    let yx = p.c2() + p.d22() * &ux;
+    let yk = p.d22() * &uk;
+    let yw = p.d21() + p.d22() * &uw;
+    let a =
+        vstack(&[&hstack(&[&(p.a() + p.b2() * &ux), &(p.b2() * &uk)]), &hstack(&[&(&bk * &yx), &(&ak + &bk * &yk)])]);
+    let b = vstack(&[&(p.b1() + p.b2() * &uw), &(&bk * &yw)]);
+    let c = hstack(&[&(p.c1() + p.d12() * &ux), &(p.d12() * &uk)]);
+    let d = p.d11() + p.d12() * &uw;
+    StateSpace::new(a, b, c, d, TimeDomain::Discrete { ts: 0.01 }).unwrap()
+}
+
+/// ‖G‖₂ from X = A'XA + C'C, ‖G‖₂² = Tr(B'XB + D'D).
+fn h2_norm(g: &StateSpace) -> f64 {
+    assert!(spectral_radius(&g.a).unwrap() < 1.0, "closed loop unstable");
+    let x = solve_stein(&g.a, &(g.c.transpose() * &g.c), "test Gramian").unwrap().x;
+    let m = g.b.transpose() * &x * &g.b + g.d.transpose() * &g.d;
+    (0..m.nrows()).map(|i| m[(i, i)]).sum::<f64>().sqrt()
+}
+
+/// The worst disagreements seen, for the summary line.
+#[derive(Default)]
+struct Worst {
+    h2: f64,
+    h2_coordinates: f64,
+    hinf_coordinates: f64,
+    hinf_search: f64,
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
+}
+
+/// The relative disagreement of two H2 norms, judged on the squares (what the Riccati
+/// and Stein solutions deliver) with an absolute floor of 1e-14 on them: a norm that
+/// is zero up to rounding (a square, invertible D12 with full information) has no
+/// relative digits.
+fn relative_h2(a: f64, b: f64) -> f64 {
+    (a * a - b * b).abs() / (b * b).max(1e-6)
+}
+
+fn check_h2(v: &Value, information: &str, tag: &str, worst: &mut Worst) -> f64 {
+    let (_, eff) = synth(v, "h2", information, "efficient", None)
+        .unwrap_or_else(|e| panic!("{tag}: efficient H2 {information}: {e}"));
+    let (d, brute) = synth(v, "h2", information, "brute-force", None)
+        .unwrap_or_else(|e| panic!("{tag}: brute-force H2 {information}: {e}"));
+    let err = relative_h2(eff.closed_loop_norm, brute.closed_loop_norm);
+    assert!(
+        err < 1e-8,
+        "{tag}: H2 {information} efficient {} vs brute force {} ({err:e})",
+        eff.closed_loop_norm,
+        brute.closed_loop_norm
+    );
+    let independent = h2_norm(&closed_loop(&d, &brute.controller));
+    let err_cl = relative_h2(independent, brute.closed_loop_norm);
+    assert!(
+        err_cl < 1e-8,
+        "{tag}: H2 {information} closed loop {independent} vs reported {} ({err_cl:e})",
+        brute.closed_loop_norm
+    );
+    worst.h2 = worst.h2.max(err).max(err_cl);
+    eff.closed_loop_norm
+}
+
+fn check_hinf(v: &Value, information: &str, tag: &str, small: bool, worst: &mut Worst) -> f64 {
+    let (_, eff) = synth(v, "hinf", information, "efficient", None)
+        .unwrap_or_else(|e| panic!("{tag}: efficient H∞ {information}: {e}"));
+    let gamma = eff.closed_loop_norm;
+    let above = gamma * (1.0 + PROBE);
+    let (d, brute) = synth(v, "hinf", information, "brute-force", Some(above)).unwrap_or_else(|e| {
+        panic!("{tag}: brute force refuses {above} above the efficient H∞ {information} optimum {gamma}: {e}")
+    });
+    let norm = closed_loop(&d, &brute.controller).hinf_norm(1e-7).unwrap().value;
+    assert!(norm < above, "{tag}: H∞ {information}: closed loop {norm} not below γ = {above}");
+    let below = gamma * (1.0 - PROBE);
+    if let Ok((_, r)) = synth(v, "hinf", information, "brute-force", Some(below)) {
+        panic!(
+            "{tag}: brute force accepts {below} below the efficient H∞ {information} optimum {gamma} (γ = {})",
+            r.closed_loop_norm
+        );
+    }
+    if small {
+        let (_, opt) = synth(v, "hinf", information, "brute-force", None)
+            .unwrap_or_else(|e| panic!("{tag}: brute-force H∞ {information} search: {e}"));
+        let err = relative(opt.closed_loop_norm, gamma);
+        assert!(
+            err < 2.0 * GAMMA_RELATIVE_TOLERANCE,
+            "{tag}: H∞ {information}: brute-force γ {} vs efficient {gamma}",
+            opt.closed_loop_norm
+        );
+        worst.hinf_search = worst.hinf_search.max(err);
+    }
+    gamma
+}
+
+fn run(designs: usize) {
+    let mut rng = Rng(SplitMix64::new(20_261_217));
+    let mut worst = Worst::default();
+    for k in 0..designs {
+        let v = random_design(&mut rng);
+        let ng = v["plant"]["A"].as_array().unwrap().len();
+        let preview = v["preview"].as_u64().unwrap();
+        let tag = format!("design {k} (ng {ng}, N {preview})");
+        let small = preview <= 4 && ng <= 4;
+        let h2 = check_h2(&v, "output", &tag, &mut worst);
+        check_h2(&v, "full", &tag, &mut worst);
+        let hinf_of = check_hinf(&v, "output", &tag, small, &mut worst);
+        let hinf_fi = check_hinf(&v, "full", &tag, small, &mut worst);
+        let (name, t) = coordinates(&mut rng, ng, k);
+        let w = transformed(&v, &t);
+        let tag = format!("{tag} in coordinates {name}");
+        let (_, h2_t) = synth(&w, "h2", "output", "efficient", None).unwrap_or_else(|e| panic!("{tag}: H2: {e}"));
+        let err = relative_h2(h2_t.closed_loop_norm, h2);
+        assert!(err < 1e-8, "{tag}: H2 {} vs {h2}", h2_t.closed_loop_norm);
+        worst.h2_coordinates = worst.h2_coordinates.max(err);
+        for (information, gamma) in [("output", hinf_of), ("full", hinf_fi)] {
+            let (_, r) = synth(&w, "hinf", information, "efficient", None)
+                .unwrap_or_else(|e| panic!("{tag}: H∞ {information}: {e}"));
+            let err = relative(r.closed_loop_norm, gamma);
+            assert!(
+                err < 2.0 * GAMMA_RELATIVE_TOLERANCE,
+                "{tag}: H∞ {information} γ {} vs {gamma}",
+                r.closed_loop_norm
+            );
+            worst.hinf_coordinates = worst.hinf_coordinates.max(err);
+        }
+    }
+    eprintln!(
+        "{designs} designs: worst relative disagreement H2 {:.2e}, H2 across coordinates {:.2e}, H∞ optimum across coordinates {:.2e}, brute-force H∞ search {:.2e}",
+        worst.h2, worst.h2_coordinates, worst.hinf_coordinates, worst.hinf_search
+    );
+}
+
+#[test]
+fn efficient_and_brute_force_agree_on_random_designs() {
+    let designs = match std::env::var("PREVIEW_CROSS_CHECK").as_deref() {
+        Ok("long") => 4000,
+        Ok(count) => count.parse().expect("PREVIEW_CROSS_CHECK is \"long\" or a number of designs"),
+        Err(_) => 500,
+    };
+    run(designs);
+}
