@@ -44,12 +44,23 @@ const ui = {
   results: document.querySelector('.results'),
 };
 
+// Each chart with the parts of a view it draws: an edit redraws only the charts whose
+// data changed (e.g. the step list changes the step chart alone).
 const charts = [
-  { canvas: $('pole-zero'), draw: drawPoleZero },
-  { canvas: $('step-response'), draw: drawStepResponse },
-  { canvas: $('bode'), draw: drawBode },
-  { canvas: $('gauge'), draw: drawGauge },
+  { canvas: $('pole-zero'), draw: drawPoleZero, data: (v) => [v.poles, v.zeros, v.sampleTime, v.zerosComputed] },
+  { canvas: $('step-response'), draw: drawStepResponse, data: (v) => [v.steps, v.outputLabel, v.sampleTime] },
+  { canvas: $('bode'), draw: drawBode, data: (v) => [v.bode] },
+  { canvas: $('gauge'), draw: drawGauge, data: (v) => [v.gammaImpCurve, v.preview, v.previewFor99, v.gammaImpPercent] },
 ];
+
+/** Whether two pieces of view data are equal (numbers, strings, arrays, plain objects). */
+function same(a, b) {
+  if (a === b) return true;
+  if (typeof a !== 'object' || typeof b !== 'object' || a === null || b === null) return false;
+  const keys = Object.keys(a);
+  if (keys.length !== Object.keys(b).length) return false;
+  return keys.every((k) => same(a[k], b[k]));
+}
 
 // ---------------------------------------------------------------------------------------
 // The editors: G (text in one of three forms, and its time domain) and the weights.
@@ -235,10 +246,14 @@ function showError(error) {
 // ---------------------------------------------------------------------------------------
 // Drawing a view.
 
-/** Draws every chart of `view`; returns the milliseconds each took, by canvas id. */
-function drawCharts(view) {
+/**
+ * Draws the charts of `view` whose data differ from `previous` (every chart when there is
+ * none); returns the milliseconds each drawn one took, by canvas id.
+ */
+function drawCharts(view, previous = null) {
   const times = {};
-  for (const { canvas, draw } of charts) {
+  for (const { canvas, draw, data } of charts) {
+    if (previous && same(data(view), data(previous))) continue;
     const started = performance.now();
     draw(canvas, view);
     times[canvas.id] = performance.now() - started;
@@ -247,7 +262,7 @@ function drawCharts(view) {
 }
 
 function showView(view, d) {
-  const times = drawCharts(view);
+  const times = drawCharts(view, good?.view);
   $('closed-loop-norm').textContent = fmt(view.closedLoopNorm);
   $('gamma-imp').textContent = percent(view.gammaImpPercent);
   $('preview-99').textContent = view.previewFor99 === null || view.previewFor99 === undefined
@@ -328,6 +343,7 @@ const synthesis = new LatestOnly(
     }
     good = { design: job.design, view };
     simulation.designChanged(job.design, currentPlayback());
+    job.synthesisMs = view.synthesisMs;
     recordLatency(job, performance.now() - job.started, value.workerMs, drawMs);
   },
 );
@@ -347,6 +363,7 @@ function recordLatency(job, ms, workerMs, drawMs) {
   ui.latency.dataset.drawMs = drawing;
   ui.latency.dataset.lastMs = ms.toFixed(1);
   ui.latency.dataset.workerMs = workerMs.toFixed(1);
+  ui.latency.dataset.synthesisMs = String(job.synthesisMs ?? '');
   ui.latency.dataset.seq = String(job.seq);
   ui.latency.dataset.preview = String(job.design.preview);
   ui.latency.dataset.norm = String(job.design.norm);

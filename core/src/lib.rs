@@ -24,6 +24,7 @@
 //! | [`rig`] | the power-steering test rig of ch. 10 / App. B.2: model, PID loop, force-control and pre-processor preview designs, 1 kHz runs |
 //! | [`scenario`] | the named worked examples of `preview scenario NAME` |
 //! | [`vehicle`] | chapter 9's vehicle preview framework: trims, Σt, FI H2 preview design, gain schedule, tracker, path planning, closed-loop simulation |
+//! | [`view`] | what the page shows, computed from a design's synthesis: step and frequency responses, poles and zeros, γ%,imp curve, the closed-loop simulator; incremental over edits |
 //! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the simulation model, the scenarios of Figs. 9.9–9.11 |
 
 pub mod benchmark;
@@ -42,5 +43,6 @@ pub mod rig;
 pub mod scenario;
 pub mod setup;
 pub mod vehicle;
+pub mod view;
 
 pub use error::{Error, Result};

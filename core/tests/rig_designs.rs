@@ -73,7 +73,7 @@ fn rig_force_control_beats_open_loop_three_times() {
         assert!(side_mean("open_loop_ripple") / side_mean("closed_loop_ripple") >= 3.0, "{side}");
     }
     // γ%,imp at N = 25 (§10.2.2: "sufficient to achieve γ%,prev = 100.0 %").
-    assert!(s.synthesised.h2.gamma_imp_percent() > 99.0);
+    assert!(s.synthesised.gamma_imp_percent > 99.0);
 }
 
 #[test]
@@ -108,7 +108,7 @@ fn rig_preprocessor_beats_raw_demand_four_times() {
     assert!(pre.peak_abs_error < raw.peak_abs_error);
     // As in Fig. 10.15, the pre-processed demand needs more rotary current.
     assert!(pre.peak_current > raw.peak_current);
-    assert!(s.synthesised.h2.gamma_imp_percent() > 99.9);
+    assert!(s.synthesised.gamma_imp_percent > 99.9);
 }
 
 #[test]
@@ -160,7 +160,7 @@ fn rig_presets_synthesise_through_the_cli_design_and_are_up_to_date() {
         let design = Design::from_value(&preset["design"]).unwrap();
         let result = synthesize(&design, &|| 0.0).unwrap();
         let expected = if file == "rig-force.json" { force() } else { preprocessing() };
-        let norm = expected.synthesised.h2.norm;
+        let norm = expected.synthesised.h2_norm;
         assert!((result.closed_loop_norm - norm).abs() <= 1e-9 * norm, "{file}");
         // The committed file is what the code generates (regenerate with
         // `cargo run -p preview-core --example rig_presets`).
@@ -199,7 +199,7 @@ fn rig_designs_match_brute_force_on_the_augmented_plant() {
         let mut design = s.setup.design.clone();
         design.method = preview_core::design::Method::BruteForce;
         let brute = synthesize(&design, &|| 0.0).unwrap().closed_loop_norm;
-        let efficient = s.synthesised.h2.norm;
+        let efficient = s.synthesised.h2_norm;
         assert!(
             (brute - efficient).abs() <= 1e-6 * efficient,
             "{}: brute force {brute} vs efficient {efficient}",

@@ -1,9 +1,12 @@
-//! WebAssembly bindings of Preview Lab and the charts of its page (DESIGN §4, §6).
+//! WebAssembly bindings of Preview Lab and the charts of its page.
 //!
 //! Data and drawing are split so that synthesis can run in a Web Worker and drawing on
-//! the main thread:
+//! the main thread. The data is the core's ([`preview_core::view`]); this crate holds the
+//! bindings and the charts only:
 //!
-//! - `compute(design) → View`: synthesis and everything the page shows ([`view`]).
+//! - `compute(design) → View`: synthesis and everything the page shows, in one session
+//!   per module instance that keeps what the next edit does not change
+//!   ([`preview_core::view::Session`]).
 //! - `drawPoleZero`, `drawStepResponse`, `drawBode`, `drawGauge` (canvas, view) and
 //!   `drawSimulation(canvas, trace)`: the charts ([`charts`]), sharp on HiDPI.
 //! - `new Simulator(design, simulation)`: the closed loop at the design's Ts over a
@@ -23,13 +26,9 @@
 pub mod bench;
 pub mod canvas;
 pub mod charts;
-pub mod closed_loop;
-pub mod control;
-pub mod reference;
-pub mod rig;
-pub mod series;
-pub mod simulation;
-pub mod view;
+
+// The view data the charts draw and the simulator the page plays, from the core.
+pub use preview_core::view::{self, reference, simulation};
 
 use preview_core::Error;
 use preview_core::design::{Design, MAX_PREVIEW, synthesize};
@@ -43,7 +42,29 @@ use web_sys::HtmlCanvasElement;
 
 use charts::pole_zero::PoleZeroMap;
 use simulation::{Playback, Trace};
-use view::View;
+use std::cell::RefCell;
+use std::rc::Rc;
+use view::{Session, View};
+
+thread_local! {
+    /// The view session of this module instance (the page's worker has one).
+    static SESSION: RefCell<Session> = RefCell::default();
+    /// The last view a chart was drawn from, with the JavaScript object it was read
+    /// from: the page draws four charts from one view, which is read once.
+    static DRAWN: RefCell<Option<(JsValue, Rc<View>)>> = const { RefCell::new(None) };
+}
+
+/// A `compute` result as a [`View`], read once per JavaScript object.
+fn view_arg(view: JsValue) -> Result<Rc<View>, JsValue> {
+    let kept =
+        DRAWN.with(|d| d.borrow().as_ref().filter(|(js, _)| js_sys::Object::is(js, &view)).map(|(_, v)| v.clone()));
+    if let Some(v) = kept {
+        return Ok(v);
+    }
+    let v: Rc<View> = Rc::new(from_js(view.clone(), "view", "the result of compute()")?);
+    DRAWN.with(|d| *d.borrow_mut() = Some((view, v.clone())));
+    Ok(v)
+}
 
 /// Runs when the module is instantiated: panics print their message and location to the
 /// console instead of a bare "unreachable executed".
@@ -142,7 +163,9 @@ fn design_arg(design: JsValue) -> Result<(Design, Option<Vec<usize>>), JsValue> 
 pub fn compute(design: JsValue) -> Result<JsValue, JsValue> {
     let (design, steps) = design_arg(design)?;
     let steps = steps.unwrap_or_else(|| view::default_steps(design.preview));
-    let v = view::compute(&design, &steps, &now_ms).map_err(|e| js_error(&e, design.setup.is_some()))?;
+    let v = SESSION
+        .with(|s| s.borrow_mut().compute(&design, &steps, &now_ms))
+        .map_err(|e| js_error(&e, design.setup.is_some()))?;
     to_js(&v)
 }
 
@@ -175,7 +198,7 @@ fn controller_map(v: &View) -> PoleZeroMap {
 /// Draws the controller's pole-zero map (with the unit circle) of a `compute` result.
 #[wasm_bindgen(js_name = drawPoleZero)]
 pub fn draw_pole_zero(canvas: &HtmlCanvasElement, view: JsValue) -> Result<(), JsValue> {
-    let v: View = from_js(view, "view", "the result of compute()")?;
+    let v = view_arg(view)?;
     let map = controller_map(&v);
     draw_into(canvas, |area, style| charts::pole_zero::draw(area, &map, style))
 }
@@ -183,21 +206,21 @@ pub fn draw_pole_zero(canvas: &HtmlCanvasElement, view: JsValue) -> Result<(), J
 /// Draws the step responses (output and control, one line per N) of a `compute` result.
 #[wasm_bindgen(js_name = drawStepResponse)]
 pub fn draw_step_response(canvas: &HtmlCanvasElement, view: JsValue) -> Result<(), JsValue> {
-    let v: View = from_js(view, "view", "the result of compute()")?;
+    let v = view_arg(view)?;
     draw_into(canvas, |area, style| charts::step_response::draw(area, &v, style))
 }
 
 /// Draws the Bode magnitudes of T(r→e) and T(r→u) of a `compute` result.
 #[wasm_bindgen(js_name = drawBode)]
 pub fn draw_bode(canvas: &HtmlCanvasElement, view: JsValue) -> Result<(), JsValue> {
-    let v: View = from_js(view, "view", "the result of compute()")?;
+    let v = view_arg(view)?;
     draw_into(canvas, |area, style| charts::bode::draw(area, &v, style))
 }
 
 /// Draws the γ%,imp gauge (with the N that reaches 99 %) of a `compute` result.
 #[wasm_bindgen(js_name = drawGauge)]
 pub fn draw_gauge(canvas: &HtmlCanvasElement, view: JsValue) -> Result<(), JsValue> {
-    let v: View = from_js(view, "view", "the result of compute()")?;
+    let v = view_arg(view)?;
     draw_into(canvas, |area, style| charts::gauge::draw(area, &v, style))
 }
 

@@ -5,11 +5,11 @@
 //! H∞ level against the frequency response's peak.
 #![cfg(not(target_arch = "wasm32"))]
 
-use preview_core::design::Design;
+use preview_core::design::{Design, Levels, Synthesis};
 use preview_core::linalg::{Matrix, block, eye, zeros};
 use preview_core::lti::{StateSpace, lft, log_frequency_grid};
-use preview_wasm::closed_loop::{ClosedLoop, frequency_response, plant};
-use preview_wasm::control::{Synthesis, synthesise};
+use preview_core::view::closed_loop::{ClosedLoop, plant};
+use preview_core::view::frequency::frequency_response;
 use serde_json::{Value, json};
 
 fn design(v: Value) -> Design {
@@ -31,7 +31,7 @@ fn toolbox(n: usize, norm: &str) -> Design {
 fn full_loop(d: &Design, k: &Synthesis) -> StateSpace {
     let g = plant(d).unwrap();
     let ch = d.channels();
-    let (lr, n, ng) = (k.lr, k.preview, g.order());
+    let (lr, n, ng) = (k.controller.previewed, k.preview(), g.order());
     let np = n * lr;
     let col = |m: &Matrix, c0: usize, w: usize| m.as_ref().submatrix(0, c0, m.nrows(), w).to_owned();
     let (b_r, b_u) = (col(&g.b, 0, lr), col(&g.b, lr + ch.w, ch.u));
@@ -55,7 +55,7 @@ fn full_loop(d: &Design, k: &Synthesis) -> StateSpace {
         g.domain,
     )
     .unwrap();
-    let cl = lft(&p, &k.controller, ch.y + (n + 1) * lr, ch.u).unwrap();
+    let cl = lft(&p, &k.controller.state_space(), ch.y + (n + 1) * lr, ch.u).unwrap();
     // Keep the z rows (drop y).
     StateSpace {
         c: cl.c.as_ref().submatrix(0, 0, ch.z, cl.order()).to_owned(),
@@ -68,12 +68,12 @@ fn full_loop(d: &Design, k: &Synthesis) -> StateSpace {
 fn ring_buffer_loop_equals_the_state_space_interconnection() {
     for norm in ["h2", "hinf"] {
         let d = toolbox(10, norm);
-        let k = synthesise(&d, 10).unwrap();
+        let k = Synthesis::of(&d, Levels::AsAsked).unwrap();
         let full = full_loop(&d, &k);
         let samples = 400;
         let inputs = Matrix::from_fn(samples, 1, |i, _| ((i as f64) * 0.07).sin() + if i > 30 { 1.0 } else { 0.0 });
         let reference = full.simulate(&inputs, None).unwrap();
-        let mut cl = ClosedLoop::new(&d, &k).unwrap();
+        let mut cl = ClosedLoop::new(&d, &k.controller).unwrap();
         let scale = (0..samples).map(|i| reference.outputs[(i, 0)].abs()).fold(1e-12, f64::max);
         for i in 0..samples {
             let s = cl.step(&[inputs[(i, 0)]]);
@@ -85,7 +85,7 @@ fn ring_buffer_loop_equals_the_state_space_interconnection() {
         }
         // Frequency: the delay line as z^−k against the interconnection's states.
         let omega = log_frequency_grid(0.1, 1500.0, 25).unwrap();
-        let ours = frequency_response(&d, &k, &omega).unwrap();
+        let ours = frequency_response(&d, &k.controller, &omega).unwrap();
         for (w, (e, u)) in omega.iter().zip(ours) {
             let g = full.evaluate(full.frequency_point(*w)).unwrap();
             for (found, want) in [(e, g[(0, 0)]), (u, g[(1, 0)])] {
@@ -105,8 +105,8 @@ fn impulse_energy_is_the_table_8_1_norm() {
                   "We": 1000, "measured": false},
         "preview": 50, "norm": "h2", "information": "full"
     }));
-    let k = synthesise(&d, 50).unwrap();
-    let mut cl = ClosedLoop::new(&d, &k).unwrap();
+    let k = Synthesis::of(&d, Levels::AsAsked).unwrap();
+    let mut cl = ClosedLoop::new(&d, &k.controller).unwrap();
     let mut energy = 0.0;
     for i in 0..20_000 {
         let s = cl.step(&[if i == 0 { 1.0 } else { 0.0 }]);
@@ -126,10 +126,10 @@ fn hinf_frequency_peak_is_the_level() {
         "setup": {"kind": "tracking", "G": {"tf": "(z-1.05)/(z-0.5)"}, "Wu": 1e-5, "measured": false},
         "preview": 20, "norm": "hinf", "information": "output"
     }));
-    let k = synthesise(&d, 20).unwrap();
+    let k = Synthesis::of(&d, Levels::AsAsked).unwrap();
     let gamma = k.closed_loop_norm;
     let omega: Vec<f64> = (1..4000).map(|i| std::f64::consts::PI * i as f64 / 4000.0).collect();
-    let peak = frequency_response(&d, &k, &omega)
+    let peak = frequency_response(&d, &k.controller, &omega)
         .unwrap()
         .iter()
         .map(|(e, u)| (e.norm_sqr() + 1e-10 * u.norm_sqr()).sqrt())

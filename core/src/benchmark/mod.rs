@@ -13,6 +13,7 @@ pub mod h2;
 pub mod hinf;
 pub mod plant;
 pub mod rig;
+pub mod view;
 
 use crate::error::{Error, Result};
 
@@ -45,6 +46,8 @@ pub enum Which {
     Both,
     /// The rig controllers against the 1 ms sample ([`rig`]).
     Rig,
+    /// The page's pipeline per preset and N ([`view`]).
+    View,
 }
 
 /// What the caller's clock measures (the entry points supply the clock).
@@ -102,7 +105,7 @@ impl Options {
     }
 
     /// Reads command-line arguments: `--quick`, `--sizes 10,100,1000`,
-    /// `--brute-max N`, `--budget SECONDS`, `--only h2|hinf|rig`, `--clock wall|cpu`.
+    /// `--brute-max N`, `--budget SECONDS`, `--only h2|hinf|rig|view`, `--clock wall|cpu`.
     /// `--bench` (which `cargo bench` passes) is ignored. Later arguments override
     /// earlier ones (`--quick` resets all but `--only` and `--clock`).
     pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Self> {
@@ -128,8 +131,13 @@ impl Options {
                         "h2" => Which::H2,
                         "hinf" => Which::Hinf,
                         "rig" => Which::Rig,
+                        "view" => Which::View,
                         other => {
-                            return Err(bad_argument(arg, &format!("is {other:?}"), "use --only h2, hinf or rig"));
+                            return Err(bad_argument(
+                                arg,
+                                &format!("is {other:?}"),
+                                "use --only h2, hinf, rig or view",
+                            ));
                         }
                     }
                 }
@@ -146,7 +154,7 @@ impl Options {
                     return Err(bad_argument(
                         other,
                         "is not an option",
-                        "use --quick, --sizes 10,100,1000, --brute-max N, --budget SECONDS, --only h2|hinf|rig or --clock wall|cpu",
+                        "use --quick, --sizes 10,100,1000, --brute-max N, --budget SECONDS, --only h2|hinf|rig|view or --clock wall|cpu",
                     ));
                 }
             }
@@ -328,6 +336,9 @@ fn run_once(options: &Options, clock: Clock, log: Log) -> Result<Vec<Table>> {
     }
     if options.which == Which::Rig {
         tables.push(rig::run(options, clock, log)?);
+    }
+    if options.which == Which::View {
+        tables.push(view::run(options, clock, log)?);
     }
     Ok(tables)
 }

@@ -16,10 +16,12 @@
 
 mod output;
 mod parse;
+pub mod pipeline;
 pub mod setup;
 mod synth;
 
 pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, SignalBlock, SynthesisResult};
+pub use pipeline::{HinfLevels, Levels, Synthesis};
 pub use synth::synthesize;
 
 use crate::error::{Error, Result};

@@ -1,24 +1,24 @@
 //! `preview synth`: from a [`Design`] to its [`SynthesisResult`] (DESIGN §5).
 //!
-//! `"method": "brute-force"` assembles the augmented plant P of DESIGN §1 and runs the
+//! `"method": "efficient"` prints the [`Synthesis`] of [`super::pipeline`] (the page
+//! and the rig run the same one). `"method": "brute-force"` assembles the augmented plant P of DESIGN §1 and runs the
 //! generalised regulator of [`crate::regulator`] on it (thesis §4.2.1, §4.3.1, §6.2.1,
-//! §6.3.1). `"method": "efficient"` runs the H2 synthesis of chapter 4 ([`crate::h2`]:
+//! §6.3.1). The efficient route runs the H2 synthesis of chapter 4 ([`crate::h2`]:
 //! plant-sized Riccati equations, the low-order controller K̄ of (4.42) and the cost
 //! analysis of §4.5) and the H∞ synthesis of chapters 6–7 ([`crate::hinf`]: the recursive
 //! reduction of Algorithm 6.1, Algorithm 6.2 with the low-order K̄ of (6.79), γ_low of
 //! Lemma 7.5 and the optimal-γ search that steps around point-set failures, §7.3).
 
+use super::pipeline::{HinfLevels, Levels, Synthesis};
 use super::{
     Controller, Design, H2Summary, HinfSummary, Information, Method, Norm, PointSetLevel, SignalBlock, SynthesisResult,
 };
 use crate::error::Result;
-use crate::h2;
-use crate::hinf::{self, PointSetFailure};
-use crate::lti::StateSpace;
+use crate::hinf;
 use crate::preview::{AugmentedDims, PreviewProblem};
 use crate::regulator::{
-    FullInformationGain, GAMMA_RELATIVE_TOLERANCE, GeneralizedPlant, h2_full_information, h2_output_feedback,
-    hinf_full_information, hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
+    GAMMA_RELATIVE_TOLERANCE, GeneralizedPlant, h2_full_information, h2_output_feedback, hinf_full_information,
+    hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 
 /// Synthesises the controller a design asks for. `clock` returns the time in seconds
@@ -29,10 +29,7 @@ pub fn synthesize(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisR
     let problem = design.to_problem()?;
     // The method-specific routes leave `seconds` at 0; it is set here, once, for all.
     let mut result = match design.method {
-        Method::Efficient => match design.norm {
-            Norm::H2 => efficient_h2(design, &problem),
-            Norm::Hinf => efficient_hinf(design, &problem),
-        },
+        Method::Efficient => efficient(design, &problem),
         Method::BruteForce => brute_force(design, &problem),
     }?;
     result.seconds = clock() - start;
@@ -82,135 +79,67 @@ fn low_order_inputs(problem: &PreviewProblem) -> Vec<SignalBlock> {
     vec![SignalBlock::new("y", ch.y), SignalBlock::new("r(k-N);...;r(k)", (problem.preview + 1) * ch.r)]
 }
 
-/// The efficient H2 synthesis of chapter 4 with the §4.5 analysis.
-fn efficient_h2(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
-    let information = match design.information {
-        Information::Full => h2::Information::Full,
-        Information::Output => h2::Information::Output,
+/// The efficient synthesis (chapters 4–7) as the command line prints it: the
+/// [`Synthesis`] of the design projected onto its JSON.
+fn efficient(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
+    let s = Synthesis::of_problem(design, problem, Levels::AsAsked)?;
+    let controller = match &s.full_information_gain {
+        Some(gain) => Controller::full_information(gain, full_information_inputs(&preview_dims(problem))),
+        None => Controller::output_feedback(&s.controller.state_space(), low_order_inputs(problem)),
     };
-    let d = h2::synthesize(problem, information)?;
-    let controller = match &d.output_feedback {
-        None => {
-            Controller::full_information(&d.full_information.gain(), full_information_inputs(&preview_dims(problem)))
-        }
-        Some(of) => Controller::output_feedback(&of.controller.state_space(), low_order_inputs(problem)),
-    };
-    Ok(SynthesisResult {
-        closed_loop_norm: d.norm,
-        h2: Some(H2Summary {
-            zero_preview: d.analysis.zero_preview_norm(),
-            infinite_preview: Some(d.analysis.infinite_preview_norm()),
-            gamma_imp_percent: Some(d.gamma_imp_percent()),
-        }),
-        hinf: None,
-        controller,
-        seconds: 0.0,
-        notes: Vec::new(),
+    Ok(match (&s.hinf, &s.analysis) {
+        (Some(levels), _) => hinf_result(design, levels, controller),
+        (None, analysis) => SynthesisResult {
+            closed_loop_norm: s.closed_loop_norm,
+            h2: analysis.as_ref().map(|a| H2Summary {
+                zero_preview: a.zero_preview_norm(),
+                infinite_preview: Some(a.infinite_preview_norm()),
+                gamma_imp_percent: Some(a.gamma_imp_percent(problem.preview)),
+            }),
+            hinf: None,
+            controller,
+            seconds: 0.0,
+            notes: Vec::new(),
+        },
     })
-}
-
-/// What an efficient H∞ synthesis returned, in the form the result needs.
-struct HinfOutcome {
-    gamma: f64,
-    controller: Controller,
-    gamma_low: f64,
-    stepped_around: Vec<PointSetFailure>,
-    /// γ_opt ∈ [lower, gamma] (optimal designs only).
-    lower: Option<f64>,
-}
-
-/// The efficient H∞ synthesis (chapters 6–7): at the design's γ, the central controller
-/// of Algorithm 6.1 (full information, (6.5)) or Algorithm 6.2 (output information, the
-/// low-order K̄ of (6.79)), or [`crate::error::Error::GammaTooLow`] naming the optimum;
-/// with `"gamma": null`, the optimum bracketed from γ_low (Lemma 7.5) to a relative
-/// [`hinf::GAMMA_RELATIVE_TOLERANCE`].
-fn efficient_hinf(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
-    let fi_controller = |g: &FullInformationGain| {
-        Controller::full_information(&g.matrix(), full_information_inputs(&preview_dims(problem)))
-    };
-    let of_controller = |k: &StateSpace| Controller::output_feedback(k, low_order_inputs(problem));
-    let gamma_low = || -> Result<f64> { Ok(hinf::gamma_low(&hinf::PreviewData::new(problem)?)?.gamma) };
-    let outcome = match (design.gamma, design.information) {
-        (Some(g), Information::Full) => {
-            let d = hinf::hinf_full_information(problem, g)?;
-            HinfOutcome {
-                gamma: d.gamma,
-                controller: fi_controller(&d.gain),
-                gamma_low: gamma_low()?,
-                stepped_around: d.stepped_around,
-                lower: None,
-            }
-        }
-        (Some(g), Information::Output) => {
-            let d = hinf::hinf_output_feedback(problem, g)?;
-            HinfOutcome {
-                gamma: d.gamma,
-                controller: of_controller(&d.controller),
-                gamma_low: gamma_low()?,
-                stepped_around: d.stepped_around,
-                lower: None,
-            }
-        }
-        (None, Information::Full) => {
-            let o = hinf::optimal_hinf_full_information(problem)?;
-            HinfOutcome {
-                gamma: o.design.gamma,
-                controller: fi_controller(&o.design.gain),
-                gamma_low: o.gamma_low.gamma,
-                stepped_around: o.stepped_around,
-                lower: Some(o.lower),
-            }
-        }
-        (None, Information::Output) => {
-            let o = hinf::optimal_hinf_output_feedback(problem)?;
-            HinfOutcome {
-                gamma: o.design.gamma,
-                controller: of_controller(&o.design.controller),
-                gamma_low: o.gamma_low.gamma,
-                stepped_around: o.stepped_around,
-                lower: Some(o.lower),
-            }
-        }
-    };
-    Ok(hinf_result(design, outcome))
 }
 
 /// The result of an efficient H∞ synthesis, with notes on the search and on every level
 /// stepped around (§7.3).
-fn hinf_result(design: &Design, o: HinfOutcome) -> SynthesisResult {
+fn hinf_result(design: &Design, levels: &HinfLevels, controller: Controller) -> SynthesisResult {
+    let gamma = levels.gamma;
     let mut notes = Vec::new();
-    if let Some(lower) = o.lower {
+    if let Some(opt) = levels.optimum.filter(|_| design.gamma.is_none()) {
         notes.push(format!(
-            "gamma is the smallest level found feasible by bisection up from gamma_low (thesis Lemma 7.5), to a relative {:e}: the optimum lies in [{lower}, {}]; the controller achieves gamma",
+            "gamma is the smallest level found feasible by bisection up from gamma_low (thesis Lemma 7.5), to a relative {:e}: the optimum lies in [{}, {gamma}]; the controller achieves gamma",
             hinf::GAMMA_RELATIVE_TOLERANCE,
-            o.gamma
+            opt.lower,
         ));
     }
-    if let Some(asked) = design.gamma.filter(|&g| g != o.gamma) {
+    if let Some(asked) = design.gamma.filter(|&g| g != gamma) {
         notes.push(format!(
-            "gamma = {asked} is a point-set failure of the reduction (thesis §7.3); the controller is the central one at the level {} beside it",
-            o.gamma
+            "gamma = {asked} is a point-set failure of the reduction (thesis §7.3); the controller is the central one at the level {gamma} beside it"
         ));
     }
-    if !o.stepped_around.is_empty() {
+    if !levels.stepped_around.is_empty() {
         notes.push(format!(
             "{} level(s) of gamma gave no verdict because a reduction step or the reduced Riccati equation was singular there (thesis §7.3); they were stepped around and are listed in hinf.point_set_failures",
-            o.stepped_around.len()
+            levels.stepped_around.len()
         ));
     }
     SynthesisResult {
-        closed_loop_norm: o.gamma,
+        closed_loop_norm: gamma,
         h2: None,
         hinf: Some(HinfSummary {
-            gamma: o.gamma,
-            gamma_low: Some(o.gamma_low),
-            point_set_failures: o
+            gamma,
+            gamma_low: Some(levels.gamma_low),
+            point_set_failures: levels
                 .stepped_around
-                .into_iter()
-                .map(|f| PointSetLevel { gamma: f.gamma, detail: f.detail })
+                .iter()
+                .map(|f| PointSetLevel { gamma: f.gamma, detail: f.detail.clone() })
                 .collect(),
         }),
-        controller: o.controller,
+        controller,
         seconds: 0.0,
         notes,
     }

@@ -27,6 +27,16 @@ use crate::linalg::{Lu, Matrix, eye, hstack, sub, vstack, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::preview::PlantPartitions;
 
+/// The state-feedback gains K̄ is built from (Corollary 4.3, or the blocks of an H∞
+/// full-information gain).
+struct StateGains<'a> {
+    f2g: &'a Matrix,
+    f2p: &'a Matrix,
+    f2r: &'a Matrix,
+    f0r: &'a Matrix,
+    preview: usize,
+}
+
 /// The low-order preview controller K̄ of (4.42) in the compact form described in the
 /// module documentation.
 #[derive(Debug, Clone)]
@@ -39,7 +49,9 @@ pub struct PreviewController {
     pub c: Matrix,
     /// Feedthrough from ζ to u.
     pub d: Matrix,
-    /// F2p (m × N·lr): the FIR taps, v = Σ_j F2p,j r(k − N + j).
+    /// The FIR taps (h × N·lr), v = Σ_j F_j r(k − N + j): F2p (h = m) for the designs
+    /// of Lemma 4.9 and full information, the nonzero rows of the window's columns for a
+    /// K̄ given as a state space ([`PreviewController::from_state_space`]).
     pub fir: Matrix,
     /// Number of measurements q.
     pub measurements: usize,
@@ -62,6 +74,68 @@ impl PreviewController {
         wr: &OuterWeight,
         domain: TimeDomain,
     ) -> Result<Self> {
+        let gains = StateGains { f2g: &fi.f2g, f2p: &fi.f2p, f2r: &fi.f2r, f0r: &fi.f0r, preview: fi.preview };
+        Self::observer(&gains, &est.l2g, l0y, p, wr, domain)
+    }
+
+    /// A full-information gain u = F·[x_g; x_p; x_r; η_r; w] (H2 of Corollary 4.3, H∞ of
+    /// Algorithm 6.1) as a runnable K̄ with the same inputs `[y; r(k−N); …; r(k)]`: the
+    /// gain acts on a copy of the weighted plant and of Wr, which reproduces x_g and x_r
+    /// exactly when w = 0 (x_p is the shift register itself). This is the observer form
+    /// above with L2g = 0 and L0y = 0 (y is an input that K̄ does not use), and w = 0.
+    pub fn full_information(
+        gain: &Matrix,
+        preview: usize,
+        p: &PlantPartitions,
+        wr: &OuterWeight,
+        domain: TimeDomain,
+    ) -> Result<Self> {
+        let (ng, nr, lr, q, m) = (p.ag.nrows(), wr.order(), p.b1gr.ncols(), p.c2g.nrows(), p.b2g.ncols());
+        let np = preview * lr;
+        let cols = |c0: usize, w: usize| sub(gain, 0, c0, m, w);
+        let (f2g, f2p, f2r, f0r) = (cols(0, ng), cols(ng, np), cols(ng + np, nr), cols(ng + np + nr, lr));
+        let gains = StateGains { f2g: &f2g, f2p: &f2p, f2r: &f2r, f0r: &f0r, preview };
+        Self::observer(&gains, &zeros(ng, q), &zeros(m, q), p, wr, domain)
+    }
+
+    /// A K̄ given as a state space on `[y; r(k−N); …; r(k)]` (q measurements, lr
+    /// previewed channels, preview N), in the compact form: the columns on
+    /// r(k−N) … r(k−1) become the FIR taps (their nonzero rows only), fed back through
+    /// ζ's v. `state_space` of the result is `k` again, exactly.
+    pub fn from_state_space(k: &StateSpace, q: usize, lr: usize, preview: usize) -> Self {
+        let (nk, m, np) = (k.order(), k.outputs(), preview * lr);
+        let window = vstack(&[&sub(&k.b, 0, q, nk, np), &sub(&k.d, 0, q, m, np)]);
+        let used: Vec<usize> = (0..nk + m).filter(|&i| (0..np).any(|j| window[(i, j)] != 0.0)).collect();
+        let fir = Matrix::from_fn(used.len(), np, |i, j| window[(used[i], j)]);
+        let pick = |rows: std::ops::Range<usize>| {
+            Matrix::from_fn(rows.len(), used.len(), |i, j| if used[j] == rows.start + i { 1.0 } else { 0.0 })
+        };
+        let zeta = |mat: &Matrix, rows: usize, v: Matrix| {
+            hstack(&[&sub(mat, 0, 0, rows, q), &zeros(rows, lr), &sub(mat, 0, q + np, rows, lr), &v])
+        };
+        PreviewController {
+            a: k.a.clone(),
+            b: zeta(&k.b, nk, pick(0..nk)),
+            c: k.c.clone(),
+            d: zeta(&k.d, m, pick(nk..nk + m)),
+            fir,
+            measurements: q,
+            previewed: lr,
+            preview,
+            domain: k.domain,
+        }
+    }
+
+    /// The observer form of the module documentation for the state gains `f`, the
+    /// estimator gain `l2g` and `l0y`.
+    fn observer(
+        f: &StateGains,
+        l2g: &Matrix,
+        l0y: &Matrix,
+        p: &PlantPartitions,
+        wr: &OuterWeight,
+        domain: TimeDomain,
+    ) -> Result<Self> {
         let (ng, nr) = (p.ag.nrows(), wr.order());
         let (q, lr, m) = (p.c2g.nrows(), p.b1gr.ncols(), p.b2g.ncols());
         // η̂ = Dr⁻¹ r(k) − Dr⁻¹Cr x̂r, as rows on ξ and on ζ.
@@ -70,10 +144,10 @@ impl PreviewController {
         // e_y (without the D22g u term, which the loop shift below adds).
         let ey_x = hstack(&[&-&p.c2g, &zeros(q, nr)]);
         let ey_z = hstack(&[&eye(q), &-&p.d21gr, &zeros(q, lr), &zeros(q, m)]);
-        let u_x = hstack(&[&fi.f2g, &fi.f2r]) + &fi.f0r * &eta_x + l0y * &ey_x;
-        let u_z = hstack(&[&zeros(m, q), &zeros(m, lr), &zeros(m, lr), &eye(m)]) + &fi.f0r * &eta_z + l0y * &ey_z;
-        let xg_x = hstack(&[&p.ag, &zeros(ng, nr)]) + &p.b2g * &u_x - &est.l2g * &ey_x;
-        let xg_z = hstack(&[&zeros(ng, q), &p.b1gr, &zeros(ng, lr), &zeros(ng, m)]) + &p.b2g * &u_z - &est.l2g * &ey_z;
+        let u_x = hstack(&[f.f2g, f.f2r]) + f.f0r * &eta_x + l0y * &ey_x;
+        let u_z = hstack(&[&zeros(m, q), &zeros(m, lr), &zeros(m, lr), &eye(m)]) + f.f0r * &eta_z + l0y * &ey_z;
+        let xg_x = hstack(&[&p.ag, &zeros(ng, nr)]) + &p.b2g * &u_x - l2g * &ey_x;
+        let xg_z = hstack(&[&zeros(ng, q), &p.b1gr, &zeros(ng, lr), &zeros(ng, m)]) + &p.b2g * &u_z - l2g * &ey_z;
         let xr_x = hstack(&[&zeros(nr, ng), &wr.ar]) + &wr.br * &eta_x;
         let xr_z = &wr.br * &eta_z;
         let mut k = PreviewController {
@@ -81,10 +155,10 @@ impl PreviewController {
             b: vstack(&[&xg_z, &xr_z]),
             c: u_x,
             d: u_z,
-            fir: fi.f2p.clone(),
+            fir: f.f2p.clone(),
             measurements: q,
             previewed: lr,
-            preview: fi.preview,
+            preview: f.preview,
             domain,
         };
         k.shift_loop(&p.d22g)?;

@@ -30,6 +30,7 @@ pub use output_feedback::{Estimator, OutputFeedback};
 
 use crate::error::{Assumption, Result};
 use crate::linalg::{Lu, Matrix};
+use crate::lti::TimeDomain;
 use crate::preview::{PlantPartitions, PreviewProblem, check_outer};
 use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
 
@@ -68,20 +69,60 @@ impl H2Design {
 /// structure without forming the augmented plant: one ng-sized control DARE (4.8), the
 /// sum (4.21), and for output feedback one ng-sized estimation DARE (4.38).
 pub fn synthesize(problem: &PreviewProblem, information: Information) -> Result<H2Design> {
-    let parts = checked_partitions(problem, information)?;
-    let wr = OuterWeight::new(problem)?;
-    let ctl = ControlRiccati::solve(&parts)?;
-    let fi = FullInformation::new(&ctl, &parts, &wr, problem.preview)?;
-    let (w_cost, output_feedback) = match information {
-        Information::Full => (ctl.w_cost_full_information(&parts), None),
-        Information::Output => {
-            let of = OutputFeedback::new(&fi, &parts, &wr, problem.g.domain)?;
-            (ctl.w_cost_full_information(&parts) + of.estimation_cost(&ctl, &parts), Some(of))
-        }
-    };
-    let analysis = PreviewAnalysis::new(&ctl, &parts, &wr, w_cost)?;
-    let norm = analysis.norm(problem.preview);
-    Ok(H2Design { norm, analysis, full_information: fi, output_feedback })
+    PlantSolution::solve(problem, information)?.design(problem.preview)
+}
+
+/// Everything of an H2 synthesis that does not depend on the preview length N: the
+/// checked partitions, Wr, the control DARE (4.8), the estimator of (4.38) (output
+/// feedback) and the cost analysis of §4.5. [`PlantSolution::design`] then gives the
+/// design for any N in O(N) (Corollary 4.3, Lemma 4.9), so moving N re-solves nothing.
+#[derive(Debug, Clone)]
+pub struct PlantSolution {
+    pub parts: PlantPartitions,
+    pub wr: OuterWeight,
+    pub control: ControlRiccati,
+    /// The estimator (output feedback only).
+    pub estimator: Option<Estimator>,
+    pub analysis: PreviewAnalysis,
+    domain: TimeDomain,
+}
+
+impl PlantSolution {
+    /// Solves the plant-sized equations of `problem` (its N is not used).
+    pub fn solve(problem: &PreviewProblem, information: Information) -> Result<Self> {
+        let parts = checked_partitions(problem, information)?;
+        let wr = OuterWeight::new(problem)?;
+        let control = ControlRiccati::solve(&parts)?;
+        let fi_cost = control.w_cost_full_information(&parts);
+        let (estimator, w_cost) = match information {
+            Information::Full => (None, fi_cost),
+            Information::Output => {
+                let est = Estimator::solve(&parts)?;
+                let cost = fi_cost + OutputFeedback::estimation_cost_of(&est, &control, &parts)?;
+                (Some(est), cost)
+            }
+        };
+        let analysis = PreviewAnalysis::new(&control, &parts, &wr, w_cost)?;
+        Ok(PlantSolution { parts, wr, control, estimator, analysis, domain: problem.g.domain })
+    }
+
+    /// The design at preview length `n`: the gains of Corollary 4.3 and, for output
+    /// feedback, K̄ of Lemma 4.9, from the plant-sized solutions.
+    pub fn design(&self, n: usize) -> Result<H2Design> {
+        let fi = FullInformation::new(&self.control, &self.parts, &self.wr, n)?;
+        let output_feedback = self
+            .estimator
+            .as_ref()
+            .map(|est| OutputFeedback::with_estimator(&fi, est.clone(), &self.parts, &self.wr, self.domain))
+            .transpose()?;
+        let norm = self.analysis.norm(n);
+        Ok(H2Design { norm, analysis: self.analysis.clone(), full_information: fi, output_feedback })
+    }
+
+    /// The time domain of the plant.
+    pub fn domain(&self) -> TimeDomain {
+        self.domain
+    }
 }
 
 /// The realisation (Ar, Br, Cr, Dr) of the outer weight Wr, with Dr⁻¹ (Lemma 4.8 uses

@@ -29,9 +29,11 @@ pub use model::{RigModel, Signal};
 pub use parameters::RigParameters;
 pub use pid::{RotaryPid, closed_loop};
 
-use crate::design::{Design, DesignWeights, Information, Inputs, Method, Norm, Outputs, Plant, Weight};
+use crate::design::{
+    Design, DesignWeights, Information, Inputs, Levels, Method, Norm, Outputs, Plant, Synthesis, Weight,
+};
 use crate::error::{Error, Result};
-use crate::h2::{self, H2Design, PreviewController};
+use crate::h2::PreviewController;
 use crate::linalg::to_rows;
 use crate::lti::{StateSpace, TransferFunction};
 use crate::preview::Channels;
@@ -43,10 +45,11 @@ pub struct PreviewSetup {
     pub design: Design,
 }
 
-/// A synthesised rig design: the H2 result and its low-order controller K̄ (4.42).
+/// A synthesised rig design: its H2 norm, γ%,imp and low-order controller K̄ (4.42).
 #[derive(Debug, Clone)]
 pub struct Synthesised {
-    pub h2: H2Design,
+    pub h2_norm: f64,
+    pub gamma_imp_percent: f64,
     pub controller: PreviewController,
 }
 
@@ -87,16 +90,16 @@ impl PreviewSetup {
         Ok(PreviewSetup { design })
     }
 
-    /// The efficient H2 synthesis (thesis ch. 4) of the design, with K̄.
+    /// The efficient H2 synthesis (thesis ch. 4) of the design, with K̄: the design
+    /// pipeline's [`Synthesis`] (the page and `preview synth` run the same).
     pub fn synthesize(&self) -> Result<Synthesised> {
-        let problem = self.design.to_problem()?;
-        let h2 = h2::synthesize(&problem, h2::Information::Output)?;
-        let controller = h2
-            .output_feedback
+        let s = Synthesis::of(&self.design, Levels::AsAsked)?;
+        let analysis = s
+            .analysis
             .as_ref()
-            .map(|of| of.controller.clone())
-            .expect("output-information synthesis returns a controller");
-        Ok(Synthesised { h2, controller })
+            .ok_or_else(|| Error::numerical("the rig design", "an H2 synthesis returned no cost analysis (§4.5)"))?;
+        let gamma_imp_percent = analysis.gamma_imp_percent(self.design.preview);
+        Ok(Synthesised { h2_norm: s.closed_loop_norm, gamma_imp_percent, controller: s.controller })
     }
 }
 

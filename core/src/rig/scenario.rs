@@ -47,7 +47,6 @@ impl Scenario {
 
     /// The JSON printed by `preview scenario NAME`.
     pub fn to_json(&self) -> Result<Value> {
-        let h2 = &self.synthesised.h2;
         let (error, current) = self.units;
         Ok(json!({
             "scenario": self.name,
@@ -55,8 +54,8 @@ impl Scenario {
             "runs": self.runs_json()?,
             "design": {
                 "preview": self.setup.design.preview,
-                "h2_norm": h2.norm,
-                "gamma_imp_percent": h2.gamma_imp_percent(),
+                "h2_norm": self.synthesised.h2_norm,
+                "gamma_imp_percent": self.synthesised.gamma_imp_percent,
                 "controller_order": self.synthesised.controller.order(),
             },
             "test_data": { "seed": STANDARD_SEED, "duration_s": STANDARD_DURATION, "rate_hz": DATA_RATE_HZ, "control_rate_hz": 1.0 / SAMPLE_TIME },

@@ -1,17 +1,38 @@
-//! Everything the page shows for one design, computed at once (in a Web Worker on the
-//! page) as plain data: the numbers, the controller's poles and zeros, step responses for
-//! several N, the Bode magnitudes of T(r→e) and T(r→u), and the γ%,imp curve over N.
-//! The charts (`crate::charts`) draw from this data alone.
+//! Everything the page shows for one design, as plain data computed natively or in the
+//! page's Web Worker: the numbers, the controller's poles and zeros, step responses for
+//! several N, the Bode magnitudes of T(r→e) and T(r→u), the γ%,imp curve over N
+//! ([`View`], [`Session::compute`]), and the closed-loop simulations Play runs
+//! ([`simulation`], [`rig`]). The page's charts draw from this data alone.
+//!
+//! Everything is a projection of the design's [`Synthesis`] and costs O(N) per edit:
+//! the step responses and the simulator run K̄ with its shift register
+//! ([`closed_loop`], [`step`]), the frequency response sums the FIR taps by Horner's
+//! rule ([`frequency`]), and nothing forms a matrix of order ng + N·lr (apart from the
+//! zeros of short preview paths, [`pole_zero`]). A [`Session`] keeps what an edit does
+//! not change: the plant-sized H2 solutions (independent of N), the syntheses at the
+//! other step lengths and the gauge's search, so moving N or γ redoes only what depends
+//! on them.
 
-use preview_core::design::{Design, Information, Norm};
-use preview_core::error::{Error, Result};
-use preview_core::linalg::{Matrix, block, c64, eigenvalues, eye, sub, zeros};
-use preview_core::lti::{StateSpace, log_frequency_grid};
+pub mod closed_loop;
+pub mod frequency;
+pub mod pole_zero;
+pub mod reference;
+pub mod rig;
+pub mod series;
+pub mod simulation;
+pub mod step;
+
+pub use series::Series;
+
+use crate::design::pipeline::h2_information;
+use crate::design::{Design, Information, Levels, Norm, Synthesis};
+use crate::error::{Error, Result};
+use crate::h2::{PlantSolution, PreviewAnalysis};
+use crate::linalg::c64;
+use crate::lti::log_frequency_grid;
+use closed_loop::OutputSignal;
 use serde::{Deserialize, Serialize};
-
-use crate::closed_loop::{ClosedLoop, OutputSignal, frequency_response};
-use crate::control::{Synthesis, synthesise};
-use crate::series::Series;
+use std::rc::Rc;
 
 /// The share of the possible H2 improvement the gauge marks (thesis §4.5, §8: 99 %).
 pub const GAUGE_TARGET_PERCENT: f64 = 99.0;
@@ -21,12 +42,10 @@ const MAX_GAUGE_PREVIEW: usize = 100_000;
 const BODE_POINTS: usize = 240;
 /// Series longer than this are thinned for the page.
 const MAX_POINTS: usize = 2000;
-/// Zeros of the preview path are computed up to this order (a QZ of that size, ~0.1 s).
-pub const MAX_ZERO_ORDER: usize = 150;
-/// Step responses run at most this many samples after the step.
-const MAX_STEP_SAMPLES: usize = 20_000;
+/// Syntheses a [`Session`] keeps (the step chart's lengths and recent N and γ).
+const KEPT_SYNTHESES: usize = 24;
 
-/// A complex number as JavaScript sees it.
+/// A complex number as the page sees it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Complex {
     pub re: f64,
@@ -123,90 +142,200 @@ pub fn default_steps(n: usize) -> Vec<usize> {
     v
 }
 
-/// Computes the view of `design` with step responses for the preview lengths `steps`.
-/// `clock_ms` reads a clock in milliseconds.
+/// Computes the view of `design` with step responses for the preview lengths `steps`,
+/// from scratch. `clock_ms` reads a clock in milliseconds.
 pub fn compute(design: &Design, steps: &[usize], clock_ms: &dyn Fn() -> f64) -> Result<View> {
-    let start = clock_ms();
-    let main = synthesise(design, design.preview)?;
-    let synthesis_ms = clock_ms() - start;
-    let output = OutputSignal::of(design);
-    let mut notes = Vec::new();
-    let (poles, zeros, zeros_computed) = pole_zero(&main)?;
-    if !zeros_computed {
-        notes.push(format!(
-            "zeros of the preview path are not shown: they are computed for a square r → u path up to order {MAX_ZERO_ORDER}"
-        ));
-    }
-    if design.information == Information::Full {
-        notes.push(
-            "full information: K̄ runs the gain on a copy of the weighted plant and of Wr, exact for w = 0".into(),
-        );
-    }
-    let analysis = main.analysis.as_ref();
-    let preview_for99 = analysis.and_then(|a| a.smallest_preview(GAUGE_TARGET_PERCENT, MAX_GAUGE_PREVIEW));
-    if design.norm == Norm::Hinf {
-        notes.push("γ%,imp and the H2 norms are those of the H2 full-information design of the same problem".into());
-    }
-    let curve_max = (2 * design.preview).max(preview_for99.map_or(0, |n| n + n / 4)).clamp(50, MAX_GAUGE_PREVIEW);
-    let curve = analysis.map(|a| a.gamma_imp_curve(curve_max)).unwrap_or_default();
-    let step_views = step_responses(design, &main, steps, output)?;
-    Ok(View {
-        norm: if design.norm == Norm::H2 { "h2" } else { "hinf" }.into(),
-        information: if design.information == Information::Full { "full" } else { "output" }.into(),
-        preview: design.preview,
-        sample_time: design.ts,
-        closed_loop_norm: main.closed_loop_norm,
-        gamma: main.hinf.map(|h| h.gamma),
-        gamma_opt: main.hinf.map(|h| h.gamma_opt),
-        gamma_low: main.hinf.map(|h| h.gamma_low),
-        gamma_imp_percent: analysis.map(|a| a.gamma_imp_percent(design.preview)),
-        preview_for99,
-        zero_preview_norm: analysis.map(|a| a.zero_preview_norm()),
-        infinite_preview_norm: analysis.map(|a| a.infinite_preview_norm()),
-        controller_order: main.controller.order(),
-        synthesis_ms,
-        poles,
-        zeros,
-        zeros_computed,
-        output_label: output.label().into(),
-        steps: step_views,
-        bode: bode(design, &main)?,
-        gamma_imp_curve: thin_curve(&curve),
-        notes,
-    })
+    Session::default().compute(design, steps, clock_ms)
 }
 
-/// The poles of K̄ with its window's poles at the origin, and the zeros of the preview
-/// path r(k) → u (y = 0) realised with the window as states [ξ; r(k−N); …; r(k−1)].
-fn pole_zero(k: &Synthesis) -> Result<(Vec<Complex>, Vec<Complex>, bool)> {
-    let kb = &k.controller;
-    let (nk, lr, n) = (kb.order(), k.lr, k.preview);
-    let m = kb.outputs();
-    let mut poles: Vec<Complex> = eigenvalues(&kb.a)?.into_iter().map(Complex::from).collect();
-    poles.extend(std::iter::repeat_n(Complex { re: 0.0, im: 0.0 }, n * lr));
-    let order = nk + n * lr;
-    if lr != m || order > MAX_ZERO_ORDER {
-        return Ok((poles, Vec::new(), false));
+/// A synthesis of one plant: N, the bits of γ, whether the H∞ optimum was searched.
+type SynthesisKey = (usize, Option<u64>, bool);
+
+/// What a [`Session`] keeps for one plant (the design without N, γ and the step list).
+#[derive(Debug, Clone)]
+struct PlantCache {
+    key: String,
+    /// H2 designs: the plant-sized solutions of the design's information structure;
+    /// H∞ designs: those of the H2 full-information problem (for γ%,imp), if it has one.
+    h2: Option<Rc<PlantSolution>>,
+    /// The gauge's N for 99 % (searched once per plant).
+    preview_for99: Option<Option<usize>>,
+    /// γ%,imp for N = 0, 1, … as far as asked so far (each length's is a prefix).
+    curve: Vec<f64>,
+    /// Syntheses by their [`SynthesisKey`], newest last.
+    syntheses: Vec<(SynthesisKey, Rc<Synthesis>)>,
+}
+
+/// The view computations of one page (or test) session, keeping what an edit does not
+/// change (module documentation). A design with another plant, weights, norm or
+/// information structure starts afresh.
+#[derive(Debug, Clone, Default)]
+pub struct Session {
+    plant: Option<PlantCache>,
+}
+
+impl Session {
+    /// The view of `design` with step responses for the preview lengths `steps`.
+    pub fn compute(&mut self, design: &Design, steps: &[usize], clock_ms: &dyn Fn() -> f64) -> Result<View> {
+        let start = clock_ms();
+        let main = self.synthesis(design, design.preview, Levels::WithOptimum)?;
+        let synthesis_ms = clock_ms() - start;
+        let output = OutputSignal::of(design);
+        let mut notes = Vec::new();
+        let (poles, zeros, zeros_computed) = pole_zero::pole_zero(&main.controller)?;
+        if !zeros_computed {
+            notes.push(format!(
+                "zeros of the preview path are not shown: they are computed for a square r → u path up to order {}",
+                pole_zero::MAX_ZERO_ORDER
+            ));
+        }
+        if design.information == Information::Full {
+            notes.push(
+                "full information: K̄ runs the gain on a copy of the weighted plant and of Wr, exact for w = 0".into(),
+            );
+        }
+        if design.norm == Norm::Hinf {
+            notes
+                .push("γ%,imp and the H2 norms are those of the H2 full-information design of the same problem".into());
+        }
+        let analysis = self.analysis(design, &main);
+        let preview_for99 = self.preview_for99(analysis.as_ref());
+        let curve_max = (2 * design.preview).max(preview_for99.map_or(0, |n| n + n / 4)).clamp(50, MAX_GAUGE_PREVIEW);
+        let curve = analysis.as_ref().map(|a| self.gamma_imp_curve(a, curve_max)).unwrap_or_default();
+        let step_views = self.step_responses(design, &main, steps, output)?;
+        let levels = main.hinf.as_ref();
+        Ok(View {
+            norm: if design.norm == Norm::H2 { "h2" } else { "hinf" }.into(),
+            information: if design.information == Information::Full { "full" } else { "output" }.into(),
+            preview: design.preview,
+            sample_time: design.ts,
+            closed_loop_norm: main.closed_loop_norm,
+            gamma: levels.map(|h| h.gamma),
+            gamma_opt: levels.and_then(|h| h.optimum.map(|o| o.gamma_opt)),
+            gamma_low: levels.map(|h| h.gamma_low),
+            gamma_imp_percent: analysis.as_ref().map(|a| a.gamma_imp_percent(design.preview)),
+            preview_for99,
+            zero_preview_norm: analysis.as_ref().map(|a| a.zero_preview_norm()),
+            infinite_preview_norm: analysis.as_ref().map(|a| a.infinite_preview_norm()),
+            controller_order: main.controller.order(),
+            synthesis_ms,
+            poles,
+            zeros,
+            zeros_computed,
+            output_label: output.label().into(),
+            steps: step_views,
+            bode: bode(design, &main)?,
+            gamma_imp_curve: thin_curve(&curve),
+            notes,
+        })
     }
-    let np = n * lr;
-    let window = |mat: &Matrix, rows: usize| (sub(mat, 0, k.q, rows, np), sub(mat, 0, k.q + np, rows, lr));
-    let (b_p, b_r) = window(&kb.b, nk);
-    let (d_p, d_r) = window(&kb.d, m);
-    // The shift register: block i ← block i + 1, the last ← r(k).
-    let mut shift = zeros(np, np);
-    for i in lr..np {
-        shift[(i - lr, i)] = 1.0;
+
+    /// The cache of `design`'s plant, made afresh when the plant changed.
+    fn plant(&mut self, design: &Design) -> Result<&mut PlantCache> {
+        let key = plant_key(design)?;
+        if self.plant.as_ref().is_none_or(|p| p.key != key) {
+            let problem = design.to_problem_with_preview(0)?;
+            let h2 = match design.norm {
+                Norm::H2 => Some(Rc::new(PlantSolution::solve(&problem, h2_information(design.information))?)),
+                Norm::Hinf => PlantSolution::solve(&problem, crate::h2::Information::Full).ok().map(Rc::new),
+            };
+            self.plant = Some(PlantCache { key, h2, preview_for99: None, curve: Vec::new(), syntheses: Vec::new() });
+        }
+        // Set just above.
+        self.plant.as_mut().ok_or_else(|| Error::numerical("the view session", "lost its plant"))
     }
-    let entry = if np == 0 { zeros(0, lr) } else { block(&[&[&zeros(np - lr, lr)], &[&eye(lr)]]) };
-    let path = StateSpace::new(
-        block(&[&[&kb.a, &b_p], &[&zeros(np, nk), &shift]]),
-        block(&[&[&b_r], &[&entry]]),
-        block(&[&[&kb.c, &d_p]]),
-        d_r,
-        kb.domain,
-    )?;
-    let zeros = path.zeros()?.into_iter().map(Complex::from).collect();
-    Ok((poles, zeros, true))
+
+    /// The design at preview length `n` (and the design's γ): H2 from the plant-sized
+    /// solutions in O(N), H∞ synthesised; kept for the next edits either way.
+    pub fn synthesis(&mut self, design: &Design, n: usize, levels: Levels) -> Result<Rc<Synthesis>> {
+        let cache = self.plant(design)?;
+        let optimum = levels == Levels::WithOptimum && design.norm == Norm::Hinf;
+        let key = (n, design.gamma.map(f64::to_bits), optimum);
+        if let Some((_, s)) = cache.syntheses.iter().find(|(k, _)| *k == key) {
+            return Ok(s.clone());
+        }
+        let s = Rc::new(match (&cache.h2, design.norm) {
+            (Some(plant), Norm::H2) => Synthesis::h2(plant, n)?,
+            _ => Synthesis::of_problem(design, &design.to_problem_with_preview(n)?, levels)?,
+        });
+        if cache.syntheses.len() == KEPT_SYNTHESES {
+            cache.syntheses.remove(0);
+        }
+        cache.syntheses.push((key, s.clone()));
+        Ok(s)
+    }
+
+    /// The §4.5 analysis shown with the design (of the H2 full-information problem for
+    /// an H∞ design).
+    fn analysis(&self, design: &Design, main: &Synthesis) -> Option<PreviewAnalysis> {
+        match design.norm {
+            Norm::H2 => main.analysis.clone(),
+            Norm::Hinf => self.plant.as_ref().and_then(|p| p.h2.as_ref()).map(|p| p.analysis.clone()),
+        }
+    }
+
+    /// The smallest N with γ%,imp ≥ 99 %, searched once per plant.
+    fn preview_for99(&mut self, analysis: Option<&PreviewAnalysis>) -> Option<usize> {
+        let cache = self.plant.as_mut()?;
+        *cache
+            .preview_for99
+            .get_or_insert_with(|| analysis.and_then(|a| a.smallest_preview(GAUGE_TARGET_PERCENT, MAX_GAUGE_PREVIEW)))
+    }
+
+    /// γ%,imp for N = 0 … `n_max`, extended only when a longer curve is asked for.
+    fn gamma_imp_curve(&mut self, analysis: &PreviewAnalysis, n_max: usize) -> Vec<f64> {
+        let Some(cache) = self.plant.as_mut() else { return analysis.gamma_imp_curve(n_max) };
+        if cache.curve.len() <= n_max {
+            cache.curve = analysis.gamma_imp_curve(n_max);
+        }
+        cache.curve[..=n_max].to_vec()
+    }
+
+    /// The unit step responses for each preview length in `steps` (the design's own N
+    /// uses `main`; the others are the design at their N, kept in the session), on a
+    /// common time axis.
+    fn step_responses(
+        &mut self,
+        design: &Design,
+        main: &Rc<Synthesis>,
+        steps: &[usize],
+        output: OutputSignal,
+    ) -> Result<Vec<StepResponse>> {
+        let controllers = steps
+            .iter()
+            .map(|&n| if n == design.preview { Ok(main.clone()) } else { self.synthesis_for_step(design, n) })
+            .collect::<Result<Vec<_>>>()?;
+        let refs: Vec<&Synthesis> = controllers.iter().map(|k| &**k).collect();
+        Ok(step::step_runs(design, &refs, output)?
+            .into_iter()
+            .map(|r| StepResponse {
+                preview: r.preview,
+                closed_loop_norm: r.closed_loop_norm,
+                t: thin(&r.t),
+                reference: thin(&r.reference),
+                output: thin(&r.output),
+                control: thin(&r.control),
+            })
+            .collect())
+    }
+
+    /// The design at another preview length for the step chart: at the design's H∞ level
+    /// when that level is achievable there, at that N's optimum otherwise (a shorter
+    /// preview needs a larger γ); each response carries the level it was drawn at.
+    fn synthesis_for_step(&mut self, design: &Design, n: usize) -> Result<Rc<Synthesis>> {
+        match self.synthesis(design, n, Levels::AsAsked) {
+            Err(Error::GammaTooLow { .. }) if design.gamma.is_some() => {
+                self.synthesis(&Design { gamma: None, ..design.clone() }, n, Levels::AsAsked)
+            }
+            other => other,
+        }
+    }
+}
+
+/// What identifies a design's plant for the [`Session`]: the design without N and γ.
+fn plant_key(design: &Design) -> Result<String> {
+    let plant = Design { preview: 0, gamma: None, ..design.clone() };
+    serde_json::to_string(&plant).map_err(|e| Error::numerical("the view session's design key", e.to_string()))
 }
 
 /// Every `stride`-th entry so that at most [`MAX_POINTS`] remain (the last one kept).
@@ -224,89 +353,11 @@ fn thin_curve(curve: &[f64]) -> GammaImpCurve {
     GammaImpCurve { preview: thin(&n), percent: thin(curve) }
 }
 
-/// The unit step responses for each preview length in `steps` (the design's own N uses
-/// `main`; the others are synthesised at their N), on a common time axis: each is run
-/// until it settles, then all are run to the longest of those lengths.
-fn step_responses(
-    design: &Design,
-    main: &Synthesis,
-    steps: &[usize],
-    output: OutputSignal,
-) -> Result<Vec<StepResponse>> {
-    let lead = steps.iter().copied().max().unwrap_or(0);
-    let lead = lead + lead / 10 + 5;
-    let controllers = steps
-        .iter()
-        .map(|&n| if n == design.preview { Ok(main.clone()) } else { synthesise_for_step(design, n) })
-        .collect::<Result<Vec<_>>>()?;
-    let mut length = 0;
-    for k in &controllers {
-        length = length.max(step_response(design, k, lead, output, None)?.1);
-    }
-    controllers.iter().map(|k| Ok(step_response(design, k, lead, output, Some(length))?.0)).collect()
-}
-
-/// The design at another preview length for the step chart: at the design's H∞ level
-/// when that level is achievable there, at that N's optimum otherwise (a shorter preview
-/// needs a larger γ); each response carries the level it was drawn at.
-fn synthesise_for_step(design: &Design, n: usize) -> Result<Synthesis> {
-    match synthesise(design, n) {
-        Err(Error::GammaTooLow { .. }) if design.gamma.is_some() => {
-            synthesise(&Design { gamma: None, ..design.clone() }, n)
-        }
-        other => other,
-    }
-}
-
-/// The response to r₁ = 1 from sample `lead` on (as the plant sees it), `length` samples
-/// long, or (`None`) until output and control have settled; with the samples run.
-fn step_response(
-    design: &Design,
-    k: &Synthesis,
-    lead: usize,
-    output: OutputSignal,
-    length: Option<usize>,
-) -> Result<(StepResponse, usize)> {
-    let mut cl = ClosedLoop::new(design, k)?;
-    let mut r_new = vec![0.0; k.lr];
-    let min_after = (2 * lead).max(50);
-    let (mut t, mut r, mut y, mut u) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut last_change = 0;
-    for i in 0..length.unwrap_or(lead + MAX_STEP_SAMPLES) {
-        r_new[0] = if i + k.preview >= lead { 1.0 } else { 0.0 };
-        let s = cl.step(&r_new);
-        let out = match output {
-            OutputSignal::Tracked => s.r_delayed[0] - s.z[0],
-            OutputSignal::FirstRegulated => s.z[0],
-        };
-        let moved = |prev: Option<&f64>, now: f64| prev.is_none_or(|p| (now - p).abs() > 1e-6 * (1.0 + now.abs()));
-        if moved(y.last(), out) || moved(u.last(), s.u[0]) {
-            last_change = i;
-        }
-        t.push((i as f64 - lead as f64) * design.ts);
-        r.push(s.r_delayed[0]);
-        y.push(out);
-        u.push(s.u[0]);
-        if length.is_none() && i > lead + min_after && i - last_change > min_after / 2 {
-            break;
-        }
-    }
-    let response = StepResponse {
-        preview: k.preview,
-        closed_loop_norm: k.closed_loop_norm,
-        t: thin(&t),
-        reference: thin(&r),
-        output: thin(&y),
-        control: thin(&u),
-    };
-    Ok((response, t.len()))
-}
-
 /// |T(r→e)| and |T(r→u)| from 10⁻⁴ of the Nyquist frequency to it.
 fn bode(design: &Design, k: &Synthesis) -> Result<BodeView> {
     let nyquist = std::f64::consts::PI / design.ts;
     let omega = log_frequency_grid(1e-4 * nyquist, nyquist, BODE_POINTS)?;
-    let response = frequency_response(design, k, &omega)?;
+    let response = frequency::frequency_response(design, &k.controller, &omega)?;
     Ok(BodeView {
         error: Series(response.iter().map(|(e, _)| e.norm()).collect()),
         control: Series(response.iter().map(|(_, u)| u.norm()).collect()),

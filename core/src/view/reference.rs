@@ -8,7 +8,7 @@
 //! {"kind": "samples", "sample_time_s": 0.05, "values": [..]} // held (zero-order), last value after
 //! ```
 
-use preview_core::error::{Error, Result};
+use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// A reference signal.

@@ -1,4 +1,4 @@
-//! The rig presets' simulation (issue 6, item 9): the standard test data, regenerated
+//! The rig presets' simulation: the standard test data, regenerated
 //! from its seed ([`RigSimulation`]), played at 1 kHz through the rig closed loop Gc with
 //! the controller designed on the page: the core's [`ForceLoop`] (§10.2.3) and
 //! [`RotaryLoop`] (§10.3.3), stepped in pieces so the page can play and pause.
@@ -8,17 +8,17 @@
 //! K̄ (4.42) that the loop runs. The trace is the left track rod (demand, force, current)
 //! or the rotary motor (demand, angle, current), from t = 0.
 
-use preview_core::design::{Design, Information, Norm};
-use preview_core::error::{Error, Result};
-use preview_core::preview::Channels;
-use preview_core::rig::pid::SAMPLE_TIME;
-use preview_core::rig::ripple::ForceRipple;
-use preview_core::rig::scenario::{RigLoop, RigSimulation};
-use preview_core::rig::simulation::{ForceControl, ForceLoop, RotaryLoop, run_length};
-use preview_core::rig::test_data::HeldData;
-use preview_core::rig::{PreviewSetup, RigModel, force_control, preprocessor};
+use crate::design::{Design, Information, Norm};
+use crate::error::{Error, Result};
+use crate::preview::Channels;
+use crate::rig::pid::SAMPLE_TIME;
+use crate::rig::ripple::ForceRipple;
+use crate::rig::scenario::{RigLoop, RigSimulation};
+use crate::rig::simulation::{ForceControl, ForceLoop, RotaryLoop, run_length};
+use crate::rig::test_data::HeldData;
+use crate::rig::{PreviewSetup, RigModel, force_control, preprocessor};
 
-use crate::simulation::{Trace, TraceLabels};
+use super::simulation::{Trace, TraceLabels};
 
 /// The rig loop being played.
 enum Loop {

@@ -7,17 +7,16 @@
 //! reference is r_d(k) = ref(k·Ts). The reference is zero before t = 0 and the run starts
 //! at rest at t = −N·Ts, so the anticipation before t = 0 is part of the trace.
 
-use preview_core::design::Design;
-use preview_core::error::{Error, Result};
-use preview_core::rig::scenario::RigSimulation;
+use crate::design::{Design, Levels, Synthesis};
+use crate::error::{Error, Result};
+use crate::rig::scenario::RigSimulation;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::closed_loop::{ClosedLoop, OutputSignal};
-use crate::control::synthesise;
-use crate::reference::{Reference, SimulationSpec};
-use crate::rig::RigRun;
-use crate::series::Series;
+use super::closed_loop::{ClosedLoop, OutputSignal};
+use super::reference::{Reference, SimulationSpec};
+use super::rig::RigRun;
+use super::series::Series;
 
 /// Samples of a simulation: time (s), the plant's reference r_d, the output and u; and
 /// optionally what they are (for the chart).
@@ -73,14 +72,14 @@ impl Run {
     /// Synthesises the design's controller and prepares the run.
     pub fn new(design: &Design, spec: &SimulationSpec) -> Result<Self> {
         spec.validate()?;
-        let k = synthesise(design, design.preview)?;
-        let total = k.preview + (spec.duration_s / design.ts).round() as usize + 1;
+        let k = Synthesis::of(design, Levels::AsAsked)?;
+        let total = k.preview() + (spec.duration_s / design.ts).round() as usize + 1;
         Ok(Run {
-            loop_: ClosedLoop::new(design, &k)?,
+            loop_: ClosedLoop::new(design, &k.controller)?,
             reference: spec.reference.clone(),
             ts: design.ts,
-            preview: k.preview,
-            lr: k.lr,
+            preview: k.preview(),
+            lr: k.controller.previewed,
             output: OutputSignal::of(design),
             done: 0,
             total,
@@ -99,10 +98,7 @@ impl Run {
             let s = self.loop_.step(&r_new);
             trace.t.0.push(k * self.ts);
             trace.r.0.push(s.r_delayed[0]);
-            trace.z.0.push(match self.output {
-                OutputSignal::Tracked => s.r_delayed[0] - s.z[0],
-                OutputSignal::FirstRegulated => s.z[0],
-            });
+            trace.z.0.push(self.output.value(&s));
             trace.u.0.push(s.u[0]);
             self.done += 1;
         }

@@ -102,6 +102,50 @@ pub fn range(values: impl Iterator<Item = f64>, pad: f64) -> Range<f64> {
     lo - pad * span..hi + pad * span
 }
 
+/// The points of a line sorted by x as the canvas can show them: per pixel column of a
+/// plot `width` pixels wide over `x_range`, the first, lowest, highest and last point
+/// (in x order). The drawn line is the same to the pixel (every extreme is kept) with at
+/// most four points a column, however long the series.
+pub fn thin_to_pixels(points: impl Iterator<Item = (f64, f64)>, x_range: &Range<f64>, width: u32) -> Vec<(f64, f64)> {
+    let span = x_range.end - x_range.start;
+    let column = |x: f64| if span > 0.0 { ((x - x_range.start) / span * f64::from(width)).floor() as i64 } else { 0 };
+    let mut out = Vec::new();
+    let mut bucket: Vec<(f64, f64)> = Vec::new();
+    let mut current = None;
+    for p in points {
+        let c = column(p.0);
+        if current != Some(c) {
+            flush_column(&mut bucket, &mut out);
+            current = Some(c);
+        }
+        bucket.push(p);
+    }
+    flush_column(&mut bucket, &mut out);
+    out
+}
+
+/// Moves one pixel column's points to `out`: all of them if at most four, else the
+/// first, the lowest, the highest and the last, in x order.
+fn flush_column(bucket: &mut Vec<(f64, f64)>, out: &mut Vec<(f64, f64)>) {
+    if bucket.len() <= 4 {
+        out.append(bucket);
+        return;
+    }
+    let by_y = |a: &(usize, &(f64, f64)), b: &(usize, &(f64, f64))| a.1.1.total_cmp(&b.1.1);
+    let lo = bucket.iter().enumerate().min_by(by_y).map_or(0, |(i, _)| i);
+    let hi = bucket.iter().enumerate().max_by(by_y).map_or(0, |(i, _)| i);
+    let mut keep = [0, lo, hi, bucket.len() - 1];
+    keep.sort_unstable();
+    let mut last = None;
+    for i in keep {
+        if last != Some(i) {
+            out.push(bucket[i]);
+            last = Some(i);
+        }
+    }
+    bucket.clear();
+}
+
 /// Draws `panels` stacked vertically in `area`.
 pub fn draw_panels<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -163,13 +207,14 @@ fn draw_panel<DB: DrawingBackend>(
             EmptyElement::at((*x, y_range.end)) + Text::new(label.clone(), offset, text(11.0)),
         ))?;
     }
+    let plot_width = chart.plotting_area().dim_in_pixel().0;
     for line in &panel.lines {
         let width = style.px(if line.faint { 1.0 } else { 1.8 });
         let colour = if line.faint { line.colour.mix(0.6) } else { line.colour.to_rgba() };
         let stroke = ShapeStyle::from(colour).stroke_width(width);
         let points = line.x.iter().zip(line.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y));
         chart
-            .draw_series(LineSeries::new(points, stroke))?
+            .draw_series(LineSeries::new(thin_to_pixels(points, &x_range, plot_width), stroke))?
             .label(line.label.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], stroke));
     }
@@ -207,6 +252,21 @@ mod tests {
         assert_eq!(y_label_count(120, css), 7);
         assert_eq!(y_label_count(240, hidpi), 7);
         assert_eq!(y_label_count(2000, css), 10);
+    }
+
+    #[test]
+    fn thinning_keeps_ends_and_extremes_within_four_points_a_column() {
+        let x: Vec<f64> = (0..10_000).map(|i| i as f64 / 10_000.0).collect();
+        let y: Vec<f64> = x.iter().map(|t| (40.0 * t).sin() + if (t - 0.5).abs() < 1e-4 { 3.0 } else { 0.0 }).collect();
+        let thin = thin_to_pixels(x.iter().copied().zip(y.iter().copied()), &(0.0..1.0), 300);
+        assert!(thin.len() <= 4 * 301, "{}", thin.len());
+        assert_eq!(thin.first(), Some(&(x[0], y[0])));
+        assert_eq!(thin.last(), Some(&(x[9999], y[9999])));
+        let peak = thin.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert_eq!(peak, y.iter().copied().fold(f64::MIN, f64::max), "the spike survives");
+        assert!(thin.windows(2).all(|w| w[0].0 < w[1].0), "in x order");
+        let short = thin_to_pixels([(0.0, 1.0), (0.5, 2.0)].into_iter(), &(0.0..1.0), 300);
+        assert_eq!(short, vec![(0.0, 1.0), (0.5, 2.0)]);
     }
 
     #[test]

@@ -1,0 +1,168 @@
+//! The one synthesis pipeline: from a [`Design`] to its [`Synthesis`], the runnable
+//! low-order controller K̄ (with its shift register, [`PreviewController`]), the norms,
+//! the H∞ levels and the H2 analysis. The command line's JSON ([`super::synthesize`]),
+//! the page's view ([`crate::view`]) and the rig's runs are projections of it.
+//!
+//! Every norm and information structure gives K̄ in the same form, with inputs
+//! `[y; r(k−N); …; r(k)]` and output u:
+//!
+//! - H2 output feedback: K̄ of Lemma 4.9 (4.42).
+//! - H∞ output feedback: the central low-order controller of (6.79)–(6.83).
+//! - Full information (H2 of Corollary 4.3, H∞ of Algorithm 6.1): the gain on
+//!   `[x_g; x_p; x_r; η_r; w]` run on a copy of the weighted plant and of Wr
+//!   ([`PreviewController::full_information`]), exact when w = 0.
+
+use super::{Design, Information, Norm};
+use crate::error::Result;
+use crate::h2::{self, OuterWeight, PlantSolution, PreviewAnalysis, PreviewController};
+use crate::hinf::{self, PointSetFailure};
+use crate::linalg::Matrix;
+use crate::preview::PreviewProblem;
+
+/// A synthesised design.
+#[derive(Debug, Clone)]
+pub struct Synthesis {
+    /// K̄ with inputs `[y; r(k−N); …; r(k)]` and output u.
+    pub controller: PreviewController,
+    /// Full information: the gain F on `[x_g; x_p; x_r; η_r; w]` that K̄ runs.
+    pub full_information_gain: Option<Matrix>,
+    /// h2: the optimal ‖T[η_r; w]→z‖₂; hinf: the level γ the controller achieves.
+    pub closed_loop_norm: f64,
+    /// hinf only.
+    pub hinf: Option<HinfLevels>,
+    /// h2 only: the cost analysis of §4.5 (norm at N = 0, N → ∞, γ%,imp).
+    pub analysis: Option<PreviewAnalysis>,
+}
+
+/// The H∞ levels of a design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HinfLevels {
+    /// The level of the controller.
+    pub gamma: f64,
+    /// γ_low of Lemma 7.5.
+    pub gamma_low: f64,
+    /// The optimum, when it was searched: γ_opt ∈ [lower, gamma_opt].
+    pub optimum: Option<Optimum>,
+    /// Levels stepped around (point-set failures, §7.3) on the way to `gamma`.
+    pub stepped_around: Vec<PointSetFailure>,
+}
+
+/// The optimal H∞ level found by the search of §7.3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Optimum {
+    pub gamma_opt: f64,
+    pub lower: f64,
+}
+
+/// Whether an H∞ design at a given γ also searches the optimum (the page's γ slider
+/// shows it; the command line does not need it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Levels {
+    AsAsked,
+    WithOptimum,
+}
+
+/// The information structure of a design in the H2 synthesis' terms.
+pub fn h2_information(information: Information) -> h2::Information {
+    match information {
+        Information::Full => h2::Information::Full,
+        Information::Output => h2::Information::Output,
+    }
+}
+
+impl Synthesis {
+    /// Synthesises `design` at its own N with the efficient algorithms (chapters 4–7).
+    pub fn of(design: &Design, levels: Levels) -> Result<Self> {
+        Self::of_problem(design, &design.to_problem()?, levels)
+    }
+
+    /// As [`Synthesis::of`] for the design's `problem` (at any N).
+    pub fn of_problem(design: &Design, problem: &PreviewProblem, levels: Levels) -> Result<Self> {
+        match design.norm {
+            Norm::H2 => {
+                let plant = PlantSolution::solve(problem, h2_information(design.information))?;
+                Self::h2(&plant, problem.preview)
+            }
+            Norm::Hinf => Self::hinf(design, problem, levels),
+        }
+    }
+
+    /// The H2 design at preview length `n` from the plant-sized solutions (O(N)).
+    pub fn h2(plant: &PlantSolution, n: usize) -> Result<Self> {
+        let d = plant.design(n)?;
+        let (controller, gain) = match d.output_feedback {
+            Some(of) => (of.controller, None),
+            None => {
+                let gain = d.full_information.gain();
+                let k = PreviewController::full_information(&gain, n, &plant.parts, &plant.wr, plant.domain())?;
+                (k, Some(gain))
+            }
+        };
+        Ok(Synthesis {
+            controller,
+            full_information_gain: gain,
+            closed_loop_norm: d.norm,
+            hinf: None,
+            analysis: Some(d.analysis),
+        })
+    }
+
+    /// The efficient H∞ synthesis (chapters 6–7): at the design's γ, the central
+    /// controller of Algorithm 6.1 or 6.2, or [`crate::error::Error::GammaTooLow`]
+    /// naming the optimum; with `"gamma": null`, the optimum bracketed from γ_low.
+    fn hinf(design: &Design, problem: &PreviewProblem, levels: Levels) -> Result<Self> {
+        let p = problem.partitions();
+        let domain = problem.g.domain;
+        let (q, lr, n) = (problem.channels.y, problem.channels.r, problem.preview);
+        let with_optimum = levels == Levels::WithOptimum;
+        let gamma_low = || -> Result<f64> { Ok(hinf::gamma_low(&hinf::PreviewData::new(problem)?)?.gamma) };
+        // The optimum first (when asked for), so that a level below it is refused with it.
+        let (controller, gain, gamma, stepped_around, optimum, low) = match design.information {
+            Information::Full => {
+                let (chosen, opt) = match design.gamma {
+                    None => {
+                        let o = hinf::optimal_hinf_full_information(problem)?;
+                        (o.design.clone(), Some(o))
+                    }
+                    Some(g) => {
+                        let o = with_optimum.then(|| hinf::optimal_hinf_full_information(problem)).transpose()?;
+                        (hinf::hinf_full_information(problem, g)?, o)
+                    }
+                };
+                let low = opt.as_ref().map_or_else(gamma_low, |o| Ok(o.gamma_low.gamma))?;
+                let optimum = opt.map(|o| Optimum { gamma_opt: o.design.gamma, lower: o.lower });
+                let gain = chosen.gain.matrix();
+                let k = PreviewController::full_information(&gain, n, &p, &OuterWeight::new(problem)?, domain)?;
+                (k, Some(gain), chosen.gamma, chosen.stepped_around, optimum, low)
+            }
+            Information::Output => {
+                let (chosen, opt) = match design.gamma {
+                    None => {
+                        let o = hinf::optimal_hinf_output_feedback(problem)?;
+                        (o.design.clone(), Some(o))
+                    }
+                    Some(g) => {
+                        let o = with_optimum.then(|| hinf::optimal_hinf_output_feedback(problem)).transpose()?;
+                        (hinf::hinf_output_feedback(problem, g)?, o)
+                    }
+                };
+                let low = opt.as_ref().map_or_else(gamma_low, |o| Ok(o.gamma_low.gamma))?;
+                let optimum = opt.map(|o| Optimum { gamma_opt: o.design.gamma, lower: o.lower });
+                let k = PreviewController::from_state_space(&chosen.controller, q, lr, n);
+                (k, None, chosen.gamma, chosen.stepped_around, optimum, low)
+            }
+        };
+        Ok(Synthesis {
+            controller,
+            full_information_gain: gain,
+            closed_loop_norm: gamma,
+            hinf: Some(HinfLevels { gamma, gamma_low: low, optimum, stepped_around }),
+            analysis: None,
+        })
+    }
+
+    /// The preview length N of K̄.
+    pub fn preview(&self) -> usize {
+        self.controller.preview
+    }
+}
