@@ -38,6 +38,16 @@ else
   rustup target add wasm32-unknown-unknown
 fi
 
+# The test command checks formatting and lints: rustfmt and clippy are required.
+for component in rustfmt clippy; do
+  if rustup component list --installed | grep -q "^$component"; then
+    say "$component present"
+  else
+    say "adding the $component component"
+    rustup component add "$component"
+  fi
+done
+
 if command -v wasm-pack >/dev/null && [ "$(wasm-pack --version)" = "wasm-pack $WASM_PACK_VERSION" ]; then
   say "wasm-pack $WASM_PACK_VERSION present"
 else

@@ -52,21 +52,18 @@ browser_tests() {
   (cd tests/browser && node --test)
 }
 
-# rustfmt and clippy ship with rustup's default profile; a toolchain without them skips
-# their check (and says so).
+# rustfmt and clippy are required (scripts/setup.sh adds them with rustup): a toolchain
+# without them fails here rather than skipping the check.
+require() {
+  "$@" --version >/dev/null 2>&1 || { echo "$* is not installed: run scripts/setup.sh (rustup component add)" >&2; return 1; }
+}
 check_format() {
-  if cargo fmt --version >/dev/null 2>&1; then
-    cargo fmt --all --check
-  else
-    echo "cargo fmt is not installed (rustup component add rustfmt): format check skipped"
-  fi
+  require cargo fmt
+  cargo fmt --all --check
 }
 check_lints() {
-  if cargo clippy --version >/dev/null 2>&1; then
-    cargo clippy --workspace --all-targets -- -D warnings
-  else
-    echo "cargo clippy is not installed (rustup component add clippy): lint check skipped"
-  fi
+  require cargo clippy
+  cargo clippy --workspace --all-targets -- -D warnings
 }
 
 stage setup bash scripts/setup.sh

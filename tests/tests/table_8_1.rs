@@ -1,153 +1,212 @@
-//! Thesis Table 8.1 (DESIGN §3): plant (8.1) by exact Tustin, Wr = 1,
-//! z = [We·(Φr − zg); u], full information, We = 1000 and We = 100/(1 − Z),
-//! N = 30, 50, 200. Reference values in `data/table_8_1.json`.
+//! Thesis Table 8.1: plant (8.1) by exact Tustin, Wr = 1, z = [We·(r(k−N) − G·u); u],
+//! full information, We = 1000 and We = 100/(1 − Z), N = 30, 50, 200.
 //!
-//! H2 column: by brute force on the augmented plant, against the independent values of
-//! DESIGN §3.
+//! Two data files:
+//! - `data/table_8_1_reference.json`, written by `scripts/reference/table_8_1.py` (scipy's
+//!   DARE and Lyapunov solvers on the augmented plant, mpmath for the non-causal limit and
+//!   γ_low; tool versions inside): the H2 norms, γ%,imp and γ_low in full precision;
+//! - `data/table_8_1.json`: the thesis' printed values (one decimal) and the printed values
+//!   an independent computation contradicts, each with its reason.
 //!
-//! Tolerance: the references are given to three decimals, i.e. to ±5e-4 absolute
-//! (≤ 2.1e-6 relative for the smallest, 239.588). We allow 1e-5 relative — five times
-//! that rounding — which also covers the Riccati solutions' relative residual (< 1e-8
-//! by the solver's own check) propagated through the trace formula. Each N = 200 design
-//! (order 204) is solved once.
+//! The Rust routes are checked against the reference to a tolerance derived from the
+//! conditioning of the problem; the printed values are checked at their printed precision.
 
-use preview_core::design::{Controller, Method, Norm, synthesize};
-use preview_core::linalg::Matrix;
-use preview_core::regulator::optimal_hinf_full_information;
-use preview_tests::{ErrorWeight, clock, data, table81_design};
+use preview_core::h2::{self, Information};
+use preview_core::hinf::optimal_hinf_full_information as efficient_hinf;
+use preview_core::preview::PreviewProblem;
+use preview_core::regulator::{h2_full_information, optimal_hinf_full_information};
+use preview_tests::{ErrorWeight, data, table81_design};
+use serde_json::Value;
 
-const RELATIVE_TOLERANCE: f64 = 1e-5;
+/// Relative agreement with the scipy reference. Both sides solve DAREs by backward-stable
+/// methods, so each cost carries a relative error of about κ·ε, where κ, the condition
+/// of the DARE, is ~1e5 for this realisation (B ~ 1e−10 against C ~ 1e2 after the 1 ms
+/// Tustin); 1e5·2.2e−16 ≈ 2e−11 per solve. 1e−8 allows a factor of ~500 on that
+/// estimate and is still 10⁴ times below the last printed digit (5e−5 relative).
+const REFERENCE_RTOL: f64 = 1e-8;
+
+/// The same for γ%,imp, a ratio of cost differences: (J0 − JN)/(J0 − J∞) loses the
+/// digits that J0 and JN share. For We = 1000 they share ~3 (J0 ≈ 1.000e6,
+/// J0 − J30 ≈ 2.5e3), so its relative error is ~1e3 × that of J, i.e. ~1e−8 × 1e3 = 1e−5.
+const PERCENT_RTOL: f64 = 1e-5;
+
+/// How far below the true supremum the crate's γ_low may stop. Every value it returns is
+/// σ̄ at some frequency, so it never exceeds the supremum; its level-set iteration stops
+/// when the pencil has no eigenvalue within 1e-6 of the unit circle at a level just above
+/// the best value, and at a peak as flat as this one (θ ≈ 0.065) that leaves it a few
+/// 1e-7 below (3e-7 observed). 1e-6 bounds that and is 100 times below the γ search's
+/// tolerance, which is what γ_low serves.
+const GAMMA_LOW_RTOL: f64 = 1e-6;
+
+/// A printed one-decimal value stands for the interval ± this around it.
+const HALF_PRINTED_UNIT: f64 = 0.05;
+
+struct Reference {
+    we: ErrorWeight,
+    preview: usize,
+    h2_norm: f64,
+    gamma_imp_percent: f64,
+    infinite_preview: f64,
+    gamma_low: f64,
+}
+
+/// Every case of the reference file; fails unless it has the four N of each weight.
+fn references() -> Vec<Reference> {
+    let d = data("table_8_1_reference.json");
+    assert_eq!(d["generator"], "scripts/reference/table_8_1.py");
+    let mut out = Vec::new();
+    for w in d["weights"].as_array().unwrap() {
+        let we = ErrorWeight::from_label(w["we"].as_str().unwrap());
+        for c in w["cases"].as_array().unwrap() {
+            out.push(Reference {
+                we,
+                preview: c["preview"].as_u64().unwrap() as usize,
+                h2_norm: c["h2_norm"].as_f64().unwrap(),
+                gamma_imp_percent: c["gamma_imp_percent"].as_f64().unwrap(),
+                infinite_preview: w["h2_norm_infinite_preview"].as_f64().unwrap(),
+                gamma_low: w["gamma_low"].as_f64().unwrap(),
+            });
+        }
+    }
+    assert_eq!(out.len(), 8, "two weights × N = 0, 30, 50, 200");
+    out
+}
+
+fn reference(we: ErrorWeight, n: usize) -> Reference {
+    references().into_iter().find(|r| r.we == we && r.preview == n).expect("a reference for every printed case")
+}
+
+fn problem(we: ErrorWeight, n: usize) -> PreviewProblem {
+    table81_design(we, n).to_problem().unwrap()
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a / b - 1.0).abs()
+}
 
 #[test]
 fn h2_column_by_brute_force() {
-    let d = data("table_8_1.json");
-    let mut failures = Vec::new();
-    for case in d["cases"].as_array().unwrap() {
-        let we = ErrorWeight::from_label(case["we"].as_str().unwrap());
-        let n = case["preview"].as_u64().unwrap() as usize;
-        let expected = case["h2_norm"].as_f64().unwrap();
-        let result = synthesize(&table81_design(we, n), &clock()).unwrap_or_else(|e| panic!("{we:?}, N = {n}: {e}"));
-        let rel = (result.closed_loop_norm / expected - 1.0).abs();
-        eprintln!(
-            "{we:?} N = {n}: {:.6} (reference {expected}, rel {rel:.1e}, {:.2} s)",
-            result.closed_loop_norm, result.seconds
-        );
-        if rel > RELATIVE_TOLERANCE {
-            failures.push(format!("{we:?}, N = {n}: {} vs {expected} (rel {rel:.2e})", result.closed_loop_norm));
-        }
-        // More preview never costs more: the N = 0 reference is the largest.
-        let zero = result.h2.as_ref().unwrap().zero_preview;
-        assert!(
-            zero >= result.closed_loop_norm,
-            "{we:?}, N = {n}: zero-preview cost {zero} below {}",
-            result.closed_loop_norm
-        );
+    for r in references() {
+        let gp = problem(r.we, r.preview).augmented().unwrap().generalized_plant().unwrap();
+        let norm = h2_full_information(&gp).unwrap().norm;
+        let e = relative(norm, r.h2_norm);
+        assert!(e <= REFERENCE_RTOL, "{:?}, N = {}: {norm} vs {} (rel {e:.1e})", r.we, r.preview, r.h2_norm);
     }
-    assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// H∞ column: the efficient optimal γ (`preview synth`, `"norm": "hinf"`, `"gamma":
-/// null`) against the brute-force bisection on the augmented plant (order 4 + N), at
-/// every N of the table.
-///
-/// Both searches bracket γ_opt to a relative 1e-4 ([lower, γ] with the design at γ), so
-/// the efficient γ must lie in the brute force's bracket widened by that tolerance, and
-/// the two brackets must overlap. For N = 30 and 50 the printed full-information gain is
-/// also closed around the augmented plant: its H∞ norm must be at most γ.
-///
-/// What we get against what the thesis prints (observed with this test's output):
-///
-/// | We | N | thesis | efficient | brute-force bracket |
-/// |---|---|---|---|---|
-/// | 1000 | 30, 50, 200 | 1000.0 | 1000.001 | [999.99, 1000.09] |
-/// | 100/(1−Z) | 30 | 1536.3 | 1536.25 | [1536.23, 1536.33] |
-/// | 100/(1−Z) | 50 | 1330.2 | 1331.74 | [1331.73, 1331.83] |
-/// | 100/(1−Z) | 200 | 1326.2 | 1331.74 | [1331.73, 1331.83] |
-///
-/// (The efficient search found N = 30 infeasible at 1536.17 and feasible at 1536.25,
-/// the brute force infeasible at 1536.23: γ_opt ∈ [1536.23, 1536.25].)
-///
-/// The We = 1000 rows and the N = 30 row agree with the thesis to its one decimal. The
-/// printed 1330.2 and 1326.2 cannot be right for this plant and weight: every closed
-/// loop has ‖T‖∞ ≥ γ_low = 1331.74 (Lemma 7.5, a frequency-wise bound that does not
-/// depend on N, attained at θ ≈ 0.065 rad/sample), the brute force independently finds
-/// γ_opt ≈ 1331.7 at N = 50, and a γ_opt that still falls between N = 50 and 200
-/// contradicts the thesis' own Conjecture 7.1 (γ_opt reaches γ_low for long preview),
-/// which our values follow from N = 50 on. Most likely the thesis' rows were computed
-/// with slightly different data (e.g. the rounded coefficients it prints for (8.1)); the
-/// test records the printed values and checks that they lie below γ_low, so a change in
-/// γ_low that would explain them fails it.
-///
-/// Two numerical facts made the efficient N = 30 value agree (session 1 had 1536.66):
-/// G is balanced before the reduction (its orthogonal T̂1/T̂2 mix badly scaled states
-/// otherwise: B ~ 1e-10 and C ~ 1e2 in this realisation), and the reduced DARE's
-/// inputs are scaled to a unit-diagonal R. Near γ_opt its solution still grows like
-/// 1/(γ − γ_opt) (~1e11 at γ_opt + 1), so verdicts within ~1e-4 of γ_opt may come out
-/// infeasible when they are not (conservative: the returned level is always certified).
 #[test]
-fn hinf_column_efficient_against_brute_force() {
-    let d = data("table_8_1.json");
-    let mut failures = Vec::new();
-    for case in d["cases"].as_array().unwrap() {
-        let we = ErrorWeight::from_label(case["we"].as_str().unwrap());
-        let n = case["preview"].as_u64().unwrap() as usize;
-        let printed = case["thesis_printed_hinf"].as_f64().unwrap();
-        let mut design = table81_design(we, n);
-        design.norm = Norm::Hinf;
-        design.method = Method::Efficient;
-        let eff = synthesize(&design, &clock()).unwrap_or_else(|e| panic!("{we:?}, N = {n}: {e}"));
-        let hinf = eff.hinf.as_ref().unwrap();
-        let (gamma, gamma_low) = (hinf.gamma, hinf.gamma_low.unwrap());
-        let augmented = design.to_problem().unwrap().augmented().unwrap();
-        let brute = optimal_hinf_full_information(&augmented.generalized_plant().unwrap()).unwrap();
-        eprintln!(
-            "{we:?} N = {n}: efficient {gamma:.4} (γ_low {gamma_low:.4}), brute force [{:.4}, {:.4}], thesis {printed}",
-            brute.lower, brute.gamma
-        );
-        let tolerance = 1e-4 * brute.gamma;
-        if gamma < brute.lower - tolerance || gamma > brute.gamma + tolerance {
-            failures.push(format!(
-                "{we:?}, N = {n}: efficient {gamma} outside brute force [{}, {}]",
-                brute.lower, brute.gamma
-            ));
-        }
+fn h2_column_and_gamma_imp_efficiently() {
+    for r in references() {
+        let design = h2::synthesize(&problem(r.we, r.preview), Information::Full).unwrap();
+        let (a, n) = (&design.analysis, r.preview);
+        let what = format!("{:?}, N = {n}", r.we);
+        assert!(relative(design.norm, r.h2_norm) <= REFERENCE_RTOL, "{what}: {} vs {}", design.norm, r.h2_norm);
         assert!(
-            gamma_low <= brute.gamma,
-            "{we:?}, N = {n}: γ_low {gamma_low} above the brute force's γ {}",
-            brute.gamma
+            relative(a.infinite_preview_norm(), r.infinite_preview) <= REFERENCE_RTOL,
+            "{what}: N → ∞ limit {} vs {}",
+            a.infinite_preview_norm(),
+            r.infinite_preview
         );
-        match we {
-            // Printed to one decimal: 1000.0 and 1536.3 within ±0.05 of the optimum's
-            // bracket.
-            ErrorWeight::Static1000 => assert!((gamma - printed).abs() < 0.05 + tolerance, "{we:?}, N = {n}: {gamma}"),
-            ErrorWeight::Integrator100 if n == 30 => {
-                assert!((gamma - printed).abs() < 0.05 + tolerance, "{we:?}, N = {n}: {gamma}")
-            }
-            ErrorWeight::Integrator100 => {
-                assert!(printed < gamma_low, "{we:?}, N = {n}: printed {printed} ≥ γ_low {gamma_low}")
-            }
-        }
-        if n <= 50 {
-            let norm = full_information_closed_loop_norm(&augmented, &eff.controller);
-            assert!(norm <= gamma * (1.0 + 1e-6), "{we:?}, N = {n}: closed loop ‖T‖∞ = {norm} above γ = {gamma}");
-        }
+        let pct = a.gamma_imp_percent(n);
+        assert!(
+            (pct - r.gamma_imp_percent).abs() <= PERCENT_RTOL * 100.0,
+            "{what}: γ%,imp {pct} vs {}",
+            r.gamma_imp_percent
+        );
     }
-    assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// ‖T[η_r; w]→z‖∞ of the augmented plant under u = D·[x; η_r; w] (the printed gain).
-fn full_information_closed_loop_norm(p: &preview_core::preview::AugmentedPlant, k: &Controller) -> f64 {
-    let Controller::FullInformation { d, .. } = k else { panic!("expected a full-information gain") };
-    let gain = Matrix::from_fn(d.len(), d[0].len(), |i, j| d[i][j]);
-    let n = p.a.nrows();
-    let (fx, fw) = (gain.as_ref().subcols(0, n).to_owned(), gain.as_ref().subcols(n, gain.ncols() - n).to_owned());
-    let closed = preview_core::lti::StateSpace::new(
-        &p.a + &p.b2 * &fx,
-        &p.b1 + &p.b2 * &fw,
-        &p.c1 + &p.d12 * &fx,
-        &p.d11 + &p.d12 * &fw,
-        p.domain,
-    )
-    .unwrap();
-    closed.hinf_norm(1e-7).unwrap().value
+/// A printed value and what this code base (or the reference) says it should be.
+struct Printed<'a> {
+    case: &'a Value,
+    quantity: &'a str,
+    /// The interval the true value lies in.
+    bracket: (f64, f64),
+}
+
+/// Each printed value either agrees at its printed precision (its interval meets the
+/// computed bracket) or is listed as a discrepancy, and each listed one really disagrees.
+fn check_printed(printed: &[Printed], discrepancies: &[Value]) {
+    for p in printed {
+        let value = p.case[p.quantity].as_f64().unwrap();
+        let (we, n) = (p.case["we"].as_str().unwrap(), p.case["preview"].as_u64().unwrap());
+        let listed = discrepancies.iter().any(|d| d["we"] == we && d["preview"] == n && d["quantity"] == p.quantity);
+        let agrees = value + HALF_PRINTED_UNIT >= p.bracket.0 && value - HALF_PRINTED_UNIT <= p.bracket.1;
+        let (lo, hi) = p.bracket;
+        assert!(
+            agrees != listed,
+            "We = {we}, N = {n}: printed {} = {value}, computed [{lo}, {hi}]: {}",
+            p.quantity,
+            if listed { "listed as a discrepancy but agrees" } else { "disagrees and is not listed" }
+        );
+    }
+}
+
+/// The printed H2 norms and γ%,imp against the reference values.
+#[test]
+fn printed_h2_values_at_their_precision() {
+    let d = data("table_8_1.json");
+    let cases = d["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 6, "two weights × N = 30, 50, 200");
+    let discrepancies = d["discrepancies"].as_array().unwrap();
+    let mut printed = Vec::new();
+    for case in cases {
+        let r = reference(
+            ErrorWeight::from_label(case["we"].as_str().unwrap()),
+            case["preview"].as_u64().unwrap() as usize,
+        );
+        printed.push(Printed { case, quantity: "h2_norm", bracket: (r.h2_norm, r.h2_norm) });
+        printed.push(Printed {
+            case,
+            quantity: "gamma_imp_percent",
+            bracket: (r.gamma_imp_percent, r.gamma_imp_percent),
+        });
+    }
+    check_printed(&printed, discrepancies);
+}
+
+/// H∞ column: the efficient optimal γ against the brute-force bisection on the augmented
+/// plant (order 3 + N, +1 with the integrating We) and against γ_low from the reference
+/// generator, which bounds every controller from below; then the printed levels at
+/// their precision.
+///
+/// Both searches bracket γ_opt ([lower, γ], each within a relative 1e-4): the brackets
+/// must overlap, and neither may end below the reference γ_low. At N = 200 only the
+/// efficient search runs (the brute force would be order 204).
+#[test]
+fn hinf_column() {
+    let d = data("table_8_1.json");
+    let cases = d["cases"].as_array().unwrap();
+    let mut printed = Vec::new();
+    for case in cases {
+        let we = ErrorWeight::from_label(case["we"].as_str().unwrap());
+        let n = case["preview"].as_u64().unwrap() as usize;
+        let r = reference(we, n);
+        let pr = problem(we, n);
+        let eff = efficient_hinf(&pr).unwrap();
+        let (lo, hi) = (eff.lower, eff.design.gamma);
+        let what = format!("{we:?}, N = {n}");
+        // γ_low is a bound on γ_opt: the search may not find a feasible level below it.
+        assert!(hi >= r.gamma_low * (1.0 - REFERENCE_RTOL), "{what}: γ = {hi} below γ_low = {}", r.gamma_low);
+        let low = eff.gamma_low.gamma;
+        assert!(
+            low <= r.gamma_low * (1.0 + REFERENCE_RTOL) && low >= r.gamma_low * (1.0 - GAMMA_LOW_RTOL),
+            "{what}: γ_low {low} vs reference {}",
+            r.gamma_low
+        );
+        if n <= 50 {
+            let gp = pr.augmented().unwrap().generalized_plant().unwrap();
+            let brute = optimal_hinf_full_information(&gp).unwrap();
+            assert!(
+                lo <= brute.gamma && brute.lower <= hi,
+                "{what}: [{lo}, {hi}] vs [{}, {}]",
+                brute.lower,
+                brute.gamma
+            );
+        }
+        printed.push((case, (lo.max(r.gamma_low), hi)));
+    }
+    let printed: Vec<Printed> =
+        printed.iter().map(|(case, bracket)| Printed { case, quantity: "hinf_norm", bracket: *bracket }).collect();
+    check_printed(&printed, d["discrepancies"].as_array().unwrap());
 }

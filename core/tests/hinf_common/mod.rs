@@ -132,3 +132,17 @@ pub fn response(s: &StateSpace, z: preview_core::linalg::c64) -> faer::Mat<previ
     let x = pencil.partial_piv_lu().solve(cplx(&s.b));
     cplx(&s.c) * x + cplx(&s.d)
 }
+
+/// The efficient output-feedback controller, whose inputs are [y; r(k−N); …; r(k)],
+/// fed from [y; r(k)] through an N-step delay line x_p = [r(k−N); …; r(k−1)]: a
+/// controller for the augmented plant's measurement [y; r(k)].
+pub fn with_delay_line(k: &StateSpace, q: usize, lr: usize, n: usize) -> StateSpace {
+    let np = n * lr;
+    let ap = Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
+    let bp = Matrix::from_fn(np, lr, |i, j| if i + lr == np + j { 1.0 } else { 0.0 });
+    let c = preview_core::linalg::vstack(&[&eye(np), &zeros(lr, np)]);
+    let d = preview_core::linalg::vstack(&[&zeros(np, lr), &eye(lr)]);
+    let line = StateSpace::new(ap, bp, c, d, k.domain).unwrap();
+    let measured = preview_core::lti::append(&[&StateSpace::gain(eye(q), k.domain), &line]).unwrap();
+    preview_core::lti::series(&measured, k).unwrap()
+}
