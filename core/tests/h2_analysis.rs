@@ -78,40 +78,8 @@ fn section_1_2_closed_form_for_long_preview() {
     }
 }
 
-/// Table 8.1 problem: z = [We·(Φr − zg); u], Wr = 1, full information.
-fn table_8_1(we: &StateSpace, n: usize) -> PreviewProblem {
-    let (g, ch) = tracking_plant(&chapter8_plant(), 0.0, false);
-    let weights = Weights { wz: Some(with_unit(we)), wr: None, ww: None };
-    PreviewProblem::weighted(g, ch, &weights, n).unwrap()
-}
-
-#[test]
-fn table_8_1_norms_and_gamma_imp() {
-    let ts = 0.001;
-    let static_we =
-        StateSpace::gain(Matrix::from_fn(1, 1, |_, _| 1000.0), preview_core::lti::TimeDomain::Discrete { ts });
-    // We = 100/(1 − Z) = −100/(Z − 1).
-    let lowpass = first_order(1.0, 1.0, -100.0, 0.0, ts);
-    // (N, ‖·‖₂, γ%,imp) as Table 8.1 prints them.
-    type Printed = [(usize, f64, f64); 3];
-    let rows: [(&StateSpace, Printed); 2] = [
-        (&static_we, [(30, 998.748, 39.85), (50, 995.368, 76.59), (200, 992.094, 99.98)]),
-        (&lowpass, [(30, 420.202, 83.77), (50, 282.026, 97.19), (200, 239.588, 100.00)]),
-    ];
-    for (we, cases) in rows {
-        let design = h2::synthesize(&table_8_1(we, 0), Information::Full).unwrap();
-        let a = &design.analysis;
-        for (n, norm, pct) in cases {
-            assert!((a.norm(n) - norm).abs() < 6e-4, "N = {n}: norm {} vs {norm}", a.norm(n));
-            assert!((a.gamma_imp_percent(n) - pct).abs() < 6e-3, "N = {n}: γ%,imp {} vs {pct}", a.gamma_imp_percent(n));
-        }
-    }
-    // The brute force agrees at N = 30 (order 34) for the static weight.
-    let pr = table_8_1(&static_we, 30);
-    let brute = brute_fi(&augmented(&pr)).norm;
-    let eff = h2::synthesize(&pr, Information::Full).unwrap().norm;
-    assert!(rel_f(eff, brute) < 1e-8, "{eff} vs {brute}");
-}
+// Table 8.1's norms and γ%,imp are checked in tests/tests/table_8_1.rs against the
+// independent reference values (scripts/reference/table_8_1.py).
 
 /// The toolbox demo (App. B.1): output feedback, w = [noise, output disturbance],
 /// Wz = diag(10·Z/(Z − 0.99), 1), Wr = 1.

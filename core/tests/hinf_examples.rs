@@ -63,34 +63,8 @@ fn table_8_1_static_error_weight() {
     }
 }
 
-/// Table 8.1, We = 100/(1 − Z): the thesis prints γ_opt = 1536.3, 1330.2, 1326.2 for
-/// N = 30, 50, 200.
-///
-/// N = 30 is reproduced (brute force on the augmented plant gives γ_opt ∈ [1536.23,
-/// 1536.33], the efficient search 1536.25; `tests/tests/table_8_1.rs` compares them). N = 50 and 200 are *not* reproducible
-/// with the exact Tustin plant: for any N, γ_opt ≥ sup_θ σ̄((I − P_u)G_d) = 1331.74
-/// (Lemma 7.5; here the supremum is 1/√(|G|² + |We|⁻²) at θ ≈ 0.065), and brute force
-/// at N = 50 agrees (γ_opt ∈ [1331.65, 1331.75]). The printed 1330.2 and 1326.2 lie below
-/// that bound; we check that γ_opt reaches the bound, as Conjecture 7.1 predicts.
-#[test]
-fn table_8_1_integrating_error_weight() {
-    let (ad, bd, cd, dd) = example_plant(0.001);
-    for (n, expected, tolerance) in [(30usize, 1536.3, 1e-4), (50, 1331.74, 1e-4), (200, 1331.74, 1e-4)] {
-        // x_e⁺ = x_e + e, e = r(k−N) − zg, z1 = −100 x_e (We = −100/(Z − 1)), z2 = u.
-        let a = vstack(&[&hstack(&[&ad, &zeros(3, 1)]), &hstack(&[&(-&cd), &eye(1)])]);
-        let b = vstack(&[&hstack(&[&zeros(3, 1), &bd]), &from_row_slice(1, 2, &[1.0, -dd[(0, 0)]])]);
-        let c = from_row_slice(2, 4, &[0.0, 0.0, 0.0, -100.0, 0.0, 0.0, 0.0, 0.0]);
-        let d = from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0]);
-        let opt = optimal_hinf_full_information(&problem(a, b, c, d, 0.001, n)).unwrap();
-        let g = opt.design.gamma;
-        assert!((g - expected).abs() < tolerance * expected, "N = {n}: γ_opt = {g}, expected {expected}");
-        assert!(
-            opt.gamma_low.gamma <= g && (opt.gamma_low.gamma - 1331.74).abs() < 0.01,
-            "γ_low = {}",
-            opt.gamma_low.gamma
-        );
-    }
-}
+// Table 8.1's integrating-weight rows are checked in tests/tests/table_8_1.rs against the
+// independent reference values (scripts/reference/table_8_1.py).
 
 /// The ch. 8 plant with We = 1000 (Fig. 8.3) as a preview problem; with `disturbance`,
 /// w is added to zg before the error is formed (Fig. 8.7).

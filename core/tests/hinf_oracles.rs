@@ -120,6 +120,19 @@ impl PickProblem {
     }
 }
 
+impl PickProblem {
+    /// The plant as a preview problem whose previewed r reaches neither z nor y: γ_opt is
+    /// the Pick value for every N.
+    fn idle_preview_problem(&self, n: usize) -> PreviewProblem {
+        let p = self.plant();
+        let b = hstack(&[&zeros(3, 1), &p.b1(), &p.b2()]);
+        let d = block(&[&[&zeros(1, 1), &p.d11(), &p.d12()], &[&zeros(1, 1), &p.d21(), &p.d22()]]);
+        let g = StateSpace::new(p.a(), b, vstack(&[&p.c1(), &p.c2()]), d, TS).unwrap();
+        let channels = Channels { r: 1, w: 1, u: 1, z: 1, y: 1 };
+        PreviewProblem::new(g, channels, StateSpace::gain(eye(1), TS), n).unwrap()
+    }
+}
+
 /// Problems where the two interpolation constraints interact: the Pick value exceeds both
 /// one-point values |T1(z1)| and |T1(z2)| by at least 0.5 % (checked), so the coupling
 /// condition decides.
@@ -213,21 +226,39 @@ fn brute_force_full_information_reaches_the_one_point_value() {
     }
 }
 
-/// Fails today: on these preview problems the efficient search returns levels from 3 %
-/// to 80 % above γ_opt (the same failure of the reduced DARE at feasible levels).
+fn check_efficient_output_feedback(what: &str, problem: &PreviewProblem, exact: f64) {
+    let n = problem.preview;
+    let opt = preview_core::hinf::optimal_hinf_output_feedback(problem).unwrap();
+    assert_brackets(what, opt.lower, opt.design.gamma, exact, EFFICIENT_TOLERANCE);
+    let k = with_delay_line(&opt.design.controller, 1, 1, n);
+    let achieved = hinf_norm(&closed_loop(&brute_plant(problem), &k).unwrap(), what);
+    assert_achieves(what, achieved, opt.design.gamma, exact);
+}
+
+/// The problems the efficient search solves today (the first two, N = 3, r idle): a
+/// biased coupling test in the efficient code moves their γ off the Pick value.
+#[test]
+fn efficient_output_feedback_reaches_the_pick_value() {
+    for (case, p) in pick_problems().iter().enumerate().take(2) {
+        check_efficient_output_feedback(&format!("case {case}"), &p.idle_preview_problem(3), p.pick_gamma());
+    }
+}
+
+/// Every problem, N = 0 and 3, r idle or cancelled by u. Fails today: the efficient
+/// search returns levels from 3 % to 80 % above γ_opt on most of them (the reduced
+/// DARE rejects feasible levels, as the brute force's does on the plain plants).
 #[test]
 #[ignore = "the efficient existence test rejects feasible levels of these problems; run with --ignored"]
-fn efficient_output_feedback_reaches_the_pick_value() {
+fn efficient_output_feedback_reaches_the_pick_value_on_every_problem() {
     for (case, p) in pick_problems().iter().enumerate() {
-        let exact = p.pick_gamma();
         for n in [0, 3] {
-            let problem = p.preview_problem(n);
-            let opt = preview_core::hinf::optimal_hinf_output_feedback(&problem).unwrap();
-            let what = format!("case {case}, N = {n}");
-            assert_brackets(&what, opt.lower, opt.design.gamma, exact, EFFICIENT_TOLERANCE);
-            let k = with_delay_line(&opt.design.controller, 1, 1, n);
-            let achieved = hinf_norm(&closed_loop(&brute_plant(&problem), &k).unwrap(), &what);
-            assert_achieves(&what, achieved, opt.design.gamma, exact);
+            for (embedding, problem) in [("idle r", p.idle_preview_problem(n)), ("cancelled r", p.preview_problem(n))] {
+                check_efficient_output_feedback(
+                    &format!("case {case}, N = {n}, {embedding}"),
+                    &problem,
+                    p.pick_gamma(),
+                );
+            }
         }
     }
 }

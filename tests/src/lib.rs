@@ -2,7 +2,7 @@
 //! example designs built through the JSON design schema, and the exact Tustin
 //! discretisation of the chapter 8 plant.
 
-use preview_core::design::Design;
+use preview_core::design::{Controller, Design};
 use preview_core::linalg::{Lu, Matrix, c64, eye, from_row_slice};
 use preview_core::lti::{StateSpace, TimeDomain};
 use serde_json::{Value, json};
@@ -39,6 +39,21 @@ pub fn siso_design(cz: f64, cp: f64, eps: f64, preview: usize, norm: &str, infor
         "preview": preview, "norm": norm, "information": information, "method": "brute-force"
     });
     Design::from_value(&v).expect("the §1.2 design is valid")
+}
+
+/// ‖T[η_r; w]→z‖∞ of `design`'s augmented plant under a full-information controller
+/// u = D·[x; η_r; w] as `preview synth` prints it (the LTI toolkit's norm, to 1e-9).
+pub fn full_information_closed_loop_norm(design: &Design, k: &Controller) -> f64 {
+    let Controller::FullInformation { d, .. } = k else { panic!("expected a full-information gain") };
+    let p = design.to_problem().unwrap().augmented().unwrap();
+    let gain = Matrix::from_fn(d.len(), d[0].len(), |i, j| d[i][j]);
+    let n = p.a.nrows();
+    let fx = gain.as_ref().subcols(0, n).to_owned();
+    let fw = gain.as_ref().subcols(n, gain.ncols() - n).to_owned();
+    let closed =
+        StateSpace::new(&p.a + &p.b2 * &fx, &p.b1 + &p.b2 * &fw, &p.c1 + &p.d12 * &fx, &p.d11 + &p.d12 * &fw, p.domain)
+            .unwrap();
+    closed.hinf_norm(1e-9).unwrap().value
 }
 
 /// The continuous plant 101/(s(s² + 2s + 101)) of (8.1) in controllable canonical form.

@@ -13,7 +13,7 @@
 
 use preview_core::Error;
 use preview_core::design::{Design, synthesize};
-use preview_tests::{clock, data, siso_design};
+use preview_tests::{clock, data, full_information_closed_loop_norm, siso_design};
 
 struct Case {
     preview: usize,
@@ -33,7 +33,8 @@ fn cases() -> (f64, f64, f64, Vec<Case>) {
             h2_norm: c["h2_norm"].as_f64().unwrap(),
             hinf_gamma: c["hinf_gamma"].as_f64().unwrap(),
         })
-        .collect();
+        .collect::<Vec<_>>();
+    assert_eq!(cases.len(), 4, "N = 0, 1, 5, 20");
     (f("cz"), f("cp"), f("control_weight"), cases)
 }
 
@@ -97,7 +98,14 @@ fn hinf_existence_test_brackets_the_closed_form() {
         let mut design = siso_design(cz, cp, eps, c.preview, "hinf", "full");
         design.gamma = Some(c.hinf_gamma * (1.0 + 1e-3));
         let above = synthesize(&design, &clock()).unwrap_or_else(|e| panic!("N = {}: above γ_opt: {e}", c.preview));
-        assert_eq!(above.closed_loop_norm, c.hinf_gamma * (1.0 + 1e-3));
+        // The controller achieves the level it was designed for, and nothing beats γ_opt.
+        let achieved = full_information_closed_loop_norm(&design, &above.controller);
+        assert!(
+            achieved < c.hinf_gamma * (1.0 + 1e-3) && achieved >= c.hinf_gamma * (1.0 - 1e-9),
+            "N = {}: ‖T‖∞ = {achieved} at γ = {}",
+            c.preview,
+            c.hinf_gamma * (1.0 + 1e-3)
+        );
         design.gamma = Some(c.hinf_gamma * (1.0 - 1e-3));
         match synthesize(&design, &clock()) {
             Err(Error::GammaTooLow { .. }) => {}
