@@ -364,6 +364,12 @@ impl StaticProblem {
     }
 }
 
+/// The number of random cases: `PROPTEST_CASES` (the variable that also sets the
+/// proptest properties' count, docs/testing.md), 256 by default.
+fn random_cases() -> usize {
+    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(256)
+}
+
 /// Efficient routes on every shape, the brute force where neither D12 nor D21w is square
 /// (with a square one its DARE fails or returns levels up to 150× too high today: see
 /// the ignored test below).
@@ -371,7 +377,7 @@ impl StaticProblem {
 fn static_problems_reach_parrotts_value() {
     let mut rng = SplitMix64::new(0x5eed_2008);
     let (mut full_information, mut brute_force) = (0, 0);
-    for case in 0..12 {
+    for case in 0..random_cases() {
         let n = [0, 1, 3][case % 3];
         let s = random_static(&mut rng, n);
         let gp = brute_plant(&s.problem);
@@ -409,7 +415,12 @@ fn static_problems_reach_parrotts_value() {
         full_information += 1;
     }
     // The seed gives both square and tall D12; make sure full information was exercised.
-    assert!(full_information >= 4 && brute_force >= 4, "{full_information} FI, {brute_force} brute-force cases");
+    // The shapes are random: make sure each route was exercised on a fair share of them.
+    let share = random_cases() / 8;
+    assert!(
+        full_information >= share && brute_force >= share,
+        "{full_information} FI, {brute_force} brute-force cases"
+    );
 }
 
 /// The brute force on the static problems with a square D12 or D21w. Fails today: its
