@@ -18,7 +18,7 @@
 //! | [`preview`] | the preview problem of Fig. 1.5 / eq. (3.1): weights, Wr outer check, the augmented plant of order ng + N·lr + nr |
 //! | [`h2`] | the efficient H2 preview synthesis of chapters 4–5: plant-sized equations, the low-order controller, γ%,imp |
 //! | [`hinf`] | the efficient H∞ preview synthesis of chapters 6–7 |
-//! | [`setup`] | high-level problem setups (tracking of Fig. 8.1/8.2, previewed disturbance rejection) built into the generalised plant |
+//! | [`setups`] | the problem family of §1.4 as high-level setups (tracking, integral action, uncertain preview, robust tracking, mixed sensitivity, pre-processing, smoothing) built into the generalised plant |
 //! | [`design`] | the design JSON of the `preview synth` command and its result |
 //! | [`benchmark`] | synthesis-time benchmarks (efficient vs brute force against N), shared by the native bench and the wasm build |
 //! | [`rig`] | the power-steering test rig of ch. 10 / App. B.2: model, PID loop, force-control and pre-processor preview designs, 1 kHz runs |
@@ -40,7 +40,7 @@ pub mod regulator;
 pub mod riccati;
 pub mod rig;
 pub mod scenario;
-pub mod setup;
+pub mod setups;
 pub mod vehicle;
 
 pub use error::{Error, Result};

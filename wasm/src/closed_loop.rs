@@ -12,7 +12,6 @@ use preview_core::design::Design;
 use preview_core::error::{Error, Result};
 use preview_core::linalg::{Lu, Matrix, c64, eye, sub, vstack, zeros};
 use preview_core::lti::StateSpace;
-use preview_core::setup::SetupKind;
 
 use crate::control::Synthesis;
 
@@ -27,7 +26,7 @@ pub enum OutputSignal {
 
 impl OutputSignal {
     pub fn of(design: &Design) -> Self {
-        if design.setup_kind() == Some(SetupKind::Tracking) {
+        if design.setup_kind().is_some_and(|k| k.tracks_reference()) {
             OutputSignal::Tracked
         } else {
             OutputSignal::FirstRegulated

@@ -13,6 +13,8 @@ preview — discrete-time optimal preview controller synthesis (H2 and H∞)
 Usage:
   preview synth DESIGN.json   synthesise the design in DESIGN.json and print the result as JSON
   preview synth -             read the design from standard input
+  preview plant DESIGN.json   print the generalised plant the design builds, as a design in the
+                              \"plant\" + \"weights\" form (a \"setup\" written out; `-` for stdin)
   preview scenario NAME       run a worked example of the thesis in closed loop and print its results as JSON:
                                 rig-force              §10.2 track-rod force control (Table 10.5)
                                 rig-preprocessor       §10.3 rotary preview pre-processor (Table 10.7)
@@ -80,6 +82,8 @@ fn run(args: &[String]) -> Result<String, String> {
         ["--help" | "-h" | "help"] => Ok(USAGE.to_string()),
         ["--version" | "-V"] => Ok(format!("preview {}", env!("CARGO_PKG_VERSION"))),
         ["synth", path] => synth(path),
+        ["plant", path] => plant(path),
+        ["plant"] => Err("plant: missing the design file; run `preview plant DESIGN.json` (or `-` for stdin)".into()),
         ["scenario", name] => scenario(name),
         ["scenario"] => Err(format!(
             "scenario: missing the scenario name; run `preview scenario NAME` with NAME one of {}",
@@ -106,6 +110,12 @@ fn synth(path: &str) -> Result<String, String> {
     let clock = || origin.elapsed().as_secs_f64();
     let result = synthesize(&design, &clock).map_err(|e| e.to_string())?;
     serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))
+}
+
+/// `preview plant PATH`: read, print the design's general form.
+fn plant(path: &str) -> Result<String, String> {
+    let design = Design::from_json(&read_design(path)?).map_err(|e| e.to_string())?;
+    serde_json::to_string_pretty(&design.general_form()).map_err(|e| format!("could not write the plant as JSON ({e})"))
 }
 
 /// `preview scenario NAME`: run the named worked example, print its JSON.

@@ -11,8 +11,8 @@
 //!   "gamma": null, "method": "efficient" | "brute-force" }
 //! ```
 //!
-//! Instead of `"plant"` and `"weights"` a design may give a `"setup"`: a tracking or
-//! disturbance-rejection problem stated by its plant and weights ([`setup`]).
+//! Instead of `"plant"` and `"weights"` a design may give a `"setup"`: one of the problems
+//! of the thesis' §1.4 stated by its plant and weights ([`setup`], [`crate::setups`]).
 
 mod output;
 mod parse;

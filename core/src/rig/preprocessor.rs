@@ -17,9 +17,10 @@ use super::PreviewSetup;
 use super::model::{RigModel, Signal};
 use super::pid::{RotaryPid, SAMPLE_TIME, closed_loop};
 use crate::error::Result;
-use crate::linalg::{Matrix, block, from_row_slice, sub, zeros};
-use crate::lti::{StateSpace, TimeDomain};
+use crate::linalg::sub;
+use crate::lti::StateSpace;
 use crate::preview::Channels;
+use crate::setups::{Preprocessing, scalar_gain};
 
 /// The preview length of §10.3.2.
 pub const PREVIEW: usize = 25;
@@ -35,24 +36,30 @@ pub fn rotary_closed_loop() -> Result<StateSpace> {
     closed_loop(&RigModel::thesis(), &RotaryPid::thesis(), &GC_OUTPUTS, SAMPLE_TIME)
 }
 
+/// The §10.3 problem as an instance of the general pre-processing setup: Gc from the
+/// demand θd to [θs, IMotorrot], θs tracked with We = 1e3, the current costed with
+/// weight 1, the demand itself not costed, Wr = 1.
+pub fn preprocessing(gc: &StateSpace) -> Preprocessing {
+    let demand = StateSpace { b: sub(&gc.b, 0, 2, gc.order(), 1), d: sub(&gc.d, 0, 2, gc.outputs(), 1), ..gc.clone() };
+    let domain = gc.domain;
+    Preprocessing {
+        gc: demand,
+        tracked: 1,
+        we: scalar_gain(ERROR_WEIGHT, 1, domain),
+        wc: scalar_gain(1.0, 1, domain),
+        wu: None,
+        wr: scalar_gain(1.0, 1, domain),
+    }
+}
+
 /// The unweighted plant of Fig. 10.11 from Gc: inputs [r, r̃], outputs [r − θs; IMotorrot].
 pub fn generalized_plant(gc: &StateSpace) -> Result<StateSpace> {
-    let n = gc.order();
-    let demand = |m: &Matrix| sub(m, 0, 2, m.nrows(), 1);
-    let b = block(&[&[&zeros(n, 1), &demand(&gc.b)]]);
-    let angle_c = sub(&gc.c, 0, 0, 1, n);
-    let current_c = sub(&gc.c, 1, 0, 1, n);
-    let c = block(&[&[&-&angle_c], &[&current_c]]);
-    let dd = demand(&gc.d);
-    let d = block(&[&[&from_row_slice(1, 1, &[1.0]), &-&sub(&dd, 0, 0, 1, 1)], &[&zeros(1, 1), &sub(&dd, 1, 0, 1, 1)]]);
-    StateSpace::named("pre-processor plant", gc.a.clone(), b, c, d, gc.domain)
+    Ok(preprocessing(gc).generalised("rig pre-processor")?.plant)
 }
 
 /// The §10.3 design: Gc, Wz = diag(We, 1), Wr = 1, N = 25, H2 feedforward.
 pub fn setup() -> Result<PreviewSetup> {
-    let gc = rotary_closed_loop()?;
-    let domain = TimeDomain::Discrete { ts: SAMPLE_TIME };
-    let wz = StateSpace::gain(from_row_slice(2, 2, &[ERROR_WEIGHT, 0.0, 0.0, 1.0]), domain);
-    let wr = StateSpace::gain(from_row_slice(1, 1, &[1.0]), domain);
-    PreviewSetup::new(&generalized_plant(&gc)?, CHANNELS, Some(wz), None, wr, PREVIEW)
+    let s = preprocessing(&rotary_closed_loop()?).generalised("rig pre-processor")?;
+    let wr = s.weights.wr.unwrap_or_else(|| scalar_gain(1.0, 1, s.plant.domain));
+    PreviewSetup::new(&s.plant, s.channels, s.weights.wz, None, wr, PREVIEW)
 }

@@ -27,11 +27,11 @@ use crate::error::{Error, Result};
 use crate::linalg::{Matrix, c64, eye, to_rows, zeros};
 use crate::lti::{DiscretisationMethod, StateSpace, TimeDomain, TransferFunction, ZeroPoleGain, append};
 use crate::preview::check_outer;
-use crate::setup::{Setup, SetupKind, scalar_gain};
+use crate::setups::{Setup, SetupKind, scalar_gain};
+
+mod kinds;
 use serde_json::Value;
 
-const SETUP_KEYS: [&str; 11] =
-    ["kind", "G", "domain", "discretise", "We", "Wu", "Wr", "previewed_inputs", "disturbance", "noise", "measured"];
 const G_FORMS: [&str; 6] = ["tf", "zpk", "A", "B", "C", "D"];
 
 /// Relative tolerance of the minimal realisation of a transfer matrix.
@@ -249,69 +249,22 @@ fn gain_matrix(v: Option<&Value>, path: &str, rows: usize) -> Result<Matrix> {
 
 /// Reads `"setup"` (module documentation) into a [`Setup`] with sample time `ts`.
 pub fn read_setup(v: &Value, ts: f64) -> Result<Setup> {
-    let o = Object::new(v, "setup", &SETUP_KEYS)?;
-    let kind = match choice(
-        o.required("kind", "\"kind\": \"tracking\" or \"disturbance\"")?,
+    let names: Vec<&str> = SetupKind::ALL.iter().map(|k| k.name()).collect();
+    let o = Object::new(v, "setup", &kinds::ALL_KEYS)?;
+    let name = choice(
+        o.required("kind", "\"kind\": \"tracking\", \"disturbance\", \"tracking-integral\", …")?,
         "setup.kind",
-        &["tracking", "disturbance"],
-    )? {
-        "tracking" => SetupKind::Tracking,
-        _ => SetupKind::Disturbance,
-    };
+        &names,
+    )?;
+    let kind = SetupKind::from_name(name).unwrap_or(SetupKind::Tracking);
+    let o = Object::new(v, "setup", &kinds::keys(kind))?;
     let continuous = match o.optional("domain") {
         None => false,
         Some(d) => choice(d, "setup.domain", &["continuous", "discrete"])? == "continuous",
     };
     let cx = Context { ts, continuous, method: method(&o)? };
     let g = cx.plant(o.required("G", "the plant, e.g. {\"tf\": \"1/(s+1)\"}")?, "setup.G")?;
-    let previewed_inputs = match (kind, o.optional("previewed_inputs")) {
-        (SetupKind::Tracking, None) => 0,
-        (SetupKind::Tracking, Some(_)) => {
-            return Err(Error::input(
-                "setup.previewed_inputs",
-                "is only used with \"kind\": \"disturbance\"",
-                "remove it: a tracking setup previews one reference per output of G",
-            ));
-        }
-        (SetupKind::Disturbance, None) => 1,
-        (SetupKind::Disturbance, Some(n)) => count(n, "setup.previewed_inputs", 10_000)?,
-    };
-    let p = g.outputs();
-    let m = g.inputs().saturating_sub(previewed_inputs);
-    let lr = if kind == SetupKind::Tracking { p } else { previewed_inputs };
-    let wr = cx.weight(o.optional("Wr"), "setup.Wr", lr)?;
-    if wr.inputs() == lr && wr.outputs() == lr {
-        check_outer(&wr, lr, cx.domain()).map_err(|e| match e {
-            Error::NotOuter { detail } => Error::input(
-                "setup.Wr",
-                format!("is not outer: {}", detail.replace("weights.Wr", "Wr")),
-                "Wr must be stable and minimum phase with an invertible D (the controller inverts it)",
-            ),
-            other => at("setup.Wr", other),
-        })?;
-    }
-    let measured = match o.optional("measured") {
-        None => true,
-        Some(Value::Bool(b)) => *b,
-        Some(_) => {
-            return Err(Error::input(
-                "setup.measured",
-                "expected true or false",
-                "write true (y = zg) or false (no measurement)",
-            ));
-        }
-    };
-    let setup = Setup {
-        kind,
-        we: cx.weight(o.optional("We"), "setup.We", p)?,
-        wu: cx.weight(o.optional("Wu"), "setup.Wu", m)?,
-        wr,
-        output_disturbance: gain_matrix(o.optional("disturbance"), "setup.disturbance", p)?,
-        measurement_noise: gain_matrix(o.optional("noise"), "setup.noise", p)?,
-        measured,
-        previewed_inputs,
-        g,
-    };
+    let setup = kinds::read(kind, &kinds::Reader { o, cx, g })?;
     setup.generalised("setup")?;
     Ok(setup)
 }
@@ -365,8 +318,14 @@ pub(super) fn from_design(v: &Value, ts: f64, with_plant: bool) -> Result<(Plant
 impl Design {
     /// The kind of the design's setup, `None` when it gives `"plant"`.
     pub fn setup_kind(&self) -> Option<SetupKind> {
-        let kind = self.setup.as_ref()?.get("kind")?.as_str()?;
-        Some(if kind == "tracking" { SetupKind::Tracking } else { SetupKind::Disturbance })
+        SetupKind::from_name(self.setup.as_ref()?.get("kind")?.as_str()?)
+    }
+
+    /// The design in the general form of the schema, `"plant"` and `"weights"` with no
+    /// `"setup"`: the generalised plant (3.1) a setup builds, which synthesises to the
+    /// same controller (what `preview plant` prints).
+    pub fn general_form(&self) -> Value {
+        serde_json::to_value(Design { setup: None, ..self.clone() }).unwrap_or(Value::Null)
     }
 
     /// The design as JSON in the form it was given (`"setup"` or `"plant"` with

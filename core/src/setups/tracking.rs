@@ -1,11 +1,8 @@
-//! High-level preview problem setups: a plant G and its weights arranged into the
-//! generalised plant of DESIGN §1, so that a user states the control problem, not the
-//! partitioned state-space matrices.
-//!
-//! Two structures are provided, both with the non-previewable input
-//! `w = [w_o; v]` (an output disturbance on zg and measurement noise on y, either may be
-//! empty), the regulated output `z = [We·e; Wu·u]` and the measurement `y = zg + Do·w_o +
-//! Dv·v` (or no measurement at all, the feedforward problem of §4.4):
+//! Tracking and disturbance rejection, the two direct forms of the problem: a plant G and
+//! its weights with the non-previewable input `w = [w_o; v]` (an output disturbance on zg
+//! and measurement noise on y, either may be empty), the regulated output
+//! `z = [We·e; Wu·u]` and the measurement `y = zg + Do·w_o + Dv·v` (or no measurement at
+//! all, the feedforward problem of §4.4):
 //!
 //! - **Tracking** (thesis ch. 8, Fig. 8.1/8.2; App. B, Fig. B.2): G maps u to zg and zg
 //!   must follow the delayed reference, `e = Φr − (zg + Do·w_o)`, so lr = dim zg.
@@ -16,17 +13,17 @@
 //!   `e = zg + Do·w_o` is to be kept small.
 //!
 //! The result is the plant with inputs `[r, w, u]` and outputs `[e; u; y]` before weighting,
-//! its [`Channels`], and the [`Weights`] `Wz = diag(We, Wu)`, `Wr`, from which
-//! [`PreviewProblem::weighted`] builds the problem.
+//! its [`Channels`], and the [`Weights`] `Wz = diag(We, Wu)`, `Wr`.
 
+use super::{GeneralisedSetup, ensure_discrete, ensure_rows, ensure_square};
 use crate::error::{Error, Result};
 use crate::linalg::{Matrix, block, eye, sub, zeros};
-use crate::lti::{StateSpace, TimeDomain, append};
+use crate::lti::{StateSpace, append};
 use crate::preview::{Channels, PreviewProblem, Weights};
 
 /// Which of the two structures of the module documentation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SetupKind {
+pub enum Role {
     /// `e = Φr − zg` (Fig. 8.1/8.2).
     Tracking,
     /// r is a previewed disturbance entering G; `e = zg`.
@@ -35,8 +32,8 @@ pub enum SetupKind {
 
 /// A tracking or disturbance-rejection problem stated by its plant and weights.
 #[derive(Debug, Clone)]
-pub struct Setup {
-    pub kind: SetupKind,
+pub struct Tracking {
+    pub role: Role,
     /// The discrete plant: inputs `u` (tracking) or `[r; u]` (disturbance), outputs zg.
     pub g: StateSpace,
     /// Disturbance rejection: how many of G's inputs are the previewed disturbance r
@@ -56,82 +53,46 @@ pub struct Setup {
     pub measured: bool,
 }
 
-/// The generalised plant a [`Setup`] describes, before weighting.
-#[derive(Debug, Clone)]
-pub struct GeneralisedSetup {
-    /// Inputs `[r, w_o, v, u]`, outputs `[e; u; y]`.
-    pub plant: StateSpace,
-    pub channels: Channels,
-    /// `Wz = diag(We, Wu)`, `Wr`; no Ww (w is shaped by Do and Dv).
-    pub weights: Weights,
-}
-
-impl Setup {
+impl Tracking {
     /// The number lr of previewed channels.
     pub fn previewed(&self) -> usize {
-        match self.kind {
-            SetupKind::Tracking => self.g.outputs(),
-            SetupKind::Disturbance => self.previewed_inputs,
+        match self.role {
+            Role::Tracking => self.g.outputs(),
+            Role::Disturbance => self.previewed_inputs,
         }
     }
 
     /// The number m of controls.
     pub fn controls(&self) -> usize {
-        match self.kind {
-            SetupKind::Tracking => self.g.inputs(),
-            SetupKind::Disturbance => self.g.inputs().saturating_sub(self.previewed_inputs),
+        match self.role {
+            Role::Tracking => self.g.inputs(),
+            Role::Disturbance => self.g.inputs().saturating_sub(self.previewed_inputs),
         }
     }
 
     /// Checks the sizes of every part against G; `field` names the setup in errors.
     fn check(&self, field: &str) -> Result<()> {
         let p = self.g.outputs();
-        if !self.g.domain.is_discrete() {
-            return Err(Error::input(
-                format!("{field}.G"),
-                "is continuous",
-                "discretise it first (give a discretisation method)",
-            ));
-        }
-        if self.kind == SetupKind::Disturbance && self.previewed_inputs >= self.g.inputs() {
+        ensure_discrete(&self.g, &format!("{field}.G"))?;
+        if self.role == Role::Disturbance && self.previewed_inputs >= self.g.inputs() {
             return Err(Error::input(
                 format!("{field}.previewed_inputs"),
                 format!("is {} but G has only {} inputs", self.previewed_inputs, self.g.inputs()),
                 "G's inputs are [r; u]: leave at least one input for the control u",
             ));
         }
-        if self.kind == SetupKind::Disturbance && self.previewed_inputs == 0 {
+        if self.role == Role::Disturbance && self.previewed_inputs == 0 {
             return Err(Error::input(
                 format!("{field}.previewed_inputs"),
                 "is 0",
                 "name how many of G's first inputs are the previewed disturbance (at least 1)",
             ));
         }
-        let square = |w: &StateSpace, name: &str, n: usize, role: &str| {
-            if w.inputs() == n && w.outputs() == n {
-                Ok(())
-            } else {
-                Err(Error::dimension(
-                    format!("{field}.{name}"),
-                    format!("{n}×{n} ({role})"),
-                    format!("{}×{}", w.outputs(), w.inputs()),
-                    format!("give {name} {n} inputs and {n} outputs, or one transfer function for every channel"),
-                ))
-            }
-        };
-        square(&self.we, "We", p, "one channel per output of G")?;
-        square(&self.wu, "Wu", self.controls(), "one channel per control")?;
-        square(&self.wr, "Wr", self.previewed(), "one channel per previewed signal")?;
-        for (m, name) in [(&self.output_disturbance, "disturbance"), (&self.measurement_noise, "noise")] {
-            if m.nrows() != p {
-                return Err(Error::dimension(
-                    format!("{field}.{name}"),
-                    format!("{p} rows (one per output of G)"),
-                    format!("{} rows", m.nrows()),
-                    "give one row per output of G, or a number for the same gain on every output",
-                ));
-            }
-        }
+        ensure_square(&self.we, &format!("{field}.We"), p, "one channel per output of G")?;
+        ensure_square(&self.wu, &format!("{field}.Wu"), self.controls(), "one channel per control")?;
+        ensure_square(&self.wr, &format!("{field}.Wr"), self.previewed(), "one channel per previewed signal")?;
+        ensure_rows(&self.output_disturbance, &format!("{field}.disturbance"), p, "output of G")?;
+        ensure_rows(&self.measurement_noise, &format!("{field}.noise"), p, "output of G")?;
         Ok(())
     }
 
@@ -150,14 +111,14 @@ impl Setup {
         let d_o = &self.output_disturbance;
         let dv = &self.measurement_noise;
         // zg as a row block on [x | r, w_o, v, u].
-        let (zg_r, b_r) = match self.kind {
-            SetupKind::Tracking => (zeros(p, lr), zeros(n, lr)),
-            SetupKind::Disturbance => (dd, bd),
+        let (zg_r, b_r) = match self.role {
+            Role::Tracking => (zeros(p, lr), zeros(n, lr)),
+            Role::Disturbance => (dd, bd),
         };
         let zg_d = block(&[&[&zg_r, d_o, &zeros(p, lv), &du]]);
-        let (e_c, e_d) = match self.kind {
-            SetupKind::Tracking => (-&g.c, block(&[&[&eye(p), &zeros(p, lo + lv + m)]]) - &zg_d),
-            SetupKind::Disturbance => (g.c.clone(), zg_d.clone()),
+        let (e_c, e_d) = match self.role {
+            Role::Tracking => (-&g.c, block(&[&[&eye(p), &zeros(p, lo + lv + m)]]) - &zg_d),
+            Role::Disturbance => (g.c.clone(), zg_d.clone()),
         };
         let u_d = block(&[&[&zeros(m, lr + lo + lv), &eye(m)]]);
         let y_c = sub(&g.c, 0, 0, q, n);
@@ -177,20 +138,16 @@ impl Setup {
 
     /// The preview problem with preview length `preview`.
     pub fn problem(&self, field: &str, preview: usize) -> Result<PreviewProblem> {
-        let s = self.generalised(field)?;
-        PreviewProblem::weighted(s.plant, s.channels, &s.weights, preview)
+        self.generalised(field)?.problem(preview)
     }
-}
-
-/// `k·I` (n × n) as a static system in `domain`.
-pub fn scalar_gain(k: f64, n: usize, domain: TimeDomain) -> StateSpace {
-    StateSpace::gain(faer::Scale(k) * eye(n), domain)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::linalg::from_row_slice;
+    use crate::lti::TimeDomain;
+    use crate::setups::scalar_gain;
 
     const TS: TimeDomain = TimeDomain::Discrete { ts: 0.1 };
 
@@ -206,9 +163,9 @@ mod tests {
         .unwrap()
     }
 
-    fn tracking(g: StateSpace) -> Setup {
-        Setup {
-            kind: SetupKind::Tracking,
+    fn tracking(g: StateSpace) -> Tracking {
+        Tracking {
+            role: Role::Tracking,
             g,
             previewed_inputs: 0,
             we: scalar_gain(10.0, 1, TS),
@@ -247,8 +204,8 @@ mod tests {
             TS,
         )
         .unwrap();
-        let setup = Setup {
-            kind: SetupKind::Disturbance,
+        let setup = Tracking {
+            role: Role::Disturbance,
             previewed_inputs: 1,
             output_disturbance: zeros(1, 0),
             measurement_noise: zeros(1, 0),
@@ -261,13 +218,13 @@ mod tests {
         assert_eq!(crate::linalg::to_rows(s.plant.d.as_ref()), vec![vec![0.25, 0.0], vec![0.0, 1.0]]);
         let problem = setup.problem("setup", 4).unwrap();
         assert_eq!((problem.preview, problem.channels.r, problem.g.order()), (4, 1, 1), "static weights add no states");
-        let err = Setup { previewed_inputs: 2, ..setup }.generalised("setup").unwrap_err().to_string();
+        let err = Tracking { previewed_inputs: 2, ..setup }.generalised("setup").unwrap_err().to_string();
         assert!(err.starts_with("setup.previewed_inputs"), "{err}");
     }
 
     #[test]
     fn weights_of_the_wrong_size_name_their_field() {
-        let setup = Setup { we: scalar_gain(1.0, 2, TS), ..tracking(lag()) };
+        let setup = Tracking { we: scalar_gain(1.0, 2, TS), ..tracking(lag()) };
         let err = setup.generalised("setup").unwrap_err().to_string();
         assert!(err.starts_with("setup.We"), "{err}");
     }

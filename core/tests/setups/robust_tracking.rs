@@ -1,0 +1,93 @@
+//! Robust preview tracking (Fig. 1.9): the H∞ design's margin γ⁻¹ holds for hundreds of
+//! random coprime-factor perturbations with ‖[ΔM ΔN]‖∞ = 0.99·γ⁻¹, the closed loop's
+//! norm (computed independently, by `hinf_norm` on the loop) is within the reported γ,
+//! and preview does not cost margin.
+//!
+//! No brute-force comparison: w enters the state and the measurement through the
+//! innovations form of M⁻¹, so the state is exactly reconstructable from y and the
+//! estimation DARE's solution Y is zero up to rounding; the brute-force regulator's
+//! Y ≥ 0 test, relative to Y's own size, rejects it (e.g. −9e-15) at every level and
+//! reports a far too high optimum.
+
+use crate::support::{closed_loop_with, design, synth};
+use preview_core::hinf::{hinf_output_feedback, optimal_hinf_output_feedback};
+use preview_core::linalg::{from_row_slice, spectral_radius, sub, vstack};
+use preview_core::lti::{StateSpace, TimeDomain, lft, stack_inputs};
+use preview_core::random::SplitMix64;
+use serde_json::{Value, json};
+
+const TS: f64 = 0.1;
+
+/// An unstable, lightly damped plant; tracking weight ρ = 0.5.
+fn robust(n: usize) -> Value {
+    json!({
+        "Ts": TS,
+        "setup": {"kind": "robust-tracking", "G": {"tf": "0.2*(z + 0.5)/((z - 1.1)*(z - 0.6))"}, "rho": 0.5, "Wr": 1},
+        "preview": n, "norm": "hinf", "information": "output"
+    })
+}
+
+/// A random stable SISO system of order 0–2 (poles within 0.9).
+fn random_stable(rng: &mut SplitMix64) -> StateSpace {
+    let mut u = || 2.0 * rng.unit() - 1.0;
+    let order = (u().abs() * 3.0) as usize;
+    let a = match order {
+        0 => from_row_slice(0, 0, &[]),
+        1 => from_row_slice(1, 1, &[0.9 * u()]),
+        _ => {
+            let (r, t) = (0.9 * u().abs(), std::f64::consts::PI * u());
+            from_row_slice(2, 2, &[r * t.cos(), r * t.sin(), -r * t.sin(), r * t.cos()])
+        }
+    };
+    let b = preview_core::linalg::Matrix::from_fn(order, 1, |_, _| u());
+    let c = preview_core::linalg::Matrix::from_fn(1, order, |_, _| u());
+    StateSpace::new(a, b, c, from_row_slice(1, 1, &[u()]), TimeDomain::Discrete { ts: TS }).unwrap()
+}
+
+#[test]
+fn closed_loop_survives_perturbations_within_the_margin() {
+    let d = design(&robust(5));
+    let problem = d.to_problem().unwrap();
+    let optimum = optimal_hinf_output_feedback(&problem).unwrap().design.gamma;
+    // Slightly above the optimum, where the central controller is well conditioned.
+    let gamma = 1.02 * optimum;
+    let k = hinf_output_feedback(&problem, gamma).unwrap().controller;
+    let cl = closed_loop_with(&problem, &k);
+    assert!(spectral_radius(&cl.a).unwrap() < 1.0);
+    // z = [ρe; y; u]; inputs [η_r; w]. The robustness channel w → q = [y; u]:
+    let q = StateSpace {
+        b: sub(&cl.b, 0, 1, cl.order(), 1),
+        c: sub(&cl.c, 1, 0, 2, cl.order()),
+        d: sub(&cl.d, 1, 1, 2, 1),
+        ..cl.clone()
+    };
+    let whole = cl.hinf_norm(1e-9).unwrap().value;
+    let channel = q.hinf_norm(1e-9).unwrap().value;
+    assert!(
+        whole < gamma * (1.0 + 1e-6) && channel <= whole * (1.0 + 1e-9),
+        "‖T‖ = {whole}, ‖T w→q‖ = {channel}, γ = {gamma}"
+    );
+    // The loop with the perturbed plant: w = [ΔM ΔN]·[−y; u] fed back from q.
+    let with_q = StateSpace { c: vstack(&[&cl.c, &q.c]), d: vstack(&[&cl.d, &sub(&cl.d, 1, 0, 2, 2)]), ..cl.clone() };
+    let mut rng = SplitMix64::new(0x5eed_0019);
+    let mut worst = 0.0f64;
+    for sample in 0..300 {
+        let (dm, dn) = (random_stable(&mut rng), random_stable(&mut rng));
+        let delta = stack_inputs(&[&dm.scaled(-1.0), &dn]).unwrap();
+        let size = delta.hinf_norm(1e-9).unwrap().value;
+        let delta = delta.scaled(0.99 / (gamma * size));
+        let perturbed = lft(&with_q, &delta, 2, 1).unwrap();
+        let radius = spectral_radius(&perturbed.a).unwrap();
+        worst = worst.max(radius);
+        assert!(radius < 1.0, "sample {sample}: perturbed loop unstable (spectral radius {radius})");
+    }
+    assert!(worst > 0.5, "the perturbations barely moved the loop ({worst})");
+}
+
+/// The margin γ⁻¹ against N: preview cannot lower it (γ_opt non-increasing).
+#[test]
+fn margin_does_not_fall_with_preview() {
+    let gammas: Vec<f64> = [0, 2, 5, 10].into_iter().map(|n| synth(&design(&robust(n))).hinf.unwrap().gamma).collect();
+    assert!(gammas.windows(2).all(|g| g[1] <= g[0] * (1.0 + 1e-4)), "{gammas:?}");
+    assert!(gammas[3] < gammas[0], "preview should help tracking here: {gammas:?}");
+}
