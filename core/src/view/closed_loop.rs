@@ -13,7 +13,6 @@ use crate::error::{Error, Result};
 use crate::h2::PreviewController;
 use crate::linalg::{Lu, Matrix, eye, sub, zeros};
 use crate::lti::StateSpace;
-use crate::setup::SetupKind;
 
 /// Which signal of the loop the page plots as "the output".
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -26,7 +25,7 @@ pub enum OutputSignal {
 
 impl OutputSignal {
     pub fn of(design: &Design) -> Self {
-        if design.setup_kind() == Some(SetupKind::Tracking) {
+        if design.setup_kind().is_some_and(|k| k.tracks_reference()) {
             OutputSignal::Tracked
         } else {
             OutputSignal::FirstRegulated
