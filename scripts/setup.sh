@@ -2,12 +2,14 @@
 # Installs what a fresh machine lacks for building and testing Preview Lab, and skips
 # whatever is already there. Safe to run any number of times.
 #
-#   scripts/setup.sh                   everything: build tools and browser-test tools
+#   scripts/setup.sh                   everything: build, export-test and browser-test tools
 #   scripts/setup.sh --without-browser only what building the page needs
 #
 # Build tools: the wasm32-unknown-unknown target, wasm-pack, and wasm-bindgen-cli at
 # exactly the version wasm/Cargo.toml pins (wasm-pack would otherwise try to download
-# one). Browser-test tools: Debian's chromium and the npm packages of tests/browser.
+# one). Export-test tools: Debian's octave with its control package, and numpy in a
+# project-local Python virtual environment (.venv/). Browser-test tools: Debian's
+# chromium and the npm packages of tests/browser.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -59,17 +61,42 @@ if [ "$browser" = 0 ]; then
   exit 0
 fi
 
+# Installs Debian packages (as root, or through sudo); the package lists are updated once.
+apt_updated=0
+apt_install() {
+  local sudo=""
+  if [ "$(id -u)" != 0 ]; then
+    command -v sudo >/dev/null || die "installing $* needs root: run 'apt-get install $*' as root"
+    sudo=sudo
+  fi
+  if [ "$apt_updated" = 0 ]; then
+    $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    apt_updated=1
+  fi
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >/dev/null
+}
+
+# The export tests run the exported controller in GNU Octave (with its control package,
+# for ss) and in Python with numpy from the project's own virtual environment, .venv/.
+if command -v octave-cli >/dev/null && octave-cli --eval "pkg load control" >/dev/null 2>&1; then
+  say "octave-cli and its control package present"
+else
+  say "installing Debian's octave and octave-control (about a minute)"
+  apt_install --no-install-recommends octave octave-control
+fi
+if [ -x .venv/bin/python ] && .venv/bin/python -c "import numpy" 2>/dev/null; then
+  say "numpy in .venv present"
+else
+  say "creating .venv with numpy from PyPI (about a minute)"
+  python3 -m venv .venv
+  .venv/bin/pip install --quiet --disable-pip-version-check "numpy>=1.24"
+fi
+
 if [ -x /usr/bin/chromium ]; then
   say "chromium present"
 else
   say "installing Debian's chromium"
-  sudo=""
-  if [ "$(id -u)" != 0 ]; then
-    command -v sudo >/dev/null || die "installing chromium needs root: run 'apt-get install chromium' as root"
-    sudo=sudo
-  fi
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+  apt_install chromium
 fi
 
 command -v npm >/dev/null || die "npm not found: install Node.js 20 or newer"

@@ -15,6 +15,7 @@ import {
 } from './design.js';
 import { Simulation } from './simulation.js';
 import { bicyclePlayback } from './bicycle.js';
+import { setUpExport } from './export.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -437,15 +438,7 @@ $('export-design').addEventListener('click', async () => {
   }
 });
 
-$('export-controller').addEventListener('click', async () => {
-  try {
-    const { value } = await worker.call('controllerJson', { design });
-    download('preview-controller.json', value);
-    status('controller downloaded');
-  } catch (e) {
-    showError(e);
-  }
-});
+setUpExport({ worker, current: () => ({ design, presetId }), status, showError });
 
 $('import-design').addEventListener('change', async (event) => {
   const [file] = event.target.files;

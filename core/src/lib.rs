@@ -20,6 +20,7 @@
 //! | [`hinf`] | the efficient H∞ preview synthesis of chapters 6–7 |
 //! | [`setup`] | high-level problem setups (tracking of Fig. 8.1/8.2, previewed disturbance rejection) built into the generalised plant |
 //! | [`design`] | the design JSON of the `preview synth` command and its result |
+//! | [`export`] | the controller as C, Python and Octave/MATLAB code with test vectors (`preview export`) |
 //! | [`benchmark`] | synthesis-time benchmarks (efficient vs brute force against N), shared by the native bench and the wasm build |
 //! | [`rig`] | the power-steering test rig of ch. 10 / App. B.2: model, PID loop, force-control and pre-processor preview designs, 1 kHz runs |
 //! | [`scenario`] | the named worked examples of `preview scenario NAME` |
@@ -30,6 +31,7 @@ pub mod benchmark;
 pub mod bicycle;
 pub mod design;
 pub mod error;
+pub mod export;
 pub mod h2;
 pub mod hinf;
 pub mod linalg;

@@ -6,7 +6,7 @@
 // canvases; moving #preview-length changes #gamma-imp and the plots; bad plant text shows
 // #error (and a message beside the plant) while the last good plots stay; the design
 // survives a reload through the URL and through local storage; export and import of the
-// design JSON and export of the controller JSON; the closed-loop simulation plays; the
+// design JSON and export of the controller JSON and as C code (a zip); the closed-loop simulation plays; the
 // bicycle preset animates its recorded run; no console errors. Prints the edit-to-redrawn latency for H2 up to N = 1000 and H∞ optimal
 // up to N = 300 (printed only: timed assertions are not allowed). Screenshots go to
 // tests/browser/artifacts/.
@@ -345,6 +345,15 @@ test('export and import the design JSON, export the controller JSON', async () =
   const controller = JSON.parse(readFileSync(await controllerFile.path(), 'utf8'));
   assert.equal(typeof controller, 'object');
   assert.ok(Object.keys(controller).length > 0, 'a controller object');
+
+  // The controller as C code: a stored zip of NAME.h, NAME.c and the test vectors.
+  await page.selectOption('#export-format', { label: 'C' });
+  const [cFile] = await Promise.all([page.waitForEvent('download'), page.click('#export-controller')]);
+  const archive = readFileSync(await cFile.path());
+  assert.equal(archive.readUInt32LE(0), 0x04034b50, 'a zip archive');
+  const listing = archive.toString('latin1');
+  for (const part of ['.h', '.c', '_vectors.txt', '_step(', 'static const']) assert.ok(listing.includes(part), part);
+  await page.selectOption('#export-format', { label: 'JSON' });
 
   const changed = { ...exported, preview: 21 };
   const file = join(artifacts, 'imported-design.json');

@@ -10,7 +10,8 @@
 //!   preset's reference, or the rig over its test data, advanced in pieces
 //!   ([`simulation`], [`rig`]).
 //! - `controllerJson(design)`, `designJson(design)`: the CLI's result and the normalised
-//!   design, for export.
+//!   design, for export; `exportController(design, language, name)`: the controller as
+//!   C, Python or Octave/MATLAB files ([`export`]).
 //! - `poleZero(text, sampleTime)`: the poles and zeros of a typed transfer function.
 //!
 //! Arguments are read with serde-wasm-bindgen; results are plain objects (its
@@ -25,6 +26,7 @@ pub mod canvas;
 pub mod charts;
 pub mod closed_loop;
 pub mod control;
+pub mod export;
 pub mod reference;
 pub mod rig;
 pub mod series;

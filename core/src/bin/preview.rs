@@ -19,6 +19,10 @@ Usage:
                                 bicycle-chicane        §9.9 chicane (Fig. 9.9)
                                 bicycle-curvature      §9.9 rising-and-falling curvature (Fig. 9.10)
                                 bicycle-tight-chicane  §9.9 tighter chicane, φ_max = 30° (Fig. 9.11)
+  preview export --lang c|python|matlab DESIGN.json [--out DIR] [--name NAME]
+                              synthesise the design and write its controller as C (NAME.h, NAME.c), Python
+                              (NAME.py) or Octave/MATLAB (NAME.m) code, with NAME_vectors.txt, into DIR
+                              (default: the current directory; NAME default preview_controller)
   preview bicycle linearize --speed V [--parameters benchmark|thesis]
                               the bicycle's rigid (M, C1, K0, K2) and relaxed-tyre linearisations at V m/s
   preview --help              print this help
@@ -81,6 +85,7 @@ fn run(args: &[String]) -> Result<String, String> {
         ["--version" | "-V"] => Ok(format!("preview {}", env!("CARGO_PKG_VERSION"))),
         ["synth", path] => synth(path),
         ["scenario", name] => scenario(name),
+        ["export", rest @ ..] => export(rest),
         ["scenario"] => Err(format!(
             "scenario: missing the scenario name; run `preview scenario NAME` with NAME one of {}",
             preview_core::scenario::NAMES.join(", ")
@@ -106,6 +111,33 @@ fn synth(path: &str) -> Result<String, String> {
     let clock = || origin.elapsed().as_secs_f64();
     let result = synthesize(&design, &clock).map_err(|e| e.to_string())?;
     serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))
+}
+
+/// `preview export --lang L DESIGN.json [--out DIR] [--name NAME]`: synthesise, write
+/// the files (all or none), print their paths.
+fn export(args: &[&str]) -> Result<String, String> {
+    use preview_core::export::{DEFAULT_NAME, Language, export, write::write_all};
+    const HOW: &str = "run `preview export --lang c|python|matlab DESIGN.json [--out DIR] [--name NAME]`";
+    let (mut lang, mut out, mut name, mut path) = (None, ".", DEFAULT_NAME, None);
+    let mut it = args.iter();
+    while let Some(&arg) = it.next() {
+        let mut value = || it.next().copied().ok_or_else(|| format!("export: {arg} needs a value; {HOW}"));
+        match arg {
+            "--lang" => lang = Some(value()?),
+            "--out" => out = value()?,
+            "--name" => name = value()?,
+            flag if flag.starts_with("--") => return Err(format!("export: unknown option {flag}; {HOW}")),
+            file if path.is_none() => path = Some(file),
+            extra => return Err(format!("export: unexpected argument \"{extra}\" (one design file only); {HOW}")),
+        }
+    }
+    let lang =
+        Language::parse(lang.ok_or_else(|| format!("export: missing --lang; {HOW}"))?).map_err(|e| e.to_string())?;
+    let path = path.ok_or_else(|| format!("export: missing the design file; {HOW}"))?;
+    let design = Design::from_json(&read_design(path)?).map_err(|e| e.to_string())?;
+    let files = export(&design, lang, name).map_err(|e| e.to_string())?;
+    let written = write_all(std::path::Path::new(out), &files).map_err(|e| e.to_string())?;
+    Ok(written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join("\n"))
 }
 
 /// `preview scenario NAME`: run the named worked example, print its JSON.

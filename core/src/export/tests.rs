@@ -1,0 +1,192 @@
+//! Unit tests of the export module: the runnable form against the synthesis result's own
+//! controller, simulated independently (no ring buffer: the stacked inputs
+//! [y; r(k−N); …; r(k)] are built from the whole sequence), the names, the languages and
+//! the all-or-nothing write.
+
+use super::*;
+use crate::design::{Controller, SynthesisResult, synthesize};
+use crate::linalg::{Matrix, from_rows, zeros};
+use crate::lti::{StateSpace, TimeDomain};
+use serde_json::{Value, json};
+
+/// The §1.2 example (G = (z − 1.05)/(z − 0.5), e = r − G·u) with `y` = e measured.
+fn siso(norm: &str, information: &str, method: &str, preview: usize) -> Design {
+    let mut d = json!({
+        "Ts": 0.1,
+        "plant": {
+            "A": [[0.5]], "B": [[0.0, 0.0, 1.0]], "C": [[-0.55], [0.0], [-0.55]],
+            "D": [[1.0, 0.0, -1.0], [0.0, 0.0, 0.1], [1.0, 0.1, -1.0]],
+            "inputs": {"r": 1, "w": 1, "u": 1}, "outputs": {"z": 2, "y": 1}
+        },
+        "preview": preview, "norm": norm, "information": information, "method": method
+    });
+    if norm == "hinf" {
+        d["gamma"] = Value::Null;
+    }
+    Design::from_value(&d).unwrap()
+}
+
+/// The synthesis result's controller run on `inputs` directly (no ring buffer): row k of
+/// the stacked input is [y(k); r(k−N); …; r(k)] (full information:
+/// [x_g; x_p; x_r; η_r; w] with x_p from the sequence), r(j) = 0 for j < 0.
+fn reference(result: &SynthesisResult, runnable: &Runnable, y: &[Vec<f64>], r: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let taps = runnable.taps();
+    let lr = runnable.controller.previewed;
+    let past = |k: usize, j: usize| -> Vec<f64> {
+        // r(k − taps + j)
+        if k + j >= taps { r[k + j - taps].clone() } else { vec![0.0; lr] }
+    };
+    let rows: Vec<Vec<f64>> = (0..y.len())
+        .map(|k| match (&result.controller, runnable.kind) {
+            (Controller::FullInformation { inputs, .. }, _) => {
+                let ng = inputs[0].size;
+                let mut row = y[k][..ng].to_vec();
+                (0..taps).for_each(|j| row.extend(past(k, j)));
+                row.extend(&y[k][ng..]);
+                row
+            }
+            (_, Kind::FullOrder) => y[k].iter().chain(&r[k]).copied().collect(),
+            _ => {
+                let mut row = y[k].clone();
+                (0..=taps).for_each(|j| row.extend(past(k, j)));
+                row
+            }
+        })
+        .collect();
+    let inputs = from_rows("inputs", &rows).unwrap();
+    let sim = |ss: StateSpace| ss.simulate(&inputs, None).unwrap().outputs;
+    let out: Matrix = match &result.controller {
+        Controller::FullInformation { d, .. } => &inputs * from_rows("D", d).unwrap().transpose(),
+        Controller::OutputFeedback { a, b, c, d, .. } => {
+            let m = |x: &Vec<Vec<f64>>| from_rows("K", x).unwrap();
+            sim(StateSpace { a: m(a), b: m(b), c: m(c), d: m(d), domain: TimeDomain::Discrete { ts: 0.1 } })
+        }
+    };
+    (0..out.nrows()).map(|i| (0..out.ncols()).map(|j| out[(i, j)]).collect()).collect()
+}
+
+fn check_against_synthesis(design: &Design) {
+    let result = synthesize(design, &|| 0.0).unwrap();
+    let runnable = Runnable::new(design).unwrap();
+    let v = vectors::run(&runnable, 7, 300).unwrap();
+    assert_eq!(v.u.len(), 300);
+    let want = reference(&result, &runnable, &v.y, &v.r_new);
+    let scale = want.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
+    assert!(scale > 1e-3, "the test inputs excite the controller");
+    for (k, (got, want)) in v.u.iter().zip(&want).enumerate() {
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() <= 1e-11 * scale, "{design:?}: sample {k}: runtime {g}, synthesis result {w}");
+        }
+    }
+}
+
+#[test]
+fn every_kind_of_controller_runs_as_the_synthesis_result_says() {
+    for (norm, info, method) in [
+        ("h2", "output", "efficient"),
+        ("h2", "full", "efficient"),
+        ("hinf", "output", "efficient"),
+        ("hinf", "full", "efficient"),
+        ("h2", "output", "brute-force"),
+        ("hinf", "full", "brute-force"),
+    ] {
+        for n in [0, 1, 4] {
+            check_against_synthesis(&siso(norm, info, method, n));
+        }
+    }
+}
+
+#[test]
+fn the_h2_controller_keeps_the_fir_part_m_rows_wide() {
+    let r = Runnable::new(&siso("h2", "output", "efficient", 6)).unwrap();
+    assert_eq!((r.kind, r.fir_rows(), r.taps()), (Kind::LowOrder, 1, 6));
+    let h = Runnable::new(&siso("hinf", "output", "efficient", 6)).unwrap();
+    assert_eq!(h.fir_rows(), h.order() + 1);
+    let fi = Runnable::new(&siso("h2", "full", "efficient", 6)).unwrap();
+    assert_eq!((fi.order(), fi.controller.measurements, fi.fir_rows()), (0, 3, 1));
+    let signals: Vec<&str> = fi.measurement.iter().map(|b| b.signal.as_str()).collect();
+    assert_eq!(signals, ["x_g", "x_r", "eta_r", "w"]);
+}
+
+#[test]
+fn provenance_names_the_design() {
+    let a = Runnable::new(&siso("hinf", "output", "efficient", 3)).unwrap();
+    let b = Runnable::new(&siso("hinf", "output", "efficient", 4)).unwrap();
+    assert_ne!(a.provenance.design_hash, b.provenance.design_hash);
+    assert_eq!(a.provenance.design_hash.len(), 16);
+    let text = a.description("k");
+    assert!(text.contains("gamma = ") && text.contains("N = 3") && text.contains(&a.provenance.design_hash));
+    let (iir, fir) = a.multiply_adds();
+    assert!(text.contains(&format!("{} multiply-adds", iir + fir)));
+}
+
+#[test]
+fn names_and_languages_are_checked() {
+    for bad in ["", "1k", "my-controller", "k.c", &"k".repeat(64)] {
+        let e = check_name(bad).unwrap_err().to_string();
+        assert!(e.starts_with("--name:"), "{e}");
+    }
+    check_name("rig_force2").unwrap();
+    assert!(Language::parse("fortran").unwrap_err().to_string().contains("use c, python or matlab"));
+    assert_eq!(Language::parse("octave").unwrap(), Language::Matlab);
+}
+
+#[test]
+fn the_files_of_each_language() {
+    let d = siso("h2", "output", "efficient", 2);
+    let names = |l| export(&d, l, "k").unwrap().into_iter().map(|f| f.name).collect::<Vec<_>>();
+    assert_eq!(names(Language::C), ["k.h", "k.c", "k_vectors.txt"]);
+    assert_eq!(names(Language::Python), ["k.py", "k_vectors.txt"]);
+    assert_eq!(names(Language::Matlab), ["k.m", "k_vectors.txt"]);
+}
+
+#[test]
+fn a_design_that_does_not_synthesise_is_an_error() {
+    let mut d = siso("hinf", "output", "efficient", 2);
+    d.gamma = Some(1e-6);
+    assert!(matches!(export(&d, Language::C, "k"), Err(Error::GammaTooLow { .. })));
+}
+
+#[test]
+fn writing_is_all_or_nothing() {
+    let root = std::env::temp_dir().join(format!("preview-export-unit-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let files =
+        vec![File { name: "a.txt".into(), contents: "a".into() }, File { name: "b.txt".into(), contents: "b".into() }];
+    // A new directory appears whole.
+    let fresh = root.join("new");
+    write::write_all(&fresh, &files).unwrap();
+    assert_eq!(std::fs::read_to_string(fresh.join("b.txt")).unwrap(), "b");
+    // Into an existing one, beside what is there.
+    std::fs::write(root.join("keep.txt"), "k").unwrap();
+    write::write_all(&root, &files).unwrap();
+    // A target that is a file, and one whose parent is missing: errors, nothing left.
+    let before = listing(&root);
+    for bad in [root.join("keep.txt"), root.join("missing").join("deeper")] {
+        let e = write::write_all(&bad, &files).unwrap_err().to_string();
+        assert!(e.starts_with("--out: cannot write the controller into"), "{e}");
+        assert_eq!(listing(&root), before);
+    }
+    // A file that cannot be staged (a name that is a directory path) leaves nothing.
+    let broken = vec![files[0].clone(), File { name: "no/such/dir.txt".into(), contents: String::new() }];
+    assert!(write::write_all(&root.join("half"), &broken).is_err());
+    assert_eq!(listing(&root), before);
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn numbers_read_back_exactly() {
+    for x in [0.1, -2.5e-7, 100.0, 1e300, 5e-324, -0.0, 1.0 / 3.0] {
+        assert_eq!(text::number(x).parse::<f64>().unwrap().to_bits(), x.to_bits());
+    }
+    let m = zeros(0, 3);
+    assert!(text::row_major(&m).is_empty());
+}
