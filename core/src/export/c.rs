@@ -225,7 +225,9 @@ fn step_body(name: &str, s: &Sizes, cols: usize, np: usize) -> String {
         b += &fill("r_new[i]", nx + ny + nr, nr);
     }
     if nv > 0 {
-        b += &fill(&format!("{name}_window_dot(&{name}_F[i * {np}u], s->ring, s->head)"), nx + ny + 2 * nr, nv);
+        // Without a ring buffer (N = 0) the FIR part has no taps: v = 0.
+        let v = if s.ring() { format!("{name}_window_dot(&{name}_F[i * {np}u], s->ring, s->head)") } else { "0".into() };
+        b += &fill(&v, nx + ny + 2 * nr, nv);
     }
     b += &format!(
         "    for (i = 0u; i < {}u; ++i) {{\n        next[i] = {name}_dot(&{name}_K[i * {cols}u], xz, {cols}u);\n    }}\n",
