@@ -226,7 +226,8 @@ fn step_body(name: &str, s: &Sizes, cols: usize, np: usize) -> String {
     }
     if nv > 0 {
         // Without a ring buffer (N = 0) the FIR part has no taps: v = 0.
-        let v = if s.ring() { format!("{name}_window_dot(&{name}_F[i * {np}u], s->ring, s->head)") } else { "0".into() };
+        let v =
+            if s.ring() { format!("{name}_window_dot(&{name}_F[i * {np}u], s->ring, s->head)") } else { "0".into() };
         b += &fill(&v, nx + ny + 2 * nr, nv);
     }
     b += &format!(

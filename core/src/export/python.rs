@@ -92,7 +92,8 @@ def state_space():
     n_p = N * NR
     shift = np.eye(n_p, k=NR)  # r(k-N+j) <- r(k-N+j+1)
     enter = np.zeros((n_p, NR))
-    enter[n_p - NR:, :] = np.eye(NR)
+    if n_p > 0:
+        enter[n_p - NR:, :] = np.eye(NR)
     full_a = np.block([[a, bw], [np.zeros((n_p, NX)), shift]])
     full_b = np.block([[by, bn], [np.zeros((n_p, NY)), enter]])
     full = (full_a, full_b, np.hstack((c, dw)), np.hstack((dy, dn)))
