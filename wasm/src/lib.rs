@@ -13,7 +13,8 @@
 //!   preset's reference, or the rig over its test data, advanced in pieces
 //!   ([`simulation`], [`rig`]).
 //! - `controllerJson(design)`, `designJson(design)`: the CLI's result and the normalised
-//!   design, for export.
+//!   design, for export; `exportController(design, language, name)`: the controller as
+//!   C, Python or Octave/MATLAB files ([`export`]).
 //! - `poleZero(text, sampleTime)`: the poles and zeros of a typed transfer function.
 //!
 //! Arguments are read with serde-wasm-bindgen; results are plain objects (its
@@ -26,6 +27,7 @@
 pub mod bench;
 pub mod canvas;
 pub mod charts;
+pub mod export;
 
 // The view data the charts draw and the simulator the page plays, from the core.
 pub use preview_core::view::{self, reference, simulation};
