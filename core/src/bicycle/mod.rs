@@ -6,9 +6,24 @@
 //!   rigid non-slipping wheels, its eigenvalues and self-stable speed range.
 //! - [`tyres`]: the App. C extension with side-slipping, relaxing tyres: state
 //!   x_b = [δ, δ̇, φ̇, φ, v_f, v_l, ρ, F_r, F_f], inputs [T_d, T_δ, T_φ].
-//! - [`nonlinear`]: the simulation model as a vehicle of the class (9.3)–(9.5).
+//! - [`jet`], [`multibody`], [`motion`]: the nonlinear Whipple–Carvallo bicycle — exact
+//!   kinematics on second-order Taylor jets, the pitch from the contact constraint by
+//!   Newton's method, Kane's equations with rolling constraints (rigid knife edges, or
+//!   longitudinal rolling only for relaxed tyres).
+//! - [`basu`]: the published nonlinear benchmark state (Basu-Mandal et al. 2007, Table 1).
+//! - [`linearise`]: numerical linearisation (the benchmark's M, C1, K0, K2 recovered).
+//! - [`integrate`], [`coast`]: adaptive Dormand–Prince integration, uncontrolled coasting.
+//! - [`nonlinear`]: the simulation model — the multibody bicycle with relaxed tyres — as
+//!   a vehicle of the class (9.3)–(9.5).
 //! - [`scenarios`]: the closed-loop manoeuvres of Figs. 9.9–9.11.
 
+pub mod basu;
+pub mod coast;
+pub mod integrate;
+pub mod jet;
+pub mod linearise;
+pub mod motion;
+pub mod multibody;
 pub mod nonlinear;
 pub mod parameters;
 pub mod scenarios;

@@ -80,6 +80,8 @@ pub fn scenario(name: &str) -> Result<Scenario> {
 /// The headline numbers of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
+    /// The simulation model: the multibody bicycle with relaxed tyres of [`super::nonlinear`].
+    pub model: &'static str,
     pub max_tracking_error_m: f64,
     pub rms_tracking_error_m: f64,
     pub max_roll_deg: f64,
@@ -136,6 +138,7 @@ fn metrics(scenario: &Scenario, time_plan: &TimePlan, cl: &ClosedLoop, schedule:
     let speeds: Vec<f64> = cl.x_b.iter().map(|x| x[index::FORWARD_SPEED]).collect();
     let largest = |input: usize| cl.u.iter().map(|u| u[input].abs()).fold(0.0, f64::max);
     Metrics {
+        model: "nonlinear-multibody",
         max_tracking_error_m: errors.iter().copied().fold(0.0, f64::max),
         rms_tracking_error_m: (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt(),
         max_roll_deg: cl.x_b.iter().map(|x| x[index::ROLL].abs()).fold(0.0, f64::max).to_degrees(),

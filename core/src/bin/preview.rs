@@ -21,6 +21,9 @@ Usage:
                                 bicycle-tight-chicane  §9.9 tighter chicane, φ_max = 30° (Fig. 9.11)
   preview bicycle linearize --speed V [--parameters benchmark|thesis]
                               the bicycle's rigid (M, C1, K0, K2) and relaxed-tyre linearisations at V m/s
+  preview bicycle basu-mandal the nonlinear benchmark bicycle's accelerations at the state of Basu-Mandal et al. (2007) Table 1
+  preview bicycle coast --speed V --roll DEG [--steer DEG] [--duration S] [--parameters benchmark|thesis]
+                              the uncontrolled nonlinear bicycle coasting from a perturbed upright state, at 100 Hz
   preview --help              print this help
   preview --version           print the version
 
@@ -87,9 +90,12 @@ fn run(args: &[String]) -> Result<String, String> {
         )),
         ["bicycle", "linearize", "--speed", speed] => bicycle_linearize(speed, "benchmark"),
         ["bicycle", "linearize", "--speed", speed, "--parameters", set] => bicycle_linearize(speed, set),
-        ["bicycle", ..] => {
-            Err("bicycle: run `preview bicycle linearize --speed V [--parameters benchmark|thesis]`".into())
-        }
+        ["bicycle", "basu-mandal"] => bicycle_basu_mandal(),
+        ["bicycle", "coast", flags @ ..] => bicycle_coast(flags),
+        ["bicycle", ..] => Err(
+            "bicycle: run `preview bicycle linearize --speed V`, `preview bicycle basu-mandal` or `preview bicycle coast --speed V --roll DEG`"
+                .into(),
+        ),
         ["synth"] => Err("synth: missing the design file; run `preview synth DESIGN.json` (or `-` for stdin)".into()),
         [] => Err("missing a command; run `preview synth DESIGN.json`, or `preview --help`".into()),
         [command, ..] => Err(format!(
@@ -116,20 +122,60 @@ fn scenario(name: &str) -> Result<String, String> {
 
 /// `preview bicycle linearize --speed V`: the rigid and relaxed-tyre linearisations.
 fn bicycle_linearize(speed: &str, set: &str) -> Result<String, String> {
-    use preview_core::bicycle::{ParameterSet, linearize};
+    use preview_core::bicycle::linearize;
     let v: f64 = speed
         .parse()
         .map_err(|_| format!("--speed: \"{speed}\" is not a number; give the forward speed in m/s, e.g. --speed 5"))?;
-    let set = match set {
-        "benchmark" => ParameterSet::Benchmark,
-        "thesis" => ParameterSet::Thesis,
-        other => {
-            return Err(format!(
-                "--parameters: \"{other}\" is not a parameter set; use benchmark (Meijaard et al. 2007) or thesis (Table C.1)"
-            ));
+    let result = linearize(v, parameter_set(set)?).map_err(|e| e.to_string())?;
+    serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))
+}
+
+/// The `--parameters` value.
+fn parameter_set(set: &str) -> Result<preview_core::bicycle::ParameterSet, String> {
+    use preview_core::bicycle::ParameterSet;
+    match set {
+        "benchmark" => Ok(ParameterSet::Benchmark),
+        "thesis" => Ok(ParameterSet::Thesis),
+        other => Err(format!(
+            "--parameters: \"{other}\" is not a parameter set; use benchmark (Meijaard et al. 2007) or thesis (Table C.1)"
+        )),
+    }
+}
+
+/// `preview bicycle basu-mandal`: the model against Basu-Mandal et al. (2007) Table 1.
+fn bicycle_basu_mandal() -> Result<String, String> {
+    let result = preview_core::bicycle::basu::table_1().map_err(|e| e.to_string())?;
+    serde_json::to_string_pretty(&result).map_err(|e| format!("could not write the result as JSON ({e})"))
+}
+
+/// `preview bicycle coast --speed V --roll DEG [--steer DEG] [--duration S] [--parameters SET]`.
+fn bicycle_coast(flags: &[&str]) -> Result<String, String> {
+    use preview_core::bicycle::coast::{Start, coast};
+    let mut start = Start { speed: f64::NAN, roll_deg: f64::NAN, steer_deg: 0.0, duration: 10.0 };
+    let mut set = "benchmark";
+    for pair in flags.chunks(2) {
+        let [flag, value] = pair else {
+            return Err(format!("bicycle coast: \"{}\" needs a value after it", pair[0]));
+        };
+        let number = || value.parse::<f64>().map_err(|_| format!("{flag}: \"{value}\" is not a number; e.g. {flag} 5"));
+        match *flag {
+            "--speed" => start.speed = number()?,
+            "--roll" => start.roll_deg = number()?,
+            "--steer" => start.steer_deg = number()?,
+            "--duration" => start.duration = number()?,
+            "--parameters" => set = value,
+            other => {
+                return Err(format!(
+                    "bicycle coast: unknown flag \"{other}\"; use --speed, --roll, --steer, --duration, --parameters"
+                ));
+            }
         }
-    };
-    let result = linearize(v, set).map_err(|e| e.to_string())?;
+    }
+    if start.speed.is_nan() || start.roll_deg.is_nan() {
+        return Err("bicycle coast: give --speed V (m/s) and --roll DEG, e.g. --speed 5 --roll 1".into());
+    }
+    let p = parameter_set(set)?.parameters().whipple;
+    let result = coast(&p, &start).map_err(|e| e.to_string())?;
     serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))
 }
 
