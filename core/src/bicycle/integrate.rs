@@ -36,10 +36,13 @@ pub struct Statistics {
     pub rejected: usize,
 }
 
+/// A right-hand side ẏ = f(t, y).
+pub type RightHandSide<'a, const N: usize> = dyn FnMut(f64, &[f64; N]) -> Result<[f64; N]> + 'a;
+
 /// Integrates ẏ = f(t, y) from `t0` to `t1` in place, starting with step `*h` and
 /// leaving there the step to try next.
 pub fn integrate<const N: usize>(
-    f: &mut dyn FnMut(f64, &[f64; N]) -> Result<[f64; N]>,
+    f: &mut RightHandSide<'_, N>,
     y: &mut [f64; N],
     (t0, t1): (f64, f64),
     h: &mut f64,
