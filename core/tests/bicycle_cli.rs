@@ -54,3 +54,37 @@ fn bicycle_cli_scenario_prints_the_metrics() {
     }
     assert!(v["max_tracking_error_m"].as_f64().unwrap() < 0.1);
 }
+
+#[test]
+fn bicycle_cli_basu_mandal_prints_the_accelerations_in_the_papers_coordinates() {
+    let (code, out, err) = run(&["bicycle", "basu-mandal"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let a = &v["accelerations"];
+    for (name, published) in [("xdd", -0.5041626315047), ("psidd", -7.8555281128244), ("betafdd", 2.4548072904550)] {
+        let ours = a[name].as_f64().unwrap();
+        assert!((ours - published).abs() < 1e-10 * published.abs(), "{name}: {ours}");
+    }
+    assert_eq!(a.as_object().unwrap().len(), 9);
+}
+
+#[test]
+fn bicycle_cli_coast_samples_at_100_hz_and_rejects_bad_flags() {
+    let (code, out, err) = run(&["bicycle", "coast", "--speed", "5", "--roll", "2", "--duration", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for field in ["t", "roll_deg", "steer_deg", "speed", "energy"] {
+        assert_eq!(v[field].as_array().unwrap().len(), 101, "{field}");
+    }
+    assert_eq!(v["fallen"], false);
+    for (args, needle) in [
+        (vec!["bicycle", "coast", "--speed", "5"], "--roll"),
+        (vec!["bicycle", "coast", "--speed", "5", "--roll", "75"], "roll"),
+        (vec!["bicycle", "coast", "--speed", "5", "--roll", "1", "--wind", "3"], "unknown flag"),
+        (vec!["bicycle", "coast", "--speed", "5", "--roll"], "needs a value"),
+    ] {
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

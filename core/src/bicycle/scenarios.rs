@@ -2,11 +2,11 @@
 //! plan of §9.9.2, the gain-scheduled FI preview tracker of §9.7–§9.9.3 and the
 //! simulation model of [`super::nonlinear`], started at v_max with zero roll.
 //!
-//! With the weights of [`TrackingWeights::bicycle`] all three stay within 7 mm of the
-//! path and φ_max + 1° of roll. With the drive weight lowered to 0.1 instead, the roll
-//! overshoots φ_max by about 1.5° on the rising-and-falling curvature path where the
-//! bicycle brakes at d_max into the tightening bend (braking at 1 m/s² keeps it within
-//! 1°).
+//! On the multibody bicycle with relaxed tyres and the weights of
+//! [`TrackingWeights::bicycle`], the chicane and the rising-and-falling curvature stay
+//! within 13 mm of the path and φ_max + 2° of roll; the tight chicane (φ_max = 30°, 5 m
+//! bends) is lost in its first bend, and the thesis' printed weights read in SI lose all
+//! three (docs/bicycle.md).
 
 use super::nonlinear::Bicycle;
 use super::tyres::index;
@@ -224,7 +224,7 @@ pub fn preset(run: &Run, schedule: &GainSchedule) -> Result<serde_json::Value> {
     });
     Ok(serde_json::json!({
         "name": title(run.scenario.name),
-        "description": format!("{} — gain-scheduled full-information H2 preview tracking (thesis §9.7–§9.9, N = 300, Ts = 0.02 s) of the nonlinear bicycle model", run.scenario.description),
+        "description": format!("{} — gain-scheduled full-information H2 preview tracking (thesis §9.7–§9.9, N = 300, Ts = 0.02 s) of the nonlinear multibody bicycle with relaxed tyres", run.scenario.description),
         "design": design,
         "steps": PRESET_STEPS,
         "recording": recording,

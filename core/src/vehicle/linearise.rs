@@ -61,13 +61,10 @@ impl TrackingWeights {
     /// reports errors of "a few centimetres", not millimetres. The printed weights read
     /// in SI lose the chicane ([`TrackingWeights::thesis_printed`]); W1 and W2 fix the
     /// controller only through their ratio, and this one common factor of 1000 between
-    /// them keeps every ratio inside W1 and inside W2 as printed. With it the bicycle
-    /// follows the braking plan (within 0.15 m/s), the tracking error stays under 7 mm
-    /// and the roll within φ_max + 1° on all three scenarios, at the price of large
-    /// torques (up to ≈ 107 N m of lean and 29 N m of steer torque, README). Lowering
-    /// only the drive weight to 0.1 instead tracks the speed with gentle torques but
-    /// overshoots the roll limit by 1.5° braking into the rising curvature
-    /// (`core/tests/bicycle_scenarios.rs`).
+    /// them keeps every ratio inside W1 and inside W2 as printed. With it the multibody
+    /// bicycle follows the braking plan and tracks the chicane and the curvature path
+    /// within 13 mm and φ_max + 2° of roll, with up to ≈ 150 N m of lean and 18 N m of
+    /// steer torque (docs/bicycle.md); the tight chicane is lost.
     ///
     /// Stored scaled by 1/1000 (W1 = diag(100, 100) per metre, W2 = diag(0.03, 2e-4,
     /// 1.5e-3) per N m): a common factor on z leaves the H2-optimal controller
