@@ -62,8 +62,9 @@ fn bicycle_scenarios_track_within_limits_and_brake_into_corners() {
 fn bicycle_tight_chicane_is_lost_on_the_multibody_model() {
     // At φ_max = 30° round 5 m bends the controller, designed about upright straight
     // running, does not hold the multibody bicycle (it held the earlier partly
-    // linearised model): the bicycle falls in the first bend. Documented in
-    // docs/bicycle.md; this test fails once a design holds it.
+    // linearised model): the bicycle falls in the first bend (planned with φ_max = 20°
+    // the same path is held; 25° is already lost). Documented in docs/bicycle.md; this
+    // test fails once a design holds it.
     let bike = Bicycle::thesis();
     let schedule = schedule(&bike);
     let lost = run_with(scenario("bicycle-tight-chicane").unwrap(), &bike, &schedule, YawReference::Measured);
