@@ -24,7 +24,7 @@
 //! | [`rig`] | the power-steering test rig of ch. 10 / App. B.2: model, PID loop, force-control and pre-processor preview designs, 1 kHz runs |
 //! | [`scenario`] | the named worked examples of `preview scenario NAME` |
 //! | [`vehicle`] | chapter 9's vehicle preview framework: trims, Σt, FI H2 preview design, gain schedule, tracker, path planning, closed-loop simulation |
-//! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the simulation model, the scenarios of Figs. 9.9–9.11 |
+//! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the nonlinear multibody Whipple bicycle (rigid or relaxed-tyre contact), the scenarios of Figs. 9.9–9.11 |
 
 pub mod benchmark;
 pub mod bicycle;
