@@ -26,7 +26,7 @@
 //! | [`scenario`] | the named worked examples of `preview scenario NAME` |
 //! | [`vehicle`] | chapter 9's vehicle preview framework: trims, Σt, FI H2 preview design, gain schedule, tracker, path planning, closed-loop simulation |
 //! | [`view`] | what the page shows, computed from a design's synthesis: step and frequency responses, poles and zeros, γ%,imp curve, the closed-loop simulator; incremental over edits |
-//! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the simulation model, the scenarios of Figs. 9.9–9.11 |
+//! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the nonlinear multibody Whipple bicycle (rigid or relaxed-tyre contact), the scenarios of Figs. 9.9–9.11 |
 
 pub mod benchmark;
 pub mod bicycle;

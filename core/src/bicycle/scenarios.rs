@@ -2,11 +2,11 @@
 //! plan of §9.9.2, the gain-scheduled FI preview tracker of §9.7–§9.9.3 and the
 //! simulation model of [`super::nonlinear`], started at v_max with zero roll.
 //!
-//! With the weights of [`TrackingWeights::bicycle`] all three stay within 7 mm of the
-//! path and φ_max + 1° of roll. With the drive weight lowered to 0.1 instead, the roll
-//! overshoots φ_max by about 1.5° on the rising-and-falling curvature path where the
-//! bicycle brakes at d_max into the tightening bend (braking at 1 m/s² keeps it within
-//! 1°).
+//! On the multibody bicycle with relaxed tyres and the weights of
+//! [`TrackingWeights::bicycle`], the chicane and the rising-and-falling curvature stay
+//! within 13 mm of the path and φ_max + 2° of roll; the tight chicane (φ_max = 30°, 5 m
+//! bends) is lost in its first bend, and the thesis' printed weights read in SI lose all
+//! three (docs/bicycle.md).
 
 use super::nonlinear::Bicycle;
 use super::tyres::index;
@@ -80,6 +80,8 @@ pub fn scenario(name: &str) -> Result<Scenario> {
 /// The headline numbers of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
+    /// The simulation model: the multibody bicycle with relaxed tyres of [`super::nonlinear`].
+    pub model: &'static str,
     pub max_tracking_error_m: f64,
     pub rms_tracking_error_m: f64,
     pub max_roll_deg: f64,
@@ -136,6 +138,7 @@ fn metrics(scenario: &Scenario, time_plan: &TimePlan, cl: &ClosedLoop, schedule:
     let speeds: Vec<f64> = cl.x_b.iter().map(|x| x[index::FORWARD_SPEED]).collect();
     let largest = |input: usize| cl.u.iter().map(|u| u[input].abs()).fold(0.0, f64::max);
     Metrics {
+        model: "nonlinear-multibody",
         max_tracking_error_m: errors.iter().copied().fold(0.0, f64::max),
         rms_tracking_error_m: (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt(),
         max_roll_deg: cl.x_b.iter().map(|x| x[index::ROLL].abs()).fold(0.0, f64::max).to_degrees(),
@@ -221,7 +224,7 @@ pub fn preset(run: &Run, schedule: &GainSchedule) -> Result<serde_json::Value> {
     });
     Ok(serde_json::json!({
         "name": title(run.scenario.name),
-        "description": format!("{} — gain-scheduled full-information H2 preview tracking (thesis §9.7–§9.9, N = 300, Ts = 0.02 s) of the nonlinear bicycle model", run.scenario.description),
+        "description": format!("{} — gain-scheduled full-information H2 preview tracking (thesis §9.7–§9.9, N = 300, Ts = 0.02 s) of the nonlinear multibody bicycle with relaxed tyres", run.scenario.description),
         "design": design,
         "steps": PRESET_STEPS,
         "recording": recording,
