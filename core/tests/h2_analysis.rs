@@ -74,7 +74,12 @@ fn section_1_2_closed_form_for_long_preview() {
         let pr = PreviewProblem::new(g.clone(), ch, wr.clone(), n).unwrap();
         let norm = h2::synthesize(&pr, Information::Output).unwrap().norm;
         let exact = (cz * cz - 1.0).sqrt() / cz.powi(n as i32 + 1);
-        assert!(rel_f(norm, exact) < 1e-4, "N = {n}: {norm} vs {exact}");
+        // The control weight only adds cost: ‖E‖₂ ≤ norm ≤ √(‖E₀‖² + ρ²‖K₀‖²) for the
+        // unweighted optimum K₀, a relative excess of ρ²‖K₀‖²/(2‖E₀‖²). Below the closed
+        // form by more than rounding (1e-9) is wrong; above it, up to 1e-4 (‖E₀‖² falls to
+        // 8e-6 at N = 12, so the excess is up to ~1e-5·‖K₀‖²).
+        let rel = norm / exact - 1.0;
+        assert!((-1e-9..=1e-4).contains(&rel), "N = {n}: {norm} vs {exact} (rel {rel:.1e})");
     }
 }
 

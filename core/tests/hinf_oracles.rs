@@ -199,9 +199,11 @@ fn brute_force_output_feedback_reaches_the_pick_value() {
 }
 
 /// Every problem. Fails today: the control DARE solver reports "dichotomic but not
-/// disconjugate" at feasible levels of these plants (a stable state unobservable from z),
+/// disconjugate" at feasible levels of these plants (their X is singular: T3's state is
+/// unobservable from z; case 0 has that too and passes, so that alone is not the cause),
 /// so the searches return levels from 20 % to 10× above the Pick value (scipy's DARE
-/// solves the same equations at 1.01·γ_opt and its controller achieves ‖T‖∞ < γ).
+/// passes the same existence test at 1.01·γ_opt and fails it at 0.99·γ_opt on every one of
+/// them: scripts/reference/pick_existence.py).
 #[test]
 #[ignore = "the DARE solver rejects feasible levels of these plants; run with --ignored"]
 fn brute_force_output_feedback_reaches_the_pick_value_on_every_problem() {
