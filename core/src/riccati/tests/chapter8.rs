@@ -150,7 +150,7 @@ fn plant_dare_is_the_plant_block_of_the_augmented_dare() {
 #[test]
 fn hinf_fi_dare_solves_above_the_optimum_and_fails_below() {
     let (a, b1, b2, c1, d12) = augmented(1000.0, 5);
-    for gamma in [1001.0, 1010.0, 1100.0, 2000.0] {
+    for gamma in [1001.0, 1010.0, 1100.0, 1500.0, 2000.0, 5000.0] {
         let sol = hinf_data(&a, &b1, &b2, &c1, &d12, gamma).solve();
         let d = sol.diagnostics;
         assert!(
