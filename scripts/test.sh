@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of Preview Lab; fails on the first failure.
 #
+#   0. scripts/check-*.py           no import circles between files; README/docs links resolve
 #   1. scripts/setup.sh             installs what a fresh machine lacks
 #   2. cargo fmt --check            the code is formatted as rustfmt.toml says
 #   3. cargo clippy                 no lint warnings (-D warnings), tests and benches included
@@ -69,6 +70,8 @@ check_lints() {
   fi
 }
 
+stage "import circles" python3 scripts/check-imports.py
+stage "links" python3 scripts/check-links.py
 stage setup bash scripts/setup.sh
 stage "cargo fmt --check" check_format
 stage "cargo clippy" check_lints

@@ -486,16 +486,6 @@ const currentSimulation = () => currentPreset()?.simulation ?? lastSimulation
 /** What Play shows: the preset's recorded run (the bicycle), else the closed loop. */
 const currentPlayback = () => currentPreset()?.recording ?? currentSimulation();
 
-/**
- * Preset slots that other issues fill: each is shown disabled until a preset whose name or
- * file matches every one of its patterns is listed in www/presets/index.json.
- */
-const SLOTS = [
-  { id: 'rig-force', label: 'Rig force control', coming: 'issue 6', match: [/rig/i, /force/i] },
-  { id: 'rig-preprocessor', label: 'Rig pre-processor', coming: 'issue 6', match: [/rig/i, /pre-?process/i] },
-  { id: 'bicycle-chicane', label: 'Bicycle chicane', coming: 'issue 7', match: [/bicycle|bike/i] },
-];
-
 async function fetchJson(path) {
   const response = await fetch(path);
   if (!response.ok) throw new Error(`${path}: HTTP ${response.status}`);
@@ -509,18 +499,12 @@ async function loadPresets() {
     const preset = await fetchJson(`presets/${file}`);
     return { id: file.replace(/\.json$/, ''), label: preset.name, preset };
   }));
-  for (const slot of SLOTS) {
-    const filled = presets.some((p) => slot.match.every((pattern) => pattern.test(`${p.label} ${p.id}`)));
-    if (!filled) presets.push(slot);
-  }
   ui.preset.replaceChildren();
   const custom = new Option('(your design)', '');
   custom.disabled = true;
   ui.preset.append(custom);
   for (const entry of presets) {
-    const option = new Option(entry.preset ? entry.label : `${entry.label} (coming with ${entry.coming})`, entry.id);
-    option.disabled = !entry.preset;
-    ui.preset.append(option);
+    ui.preset.append(new Option(entry.label, entry.id));
   }
 }
 

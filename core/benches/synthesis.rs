@@ -1,4 +1,4 @@
-//! The synthesis-time tables of the README (issues 3 and 4): H2 and H∞ preview
+//! The synthesis-time tables of docs/benchmarks.md: H2 and H∞ preview
 //! synthesis against N for the thesis' §1.3 plant, efficient beside brute force, with
 //! the fitted growth exponents and the H2 controller's step time. The measurements live
 //! in `preview_core::benchmark`, shared with the WebAssembly run (`wasm/bench/run.mjs`).

@@ -1,5 +1,5 @@
 //! High-level preview problem setups: a plant G and its weights arranged into the
-//! generalised plant of DESIGN §1, so that a user states the control problem, not the
+//! generalised plant of docs/formulation.md, so that a user states the control problem, not the
 //! partitioned state-space matrices.
 //!
 //! Two structures are provided, both with the non-previewable input

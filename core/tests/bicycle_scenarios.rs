@@ -33,7 +33,7 @@ fn run_all(weights: &TrackingWeights, yaw: YawReference) -> Vec<Run> {
         .collect()
 }
 
-/// The bounds: max error under 0.1 m (a few centimetres at most), roll within
+/// The acceptance bounds: max error under 0.1 m (a few centimetres at most), roll within
 /// φ_max + 1°, the speed braking into the corners and back to v_max.
 fn assert_within_limits(run: &Run, speed_tolerance: f64) {
     let (name, m) = (run.scenario.name, &run.metrics);
@@ -56,7 +56,7 @@ fn assert_within_limits(run: &Run, speed_tolerance: f64) {
 fn bicycle_scenarios_track_within_limits_and_brake_into_corners() {
     for run in run_all(&TrackingWeights::bicycle(), YawReference::Measured) {
         assert_within_limits(&run, 0.2);
-        // A few millimetres, well inside the 0.1 m.
+        // A few millimetres, well inside the 0.1 m bound.
         assert!(run.metrics.max_tracking_error_m < 0.01, "{:?}", run.metrics);
     }
 }

@@ -1,4 +1,4 @@
-//! The `preview` command line against its contract (DESIGN §5): a valid design prints
+//! The `preview` command line against its contract (docs/cli.md): a valid design prints
 //! one parseable JSON object with the documented keys; every class of bad input exits
 //! with status 2 and exactly one stderr line that names the field; nothing panics.
 
@@ -120,7 +120,7 @@ fn help_and_version() {
     let help = run(&["--help"], "");
     assert!(help.status.success());
     let text = String::from_utf8_lossy(&help.stdout);
-    assert!(text.contains("preview synth DESIGN.json") && text.contains("brute-force"), "{text}");
+    assert!(text.contains("preview synth design.json") && text.contains("brute-force"), "{text}");
     let version = run(&["--version"], "");
     assert_eq!(String::from_utf8_lossy(&version.stdout).trim(), format!("preview {}", env!("CARGO_PKG_VERSION")));
 }
@@ -238,7 +238,7 @@ fn matrix(v: &Value, cols: usize) -> preview_core::linalg::Matrix {
     preview_core::linalg::Matrix::from_fn(rows.len(), width, |i, j| rows[i][j].as_f64().unwrap())
 }
 
-/// Both searches bracket γ_opt from above to a relative 1e-4 (DESIGN §5: "gamma" null is
+/// Both searches bracket γ_opt from above to a relative 1e-4 (docs/cli.md: "gamma" null is
 /// the optimum), so the two printed levels agree to that; γ_low (Lemma 7.5) lies below.
 #[test]
 fn efficient_hinf_matches_brute_force() {

@@ -1,7 +1,7 @@
 //! The H2 cost analysis of §4.5: the optimal norm for every N from one pass of (4.48),
 //! its N = 0 and N → ∞ values, γ%,imp (4.49) with the radical restored, and the smallest
 //! N reaching a target. Checked against brute force, the §1.2 closed form, Table 8.1
-//! (DESIGN §3) and the toolbox demo of App. B.1.
+//! (docs/formulation.md) and the toolbox demo of App. B.1.
 
 mod h2_support;
 

@@ -1,4 +1,4 @@
-//! `preview synth` with `"method": "efficient"` for H2 (DESIGN §5): the same norm as the
+//! `preview synth` with `"method": "efficient"` for H2 (docs/cli.md): the same norm as the
 //! brute force, the §4.5 block filled in, the low-order controller K̄ of (4.42), and
 //! preview lengths far beyond the brute force's reach.
 

@@ -1,6 +1,6 @@
 //! The §10.2 force-control and §10.3 pre-processor designs over the synthetic standard
 //! test data at 1 kHz: the printed filters play their described roles, the improvements
-//! reach the bars (force ≥ 3× in mean |error| over open loop, pre-processor ≥ 4×
+//! reach their targets (force ≥ 3× in mean |error| over open loop, pre-processor ≥ 4×
 //! over the raw demand), the force loop stays stable with ±10 % ripple, the scenario JSON
 //! and the page presets agree with the designs.
 

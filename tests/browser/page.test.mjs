@@ -124,7 +124,7 @@ async function shot(name) {
 }
 const text = (selector) => page.locator(selector).textContent();
 
-/** The enabled presets of #preset and the disabled slots. */
+/** The presets of #preset (the value, the label, whether it is disabled). */
 const presetOptions = () => page.$$eval('#preset option', (options) => options
   .filter((o) => o.value !== '')
   .map((o) => ({ value: o.value, label: o.textContent, disabled: o.disabled })));
@@ -140,13 +140,10 @@ test('every preset draws all its canvases (screenshot each)', async () => {
   const options = await presetOptions();
   const enabled = options.filter((o) => !o.disabled);
   assert.ok(enabled.length >= 3, `at least the SISO, chapter 8 and toolbox presets: ${JSON.stringify(options)}`);
-  // Each slot is there, disabled, or filled by a preset that matches it.
-  const slots = [['Rig force control', /rig.*force/i], ['Rig pre-processor', /rig.*pre-?process/i], ['Bicycle chicane', /bicycle|bike/i]];
-  for (const [slot, filled] of slots) {
-    assert.ok(options.some((o) => o.label.startsWith(slot) || (!o.disabled && filled.test(o.label))), `a slot for ${slot}`);
-  }
-  for (const option of options.filter((o) => o.disabled)) {
-    assert.match(option.label, /coming with/, `a disabled slot says why: ${option.label}`);
+  // Every preset of www/presets/index.json is listed and can be chosen.
+  assert.deepEqual(options.filter((o) => o.disabled), [], 'no disabled presets');
+  for (const value of ['rig-force', 'rig-preprocessor', 'bicycle-chicane']) {
+    assert.ok(enabled.some((o) => o.value === value), `the ${value} preset is listed: ${JSON.stringify(options)}`);
   }
   for (const { value } of enabled) {
     await choosePreset(value);

@@ -88,7 +88,7 @@ pub fn siso_response(s: &StateSpace, x: c64) -> c64 {
 pub enum ErrorWeight {
     /// We = 1000 (the "Unweighted" columns).
     Static1000,
-    /// We = 100/(1 − Z) (the "We = 1/(Z−1)" columns, per DESIGN §3).
+    /// We = 100/(1 − Z) (the "We = 1/(Z−1)" columns, per docs/formulation.md).
     Integrator100,
 }
 
@@ -114,7 +114,7 @@ impl ErrorWeight {
     }
 }
 
-/// The Table 8.1 design (Fig. 8.2, DESIGN §3): Ĝ of (8.1) by exact Tustin at 1 ms,
+/// The Table 8.1 design (Fig. 8.2, docs/formulation.md): Ĝ of (8.1) by exact Tustin at 1 ms,
 /// plant inputs `[r, u]`, outputs z = [e; u] with e = Φr − Ĝu, Wz = diag(We, 1),
 /// Wr = 1, full information, H2, brute force.
 pub fn table81_design(we: ErrorWeight, preview: usize) -> Design {

@@ -1,9 +1,9 @@
-//! Thesis Table 8.1 (DESIGN §3): plant (8.1) by exact Tustin, Wr = 1,
+//! Thesis Table 8.1 (docs/formulation.md): plant (8.1) by exact Tustin, Wr = 1,
 //! z = [We·(Φr − zg); u], full information, We = 1000 and We = 100/(1 − Z),
 //! N = 30, 50, 200. Reference values in `data/table_8_1.json`.
 //!
 //! H2 column: by brute force on the augmented plant, against the independent values of
-//! DESIGN §3.
+//! docs/formulation.md.
 //!
 //! Tolerance: the references are given to three decimals, i.e. to ±5e-4 absolute
 //! (≤ 2.1e-6 relative for the smallest, 239.588). We allow 1e-5 relative — five times
@@ -78,7 +78,7 @@ fn h2_column_by_brute_force() {
 /// test records the printed values and checks that they lie below γ_low, so a change in
 /// γ_low that would explain them fails it.
 ///
-/// Two numerical facts made the efficient N = 30 value agree (session 1 had 1536.66):
+/// Two numerical measures make the efficient N = 30 value agree with the brute force:
 /// G is balanced before the reduction (its orthogonal T̂1/T̂2 mix badly scaled states
 /// otherwise: B ~ 1e-10 and C ~ 1e2 in this realisation), and the reduced DARE's
 /// inputs are scaled to a unit-diagonal R. Near γ_opt its solution still grows like

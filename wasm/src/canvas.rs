@@ -2,7 +2,7 @@
 //!
 //! The canvas keeps its CSS size (set by the page's style sheet); its backing store is
 //! resized to that size times `devicePixelRatio`, and the chart is drawn with every size
-//! multiplied by the same ratio (DESIGN §7: otherwise plotters-canvas draws blurry).
+//! multiplied by the same ratio (otherwise plotters-canvas draws blurry on HiDPI screens).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

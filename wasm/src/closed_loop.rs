@@ -3,7 +3,7 @@
 //! ring buffer, so a step costs O(n² + N·lr·(m + nK)) and nothing N-sized squared) and in
 //! frequency (the delay line is z^−k exactly, never a state).
 //!
-//! Signals (DESIGN §1): the plant receives `r_d(k) = r(k−N)` while the controller already
+//! Signals (docs/formulation.md): the plant receives `r_d(k) = r(k−N)` while the controller already
 //! has `r(k)`. The measurement may depend on u directly (D22 ≠ 0, e.g. a Tustin plant);
 //! the algebraic loop is solved exactly: u = (I − D_Ky·D22)⁻¹(…).
 

@@ -1,4 +1,4 @@
-//! WebAssembly bindings of Preview Lab and the charts of its page (DESIGN §4, §6).
+//! WebAssembly bindings of Preview Lab and the charts of its page.
 //!
 //! Data and drawing are split so that synthesis can run in a Web Worker and drawing on
 //! the main thread:

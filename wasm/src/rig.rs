@@ -1,4 +1,4 @@
-//! The rig presets' simulation (issue 6, item 9): the standard test data, regenerated
+//! The rig presets' simulation: the standard test data, regenerated
 //! from its seed ([`RigSimulation`]), played at 1 kHz through the rig closed loop Gc with
 //! the controller designed on the page: the core's [`ForceLoop`] (§10.2.3) and
 //! [`RotaryLoop`] (§10.3.3), stepped in pieces so the page can play and pause.

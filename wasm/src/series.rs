@@ -1,4 +1,4 @@
-//! A numeric series that reaches JavaScript as a `Float64Array` (DESIGN §7: long series
+//! A numeric series that reaches JavaScript as a `Float64Array` (long series
 //! as typed arrays) and every other serializer (serde_json in the native tests) as a
 //! plain array. It reads back from either, since serde-wasm-bindgen deserialises any
 //! iterable as a sequence.

@@ -1,7 +1,7 @@
 //! The bindings compiled to WebAssembly and run in Node.js (`wasm-pack test --node wasm`).
 //!
 //! These are `wasm_bindgen_test`s without `run_in_browser` (which `--node` silently
-//! skips, DESIGN §7); the canvas drawing is covered by the browser tests instead.
+//! skips); the canvas drawing is covered by the browser tests instead.
 #![cfg(target_arch = "wasm32")]
 
 use preview_wasm::pole_zero;

@@ -1,6 +1,6 @@
 //! Every preset of the page (`www/presets/`) read through `Design::from_json` and computed
 //! natively, with the numbers the thesis states for it checked against their independent
-//! sources: the §1.2 closed forms (App. A.1) and Table 8.1 (DESIGN §3, brute force).
+//! sources: the §1.2 closed forms (App. A.1) and Table 8.1 (docs/formulation.md, brute force).
 #![cfg(not(target_arch = "wasm32"))]
 
 use preview_core::design::Design;
@@ -68,7 +68,7 @@ fn siso_presets_meet_the_closed_forms() {
     assert!(hinf.zeros_computed && hinf.zeros.len() >= 20, "{} zeros", hinf.zeros.len());
 }
 
-/// Table 8.1 at N = 50 (DESIGN §3): 995.368 / 76.59 % and 282.026 / 97.19 %.
+/// Table 8.1 at N = 50 (docs/formulation.md): 995.368 / 76.59 % and 282.026 / 97.19 %.
 #[test]
 fn chapter8_presets_meet_table_8_1() {
     for (name, norm, imp) in [("ch8_we1000.json", 995.368, 76.59), ("ch8_we_integral.json", 282.026, 97.19)] {
@@ -81,7 +81,7 @@ fn chapter8_presets_meet_table_8_1() {
     }
 }
 
-/// The toolbox demo (issue 3): γ%,imp at N = 1000 within 1 % of the N → ∞ limit (100 %).
+/// The toolbox demo: γ%,imp at N = 1000 within 1 % of the N → ∞ limit (100 %).
 #[test]
 fn toolbox_demo_approaches_its_limit() {
     let mut p = read("toolbox_demo.json");

@@ -1,4 +1,4 @@
-//! The H2 benchmark (issue 3): the efficient output-feedback synthesis
+//! The H2 benchmark: the efficient output-feedback synthesis
 //! ([`crate::h2::synthesize`], thesis §4.3) against N, the brute-force H2 regulator on
 //! the augmented plant ([`crate::regulator::h2_output_feedback`] on
 //! [`PreviewProblem::augmented`](crate::preview::PreviewProblem::augmented)) beside it in

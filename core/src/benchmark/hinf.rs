@@ -1,4 +1,4 @@
-//! The H∞ benchmark (issue 4): against N, the efficient full-information existence test
+//! The H∞ benchmark: against N, the efficient full-information existence test
 //! (Algorithm 6.1, Lemma 6.9) and output-feedback existence test (Algorithm 6.2: Xgg,
 //! Yg and ρ(Xgg·Yg) < γ², what the thesis times in Fig. 6.7), the output-feedback design
 //! at one γ ([`crate::hinf::hinf_output_feedback`]), the whole optimal output-feedback

@@ -89,7 +89,7 @@ impl Default for Options {
 }
 
 impl Options {
-    /// `--quick`: fewer N, brute force to N = 200 (where issue 3 sets its speed-up aim),
+    /// `--quick`: fewer N, brute force to N = 200 (where the speed-up target is read),
     /// a short budget.
     pub fn quick() -> Self {
         Options { sizes: QUICK_SIZES.to_vec(), brute_max: 200, budget: 0.2, ..Options::default() }

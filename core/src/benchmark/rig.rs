@@ -1,4 +1,4 @@
-//! The rig benchmark (issue 6): the runnable low-order controllers of the §10.2 force
+//! The rig benchmark: the runnable low-order controllers of the §10.2 force
 //! control and the §10.3 pre-processor ([`ControllerRuntime::step`], Fig. 4.1) against
 //! the rig's 1 ms sample (1 kHz, §10.1.6), their synthesis time, and the time of a whole
 //! closed-loop run over the 90 s standard test data (90 000 samples of rig and

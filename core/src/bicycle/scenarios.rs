@@ -168,7 +168,7 @@ fn title(name: &str) -> String {
 pub const PRESET_STEPS: [usize; 3] = [0, 100, 300];
 
 /// The page preset of a run (`www/presets/<name>.json`): `{name, description, design,
-/// steps, recording}`. `design` is the DESIGN §5 synthesis input for Σt at the design
+/// steps, recording}`. `design` is the `preview synth` design (docs/cli.md) for Σt at the design
 /// point nearest 6 m/s (full information, N = 300); `steps` lists the previews of the
 /// page's step-response chart ([`PRESET_STEPS`]); `recording` (`"kind": "bicycle"`)
 /// holds the planned path (every 0.5 m, with its planned speed) and the closed-loop run

@@ -1,4 +1,4 @@
-//! The `preview` command line (DESIGN §5): `preview synth DESIGN.json` prints one JSON
+//! The `preview` command line (docs/cli.md): `preview synth design.json` prints one JSON
 //! object with the synthesised controller and its norms. Bad input gives one line on
 //! stderr naming the field and the fix, and exit status 2.
 
@@ -11,7 +11,7 @@ const USAGE: &str = "\
 preview — discrete-time optimal preview controller synthesis (H2 and H∞)
 
 Usage:
-  preview synth DESIGN.json   synthesise the design in DESIGN.json and print the result as JSON
+  preview synth design.json   synthesise the design in design.json and print the result as JSON
   preview synth -             read the design from standard input
   preview scenario NAME       run a worked example of the thesis in closed loop and print its results as JSON:
                                 rig-force              §10.2 track-rod force control (Table 10.5)
@@ -24,7 +24,7 @@ Usage:
   preview --help              print this help
   preview --version           print the version
 
-DESIGN.json:
+design.json:
   { \"Ts\": 0.001,
     \"plant\": { \"A\": [[..]], \"B\": [[..]], \"C\": [[..]], \"D\": [[..]],
                \"inputs\": {\"r\": 1, \"w\": 1, \"u\": 1}, \"outputs\": {\"z\": 2, \"y\": 1} },
@@ -90,10 +90,10 @@ fn run(args: &[String]) -> Result<String, String> {
         ["bicycle", ..] => {
             Err("bicycle: run `preview bicycle linearize --speed V [--parameters benchmark|thesis]`".into())
         }
-        ["synth"] => Err("synth: missing the design file; run `preview synth DESIGN.json` (or `-` for stdin)".into()),
-        [] => Err("missing a command; run `preview synth DESIGN.json`, or `preview --help`".into()),
+        ["synth"] => Err("synth: missing the design file; run `preview synth design.json` (or `-` for stdin)".into()),
+        [] => Err("missing a command; run `preview synth design.json`, or `preview --help`".into()),
         [command, ..] => Err(format!(
-            "unknown command or arguments starting at \"{command}\"; run `preview synth DESIGN.json`, or `preview --help`"
+            "unknown command or arguments starting at \"{command}\"; run `preview synth design.json`, or `preview --help`"
         )),
     }
 }

@@ -1,4 +1,4 @@
-//! The JSON design of the `preview` command line and the page (DESIGN §5): its schema,
+//! The JSON design of the `preview` command line and the page (docs/cli.md): its schema,
 //! its validation with errors that name the JSON field and the fix, its conversion to a
 //! [`PreviewProblem`], and the JSON result.
 //!
@@ -36,7 +36,7 @@ pub type Rows = Vec<Vec<f64>>;
 /// The largest preview length a design may ask for (10⁶ samples).
 pub const MAX_PREVIEW: u64 = 1_000_000;
 
-/// A preview design (DESIGN §5).
+/// A preview design (docs/cli.md).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Design {
     /// Sample time in seconds.

@@ -1,4 +1,4 @@
-//! The JSON result of `preview synth` (DESIGN §5).
+//! The JSON result of `preview synth` (docs/cli.md).
 
 use super::Rows;
 use crate::linalg::{Matrix, to_rows};
@@ -26,7 +26,7 @@ pub struct SynthesisResult {
 }
 
 /// The H2 cost for N = 0, for N → ∞, and the share of the possible reduction that N
-/// achieves (§4.5, eqs. (4.48), (4.49); DESIGN §3).
+/// achieves (§4.5, eqs. (4.48), (4.49); docs/formulation.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct H2Summary {
     /// The optimal H2 norm with N = 0 (same plant, weights and information).

@@ -1,6 +1,6 @@
-//! `preview synth`: from a [`Design`] to its [`SynthesisResult`] (DESIGN §5).
+//! `preview synth`: from a [`Design`] to its [`SynthesisResult`] (docs/cli.md).
 //!
-//! `"method": "brute-force"` assembles the augmented plant P of DESIGN §1 and runs the
+//! `"method": "brute-force"` assembles the augmented plant P of docs/formulation.md and runs the
 //! generalised regulator of [`crate::regulator`] on it (thesis §4.2.1, §4.3.1, §6.2.1,
 //! §6.3.1). `"method": "efficient"` runs the H2 synthesis of chapter 4 ([`crate::h2`]:
 //! plant-sized Riccati equations, the low-order controller K̄ of (4.42) and the cost
@@ -45,7 +45,7 @@ fn regulator_plant(problem: &PreviewProblem) -> Result<(GeneralizedPlant, Augmen
     Ok((p.generalized_plant()?, p.dims))
 }
 
-/// The block sizes of the augmented plant of `problem` (DESIGN §1), without forming it.
+/// The block sizes of the augmented plant of `problem` (docs/formulation.md), without forming it.
 fn preview_dims(problem: &PreviewProblem) -> AugmentedDims {
     let ch = problem.channels;
     AugmentedDims {

@@ -1,7 +1,7 @@
 //! The reduction in H2 norm due to preview (thesis §4.5): the optimal cost as a function
 //! of N from one pass of the sum (4.48), its zero-preview value (Appendix A.3), its limit
 //! N → ∞ from the ng-sized Lyapunov equation for Γ, and γ%,imp of (4.49) with the
-//! radical the printed formula lost (DESIGN §3).
+//! radical the printed formula lost (docs/formulation.md).
 //!
 //! The thesis derives (4.48) for Wr = I and notes (Fig. 4.3) that a dynamic Wr may be
 //! absorbed into G without changing the achievable norm. Absorbing it gives the
@@ -82,7 +82,7 @@ impl PreviewAnalysis {
         (self.w_cost + self.zero_preview_cost - self.max_reduction).max(0.0).sqrt()
     }
 
-    /// γ%,imp = 100·√(Σ_{j<n} d_j / Tr{Ŝ'ΓŜ}) (eq. 4.49 with the radical, DESIGN §3):
+    /// γ%,imp = 100·√(Σ_{j<n} d_j / Tr{Ŝ'ΓŜ}) (eq. 4.49 with the radical, docs/formulation.md):
     /// the percentage of the possible improvement that preview length n achieves. When
     /// preview cannot reduce the cost at all (Tr{Ŝ'ΓŜ} = 0) every n achieves 100 %.
     pub fn gamma_imp_percent(&self, n: usize) -> f64 {

@@ -1,7 +1,7 @@
 //! Efficient H2 preview synthesis (thesis chapters 4 and 5).
 //!
 //! Everything here works on the partitions of G and Wr of a [`PreviewProblem`]
-//! (eq. 3.1, DESIGN §1) and never forms a matrix whose size grows with the preview
+//! (eq. 3.1, docs/formulation.md) and never forms a matrix whose size grows with the preview
 //! length N: the only Riccati equations are plant-sized (ng), the Stein equation of the
 //! delay line is the sum (4.21), and the gains on the shift register are produced one
 //! block at a time. Memory is O(N·lr·(ng + m)).
@@ -12,7 +12,7 @@
 //! - [`controller`]: the low-order controller K̄ of (4.42) and its runnable form
 //!   (an IIR part of order ng + nr plus a ring-buffer FIR part, Fig. 4.1).
 //! - [`analysis`]: the optimal cost as a function of N, its limits N = 0 and N → ∞ and
-//!   γ%,imp (§4.5, eqs. 4.48–4.49 with the radical restored, DESIGN §3).
+//!   γ%,imp (§4.5, eqs. 4.48–4.49 with the radical restored, docs/formulation.md).
 //! - [`recursion`]: the recursion (5.4) and the receding-horizon sequence Λ of (5.7), an
 //!   O(N³) oracle for tests.
 
@@ -58,7 +58,7 @@ pub struct H2Design {
 }
 
 impl H2Design {
-    /// γ%,imp for the problem's N (DESIGN §3).
+    /// γ%,imp for the problem's N (docs/formulation.md).
     pub fn gamma_imp_percent(&self) -> f64 {
         self.analysis.gamma_imp_percent(self.full_information.preview)
     }

@@ -27,7 +27,7 @@
 //! below [`KERNEL_CONDITION_LIMIT`] the step is reported as singular.
 //!
 //! The per-step work runs on `nalgebra` matrices in a workspace allocated once per
-//! recursion (DESIGN §8: several times faster than `faer` at these sizes), with the
+//! recursion (measured several times faster than `faer` at these sizes), with the
 //! structure of (6.39)–(6.44) used: Ât = [ÂT̂1, E] = diag(Â_g T̂1, I), and
 //! Ĥ = T̂2V̂' + V̂T̂2' − T̂2(T̂2'V̂)T̂2' (6.38 with T̂1T̂1' = I − T̂2T̂2').
 

@@ -179,7 +179,7 @@ mod tests {
         }
     }
 
-    /// DESIGN §3: the chapter 8 plant is the Tustin discretisation of
+    /// docs/formulation.md: the chapter 8 plant is the Tustin discretisation of
     /// 101/(s(s² + 2s + 101)) at Ts = 0.001.
     #[test]
     fn tustin_of_chapter8_plant_matches_bilinear_substitution() {

@@ -1,4 +1,4 @@
-//! The augmented generalised plant P of the preview problem (DESIGN §1, thesis Fig. 1.5,
+//! The augmented generalised plant P of the preview problem (docs/formulation.md, thesis Fig. 1.5,
 //! eq. 3.1): G, the delay line Φ = z^-N·I and the outer weight Wr in one system, for the
 //! brute-force generalised regulator.
 //!
@@ -14,7 +14,7 @@
 //! C2 = [C2g, D21gr·Cd1; 0, Cd2]       D21 = [D21gr·Dd1, D21gw; Dr, 0]  D22 = [D22g; 0]
 //! ```
 //!
-//! which is DESIGN §1's P for N ≥ 1 (Dd1 = 0) and its N = 0 limit.
+//! which is the augmented plant of docs/formulation.md for N ≥ 1 (Dd1 = 0) and its N = 0 limit.
 
 use super::PreviewProblem;
 use crate::error::{Error, Result};
@@ -65,7 +65,7 @@ impl AugmentedDims {
 }
 
 /// The generalised plant P with state `[x_g; x_p; x_r]`, exogenous input `[η_r; w]`,
-/// control u, regulated output z and measurement `[y; r(k)]` (DESIGN §1):
+/// control u, regulated output z and measurement `[y; r(k)]` (docs/formulation.md):
 ///
 /// ```text
 /// x(k+1) = A x + B1 [η_r; w] + B2 u
@@ -131,7 +131,7 @@ struct DelayedReference {
 }
 
 impl DelayedReference {
-    /// The shift register x_p = [r(k−N); …; r(k−1)] fed by r(k) = Wr·η_r (DESIGN §1).
+    /// The shift register x_p = [r(k−N); …; r(k−1)] fed by r(k) = Wr·η_r (docs/formulation.md).
     fn new(wr: &StateSpace, n: usize) -> Self {
         let lr = wr.outputs();
         let nr = wr.order();
@@ -164,7 +164,7 @@ impl DelayedReference {
 
 /// The N-step delay line of width `lr` as `(Ap, Bp, Cp)`: identity blocks on the first
 /// block super-diagonal of Ap, r(k) entering the bottom block, r(k−N) leaving the top
-/// (DESIGN §1). Requires `n ≥ 1`.
+/// (docs/formulation.md). Requires `n ≥ 1`.
 pub(crate) fn shift_register(n: usize, lr: usize) -> (Matrix, Matrix, Matrix) {
     let np = n * lr;
     let ap = Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
@@ -179,7 +179,7 @@ impl PreviewProblem {
         self.g.order() + self.preview * self.channels.r + self.wr.order()
     }
 
-    /// The augmented generalised plant P of DESIGN §1 (N = 0 included). Refuses orders
+    /// The augmented generalised plant P of docs/formulation.md (N = 0 included). Refuses orders
     /// above [`MAX_BRUTE_FORCE_ORDER`] with [`Error::TooLarge`].
     pub fn augmented(&self) -> Result<AugmentedPlant> {
         let order = self.augmented_order();

@@ -1,4 +1,4 @@
-//! The general preview problem of thesis Fig. 1.5 / eq. (3.1) (restored in DESIGN §1).
+//! The general preview problem of thesis Fig. 1.5 / eq. (3.1) (stated in docs/formulation.md).
 //!
 //! A [`PreviewProblem`] holds the weighted plant G (inputs `[r, w, u]`, outputs `[z, y]`,
 //! with Wz and Ww already absorbed), the outer previewed-signal weight Wr and the preview
@@ -17,7 +17,7 @@ use crate::linalg::{Matrix, ensure_finite, eye, sub};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::regulator::GeneralizedPlant;
 
-/// Signal dimensions of the preview problem (DESIGN §1).
+/// Signal dimensions of the preview problem (docs/formulation.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Channels {
     /// Previewable input r (lr).

@@ -1,4 +1,4 @@
-//! The weights of the preview problem (DESIGN §1): absorbing Wz and Ww into the plant,
+//! The weights of the preview problem (docs/formulation.md): absorbing Wz and Ww into the plant,
 //! G ← diag(Wz, I)·G·diag(I, Ww, I), and checking that Wr is outer.
 //! The products are [`crate::lti::series`] and [`crate::lti::append`].
 
@@ -39,7 +39,7 @@ pub(crate) fn check_weight(w: &StateSpace, dim: usize, domain: TimeDomain, field
     Ok(())
 }
 
-/// Absorbs Wz and Ww into the plant: `G ← diag(Wz, I_q)·G·diag(I_lr, Ww, I_m)` (DESIGN §1).
+/// Absorbs Wz and Ww into the plant: `G ← diag(Wz, I_q)·G·diag(I_lr, Ww, I_m)` (docs/formulation.md).
 /// The state of the result is `[x_Ww; x_G; x_Wz]`.
 pub fn absorb(
     g: &StateSpace,
@@ -66,7 +66,7 @@ pub fn absorb(
 
 /// Checks that Wr is outer: square `lr × lr`, stable, with Dr invertible and
 /// Ar − Br·Dr⁻¹·Cr stable (minimum phase), so that the controller can reconstruct
-/// η_r = Wr⁻¹·r (DESIGN §1).
+/// η_r = Wr⁻¹·r (docs/formulation.md).
 pub fn check_outer(wr: &StateSpace, lr: usize, domain: TimeDomain) -> Result<()> {
     check_weight(wr, lr, domain, "weights.Wr", "lr × lr, lr = plant.inputs.r")?;
     let not_outer = |detail: String| Error::NotOuter { detail };

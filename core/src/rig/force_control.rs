@@ -13,7 +13,7 @@
 //! Gc is driven by [u + wd; θd = wr]
 //! ```
 //!
-//! Weights (§10.2.2, as issue 6 reads the garbled print; each checked against its
+//! Weights (§10.2.2, as read from the garbled print; each checked against its
 //! described role in the tests of `core/tests/rig_designs.rs`):
 //! - Wwr = 5.1015e-5/((z−0.01)²(z−0.99)²): the rotary demand, a double pole at 0.99
 //!   (1.6 Hz corner) with DC gain 0.52 rad — "the spectrum of the steering angle demand".

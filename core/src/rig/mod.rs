@@ -36,7 +36,7 @@ use crate::linalg::to_rows;
 use crate::lti::{StateSpace, TransferFunction};
 use crate::preview::Channels;
 
-/// A rig preview design as the `preview synth` JSON of DESIGN §5 (so the page and the
+/// A rig preview design as the `preview synth` JSON of docs/cli.md (so the page and the
 /// command line synthesise exactly what the scenarios run).
 #[derive(Debug, Clone)]
 pub struct PreviewSetup {

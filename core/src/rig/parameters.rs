@@ -8,7 +8,7 @@
 //! N/m becomes k·rl² in N·m/rad).
 //!
 //! Where Table 10.2 and the App. B.2 script disagree we follow Table 10.2 with the
-//! Table 10.3 replacements, as issue 6 asks, and name the script's value in the field's
+//! Table 10.3 replacements and name the script's value in the field's
 //! documentation:
 //! - ψ: Table 10.2 prints 10.34, the script sets `psi = 10.68/1.044` = 10.230.
 //! - kll, klr: Table 10.2 prints the rounded linear stiffnesses 86 000 and 102 000 N/m

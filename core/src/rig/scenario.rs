@@ -1,6 +1,5 @@
 //! The rig scenarios of `preview scenario rig-force` and `preview scenario
-//! rig-preprocessor` (issue 6, item 8) and the page presets built from the same designs
-//! (item 9).
+//! rig-preprocessor` and the page presets built from the same designs.
 //!
 //! `rig-force` runs the standard test data open loop and with the §10.2 preview
 //! controller, each without and with force ripple (runs `open_loop`, `closed_loop`,
@@ -147,7 +146,7 @@ impl RigSimulation {
 
 /// The page presets `www/presets/rig-force.json` and `www/presets/rig-preprocessor.json`
 /// as (file name, JSON), in the page's preset schema `{name, description, design,
-/// simulation, steps}`: `design` is the `preview synth` JSON (DESIGN §5), `steps` the
+/// simulation, steps}`: `design` is the `preview synth` JSON (docs/cli.md), `steps` the
 /// preview lengths of the step-response chart, `simulation` a [`RigSimulation`]. Beside
 /// them, `walkthrough` (the design in steps, as text) and `runs` (what `preview
 /// scenario` prints for the preset's design, for reference).

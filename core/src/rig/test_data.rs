@@ -1,5 +1,5 @@
 //! A reproducible synthetic stand-in for the rig's "standard test data" (§10.1.1: track-rod
-//! forces and steering angles recorded at Jerez, sampled at 20 Hz; not public, DESIGN §3).
+//! forces and steering angles recorded at Jerez, sampled at 20 Hz; not public, docs/formulation.md).
 //!
 //! The generator is seeded and uses its own pseudo-random numbers (SplitMix64), so a seed
 //! always gives the same data on every platform up to the last bits of `sin`. What it

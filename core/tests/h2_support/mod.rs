@@ -1,6 +1,6 @@
 //! Shared test support for the efficient H2 tests: random preview problems, and the
 //! brute-force H2 generalised regulator (thesis §4.2.1, §4.3.1; the `regulator` module)
-//! on the augmented plant P of DESIGN §1 (the `preview` module): the oracle the
+//! on the augmented plant P of docs/formulation.md (the `preview` module): the oracle the
 //! efficient results are checked against.
 
 #![allow(dead_code)]
@@ -128,7 +128,7 @@ pub fn random_outer(rng: &mut Rng, lr: usize, nr: usize) -> StateSpace {
     }
 }
 
-/// The augmented generalised plant P of DESIGN §1, assembled by the `preview` module.
+/// The augmented generalised plant P of docs/formulation.md, assembled by the `preview` module.
 pub fn augmented(pr: &PreviewProblem) -> AugmentedPlant {
     pr.augmented().unwrap()
 }

@@ -1,7 +1,7 @@
 //! Thesis Table 8.1 by brute force on the augmented plant, built here by hand: the
 //! example plant (8.1), the Tustin discretisation of 101/(s(s² + 2s + 101)) at
-//! Ts = 0.001 s (DESIGN §3), preview tracking with z = [We·(Φr − z_g); u], Wr = 1,
-//! full information. Reference values: H2 norms from DESIGN §3 (independent brute-force
+//! Ts = 0.001 s (docs/formulation.md), preview tracking with z = [We·(Φr − z_g); u], Wr = 1,
+//! full information. Reference values: H2 norms from docs/formulation.md (independent brute-force
 //! values), H∞ levels from the thesis' Table 8.1 (printed to one decimal).
 //! The plant has gains ~1e-8 and poles at and near 1: the hard case for the solvers.
 
@@ -78,7 +78,7 @@ fn table81_plant(preview: usize, we: ErrorWeight) -> GeneralizedPlant {
     .unwrap()
 }
 
-/// DESIGN §3's independent H2 values (to the printed 3 decimals).
+/// The independent H2 values of docs/formulation.md (to the printed 3 decimals).
 #[test]
 fn table81_h2_norms() {
     for (we, n, expected) in [

@@ -1,4 +1,4 @@
-//! The γ%,imp gauge (eq. 4.49 with its radical, DESIGN §3): a half-dial filled to the share
+//! The γ%,imp gauge (eq. 4.49 with its radical, docs/formulation.md): a half-dial filled to the share
 //! of the possible H2 improvement the design's N achieves, with the 99 % mark and the
 //! smallest N that reaches it; below it, γ%,imp against N with the design's N marked.
 

@@ -1,5 +1,5 @@
 //! Charts drawn with plotters on any [`DrawingBackend`]: `plotters-canvas` in the page,
-//! plotters' SVG backend in the native tests (DESIGN §4, §7).
+//! plotters' SVG backend in the native tests.
 //!
 //! Every chart takes a [`Style`] so that one drawing routine serves a HiDPI canvas (sizes
 //! multiplied by `devicePixelRatio`) and a plain SVG (scale 1) alike.

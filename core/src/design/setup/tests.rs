@@ -1,5 +1,5 @@
 //! The `"setup"` form against independent statements of the same problems: the Table 8.1
-//! values of DESIGN §3 (brute force, computed elsewhere) and the `"plant"` form written
+//! values of docs/formulation.md (brute force, computed elsewhere) and the `"plant"` form written
 //! out by hand from Fig. 8.2.
 
 use crate::design::{Design, synthesize};
@@ -30,7 +30,7 @@ fn chapter8_setup(we: &str, n: usize) -> Value {
     })
 }
 
-/// Table 8.1 (DESIGN §3 values, independent brute force): H2 norm to 1e-5 relative (the
+/// Table 8.1 (the independent brute-force values of docs/formulation.md): H2 norm to 1e-5 relative (the
 /// references have three decimals), γ%,imp to the printed two decimals.
 #[test]
 fn chapter8_setup_reproduces_table_8_1() {

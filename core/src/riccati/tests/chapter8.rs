@@ -1,5 +1,5 @@
 //! The chapter 8 example plant (8.1): the Tustin discretisation of
-//! 101/(s(s² + 2s + 101)) at Ts = 0.001 s (DESIGN §3), with gains ~1e-8 and poles at 1
+//! 101/(s(s² + 2s + 101)) at Ts = 0.001 s (docs/formulation.md), with gains ~1e-8 and poles at 1
 //! and near 1, in the tracking set-up z = [We(Φr − z_g); u], Wr = 1, full information.
 
 use super::{Data, relative_error};
@@ -43,7 +43,7 @@ pub(super) fn plant() -> (Matrix, Matrix, Matrix, Matrix) {
     (ag, bg, cg, dg)
 }
 
-/// The augmented FI plant of DESIGN §1 for the tracking problem with static Wr = 1,
+/// The augmented FI plant of docs/formulation.md for the tracking problem with static Wr = 1,
 /// preview N ≥ 1: state [x_g; x_p], exogenous η = r, z = [We(r(k−N) − y_g); u].
 /// Returns (A, B1, B2, C1, D12) (D11 = 0 because r reaches z only through the delay).
 pub(super) fn augmented(we: f64, n: usize) -> (Matrix, Matrix, Matrix, Matrix, Matrix) {
@@ -100,7 +100,7 @@ fn exp_pole(re: f64, im: f64) -> crate::linalg::c64 {
     num_complex(m * c, m * s)
 }
 
-/// The H2 norm of the FI closed loop (u = Fx + F₀η, DESIGN §5) from the control DARE of
+/// The H2 norm of the FI closed loop (u = Fx + F₀η, docs/formulation.md) from the control DARE of
 /// the augmented plant: with D11 = 0 and the optimal F₀ = −R̄⁻¹B2'XB1,
 /// ‖T‖₂² = Tr(B1'XB1 − (B2'XB1)'R̄⁻¹(B2'XB1)).
 fn fi_h2_norm(we: f64, n: usize) -> f64 {
@@ -118,7 +118,7 @@ fn fi_h2_norm(we: f64, n: usize) -> f64 {
 }
 
 /// Table 8.1's H2 column for We = 1000 as recomputed by an independent brute-force
-/// synthesis (DESIGN §3): 998.748 (N = 30), 995.368 (N = 50), 992.094 (N = 200).
+/// synthesis (docs/formulation.md): 998.748 (N = 30), 995.368 (N = 50), 992.094 (N = 200).
 #[test]
 fn h2_norms_match_table_8_1() {
     for (n, published) in [(30, 998.748), (50, 995.368), (200, 992.094)] {

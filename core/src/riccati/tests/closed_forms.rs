@@ -73,7 +73,7 @@ fn scalar_indefinite_matches_quadratic_formula_and_nabla() {
 }
 
 /// The upper shift A (ones on the super-diagonal: x_i(k+1) = x_{i+1}(k), the delay line Φ
-/// of DESIGN §1), B = e_n, R = r — the shift-register family of DAREX (Benner, Laub and
+/// of docs/formulation.md), B = e_n, R = r — the shift-register family of DAREX (Benner, Laub and
 /// Mehrmann 1995). From time 0 the states leave through x₁ one per step whatever u
 /// does, and u(k) enters x_n, so u only adds cost and u = 0 is optimal:
 /// - Q = e₁e₁' (C = e₁'): the cost is Σᵢ xᵢ(0)² + Σ_k (1 + r)u(k)², so X = I;
