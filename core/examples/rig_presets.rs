@@ -5,7 +5,7 @@
 //!
 //! Run with `cargo run -p preview-core --example rig_presets`.
 
-use preview_core::rig::scenario::presets;
+use preview_core::rig::presets;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../www/presets");

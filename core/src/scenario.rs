@@ -19,8 +19,8 @@ pub const NAMES: [&str; 5] =
 ///   Figs. 9.9–9.11 tracked by the gain-scheduled FI H2 preview controller.
 pub fn run(name: &str) -> Result<Value> {
     match name {
-        "rig-force" => rig::scenario::rig_force(),
-        "rig-preprocessor" => rig::scenario::rig_preprocessor(),
+        "rig-force" => rig::RigRuns::force()?.to_json(),
+        "rig-preprocessor" => rig::RigRuns::preprocessor()?.to_json(),
         "bicycle-chicane" | "bicycle-curvature" | "bicycle-tight-chicane" => {
             let run = scenarios::run_named(name)?;
             serde_json::to_value(&run.metrics).map_err(|e| Error::numerical("scenario metrics", e.to_string()))

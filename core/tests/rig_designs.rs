@@ -8,19 +8,17 @@ use preview_core::design::{Design, synthesize};
 use preview_core::linalg::{c64, spectral_radius};
 use preview_core::lti::StateSpace;
 use preview_core::rig::force_control::{self, ForceWeights};
-use preview_core::rig::ripple::frozen_ripple_loop;
-use preview_core::rig::scenario::{self, Scenario};
-use preview_core::rig::test_data::{CURB_STRIKES, DATA_RATE_HZ, TestData, peak};
+use preview_core::rig::{CURB_STRIKES, DATA_RATE_HZ, RigRuns, TestData, frozen_ripple_loop, peak, presets};
 use std::sync::OnceLock;
 
-fn force() -> &'static Scenario {
-    static S: OnceLock<Scenario> = OnceLock::new();
-    S.get_or_init(|| scenario::force().unwrap())
+fn force() -> &'static RigRuns {
+    static S: OnceLock<RigRuns> = OnceLock::new();
+    S.get_or_init(|| RigRuns::force().unwrap())
 }
 
-fn preprocessing() -> &'static Scenario {
-    static S: OnceLock<Scenario> = OnceLock::new();
-    S.get_or_init(|| scenario::preprocessing().unwrap())
+fn preprocessing() -> &'static RigRuns {
+    static S: OnceLock<RigRuns> = OnceLock::new();
+    S.get_or_init(|| RigRuns::preprocessor().unwrap())
 }
 
 /// |W(e^{jωTs})| of a SISO weight at frequency `hz`.
@@ -155,7 +153,7 @@ fn rig_scenario_json_has_named_runs_and_units() {
 #[test]
 fn rig_presets_synthesise_through_the_cli_design_and_are_up_to_date() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../www/presets");
-    for (file, preset) in scenario::presets().unwrap() {
+    for (file, preset) in presets().unwrap() {
         // The design JSON gives, through `preview synth`'s path, the scenario's norm.
         let design = Design::from_value(&preset["design"]).unwrap();
         let result = synthesize(&design, &|| 0.0).unwrap();
@@ -196,7 +194,7 @@ fn rig_designs_match_brute_force_on_the_augmented_plant() {
     // The efficient synthesis (plant-sized Riccati equations, ch. 4) against the
     // generalised regulator on the augmented plant of order ng + N·lr (76 and 35 here).
     for s in [force(), preprocessing()] {
-        let mut design = s.setup.design.clone();
+        let mut design = s.design.design.clone();
         design.method = preview_core::design::Method::BruteForce;
         let brute = synthesize(&design, &|| 0.0).unwrap().closed_loop_norm;
         let efficient = s.synthesised.h2.norm;
@@ -216,13 +214,13 @@ fn rig_force_run_matches_a_linear_simulation_of_the_closed_loop() {
     use preview_core::linalg::{Matrix, block, eye, from_row_slice, hstack, sub, vstack, zeros};
     use preview_core::lti::lft;
     use preview_core::rig::RigModel;
-    use preview_core::rig::simulation::{ForceControl, force_run};
+    use preview_core::rig::{ForceControl, force_run};
     let s = force();
     let k = &s.synthesised.controller;
     let (n_ahead, steps) = (k.preview, 10_000);
     let full = TestData::standard().held(0.001, n_ahead);
     let cut = |v: &[f64]| v[..steps + n_ahead].to_vec();
-    let data = preview_core::rig::test_data::HeldData {
+    let data = preview_core::rig::HeldData {
         ts: full.ts,
         steering_rad: cut(&full.steering_rad),
         left_force: cut(&full.left_force),
@@ -268,7 +266,7 @@ fn rig_force_run_matches_a_linear_simulation_of_the_closed_loop() {
 #[test]
 fn rig_runs_refuse_mismatched_plants_and_data() {
     use preview_core::rig::RigModel;
-    use preview_core::rig::simulation::{ForceControl, force_run, rotary_run};
+    use preview_core::rig::{ForceControl, force_run, rotary_run};
     let (force, rotary) = (force(), preprocessing());
     let data = TestData::standard().held(0.001, 25);
     let err = force_run(&rotary.plant, &RigModel::thesis(), &data, ForceControl::OpenLoop, None).unwrap_err();
@@ -278,7 +276,7 @@ fn rig_runs_refuse_mismatched_plants_and_data() {
     let err = rotary_run(&rotary.plant, &RigModel::thesis(), &short, None).unwrap_err();
     assert!(err.to_string().contains("TestData::held"), "{err}");
     let tiny = TestData::standard().held(0.001, 0);
-    let few = preview_core::rig::test_data::HeldData {
+    let few = preview_core::rig::HeldData {
         ts: 0.001,
         steering_rad: tiny.steering_rad[..20].to_vec(),
         left_force: tiny.left_force[..20].to_vec(),
@@ -295,11 +293,11 @@ fn rig_force_control_needs_the_preview() {
     // the open-loop controls … the use of preview was therefore crucial". The same
     // weights with N = 0 recover little of the N = 25 improvement.
     use preview_core::rig::RigModel;
-    use preview_core::rig::simulation::{ForceControl, force_run};
+    use preview_core::rig::{ForceControl, force_run};
     let s = force();
-    let mut setup = force_control::setup().unwrap();
+    let mut setup = force_control::design().unwrap();
     setup.design.preview = 0;
-    let k0 = setup.synthesize().unwrap().controller;
+    let k0 = setup.synthesise().unwrap().controller;
     let data = TestData::standard().held(0.001, 0);
     let no_preview = force_run(&s.plant, &RigModel::thesis(), &data, ForceControl::Preview(&k0), None).unwrap();
     let open = s.run("open_loop").unwrap().overall.mean_abs_error;
@@ -316,7 +314,7 @@ fn rig_designs_barely_depend_on_wr_at_n_25() {
     // outer Wr = (z − 0.5)/(z − 0.95) on every channel changes the runs by under 5 %.
     use preview_core::design::Weight;
     use preview_core::rig::RigModel;
-    use preview_core::rig::simulation::{ForceControl, force_run, rotary_run};
+    use preview_core::rig::{ForceControl, force_run, rotary_run};
     let coloured = |lr: usize| {
         let diag = |v: f64| (0..lr).map(|i| (0..lr).map(|j| if i == j { v } else { 0.0 }).collect()).collect();
         Weight::StateSpace { a: diag(0.95), b: diag(1.0), c: diag(0.45), d: diag(1.0) }
@@ -324,15 +322,15 @@ fn rig_designs_barely_depend_on_wr_at_n_25() {
     let data = TestData::standard().held(0.001, 25);
     let model = RigModel::thesis();
     let (f, p) = (force(), preprocessing());
-    let mut setup = f.setup.clone();
+    let mut setup = f.design.clone();
     setup.design.weights.wr = Some(coloured(2));
-    let k = setup.synthesize().unwrap().controller;
+    let k = setup.synthesise().unwrap().controller;
     let with = force_run(&f.plant, &model, &data, ForceControl::Preview(&k), None).unwrap().overall.mean_abs_error;
     let base = f.run("closed_loop").unwrap().overall.mean_abs_error;
     assert!((with - base).abs() < 0.05 * base, "force: Wr coloured {with} vs Wr = I {base}");
-    let mut setup = p.setup.clone();
+    let mut setup = p.design.clone();
     setup.design.weights.wr = Some(coloured(1));
-    let k = setup.synthesize().unwrap().controller;
+    let k = setup.synthesise().unwrap().controller;
     let with = rotary_run(&p.plant, &model, &data, Some(&k)).unwrap().overall.mean_abs_error;
     let base = p.run("preprocessed").unwrap().overall.mean_abs_error;
     assert!((with - base).abs() < 0.05 * base, "pre-processor: Wr coloured {with} vs Wr = 1 {base}");

@@ -29,6 +29,7 @@ pub mod reference;
 pub mod rig;
 pub mod series;
 pub mod simulation;
+pub mod trace;
 pub mod view;
 
 use preview_core::Error;
@@ -42,7 +43,8 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use charts::pole_zero::PoleZeroMap;
-use simulation::{Playback, Trace};
+use simulation::Playback;
+use trace::Trace;
 use view::View;
 
 /// Runs when the module is instantiated: panics print their message and location to the

@@ -11,14 +11,12 @@
 use preview_core::design::{Design, Information, Norm};
 use preview_core::error::{Error, Result};
 use preview_core::preview::Channels;
-use preview_core::rig::pid::SAMPLE_TIME;
-use preview_core::rig::ripple::ForceRipple;
-use preview_core::rig::scenario::{RigLoop, RigSimulation};
-use preview_core::rig::simulation::{ForceControl, ForceLoop, RotaryLoop, run_length};
-use preview_core::rig::test_data::HeldData;
-use preview_core::rig::{PreviewSetup, RigModel, force_control, preprocessor};
+use preview_core::rig::{
+    ForceControl, ForceLoop, ForceRipple, HeldData, RigDesign, RigLoop, RigModel, RigSimulation, RotaryLoop,
+    SAMPLE_TIME, force_control, preprocessor, run_length,
+};
 
-use crate::simulation::{Trace, TraceLabels};
+use crate::trace::{Trace, TraceLabels};
 
 /// The rig loop being played.
 enum Loop {
@@ -85,7 +83,7 @@ impl RigRun {
     /// Synthesises the design's controller and prepares the run over the spec's data.
     pub fn new(design: &Design, spec: &RigSimulation) -> Result<Self> {
         check_design(design, spec)?;
-        let k = PreviewSetup { design: design.clone() }.synthesize()?.controller;
+        let k = RigDesign { design: design.clone() }.synthesise()?.controller;
         let model = RigModel::thesis();
         let data = spec.data(k.preview)?;
         let rig = match spec.rig {

@@ -9,50 +9,14 @@
 
 use preview_core::design::Design;
 use preview_core::error::{Error, Result};
-use preview_core::rig::scenario::RigSimulation;
-use serde::{Deserialize, Serialize};
+use preview_core::rig::RigSimulation;
 use serde_json::Value;
 
 use crate::closed_loop::{ClosedLoop, OutputSignal};
 use crate::control::synthesise;
 use crate::reference::{Reference, SimulationSpec};
 use crate::rig::RigRun;
-use crate::series::Series;
-
-/// Samples of a simulation: time (s), the plant's reference r_d, the output and u; and
-/// optionally what they are (for the chart).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Trace {
-    pub t: Series,
-    pub r: Series,
-    pub z: Series,
-    pub u: Series,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub labels: Option<TraceLabels>,
-}
-
-/// The names of a trace's series on the chart.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TraceLabels {
-    /// Title of the upper panel (reference and output).
-    pub title: String,
-    pub reference: String,
-    /// The output's line and the upper panel's axis.
-    pub output: String,
-    /// The lower panel's axis.
-    pub control: String,
-}
-
-impl Default for TraceLabels {
-    fn default() -> Self {
-        TraceLabels {
-            title: "Closed-loop simulation".into(),
-            reference: "reference".into(),
-            output: "output".into(),
-            control: "u".into(),
-        }
-    }
-}
+use crate::trace::{Trace, TraceLabels};
 
 /// A running simulation.
 #[derive(Debug, Clone)]

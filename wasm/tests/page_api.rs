@@ -5,9 +5,9 @@
 #![cfg(target_arch = "wasm32")]
 
 use preview_core::design::Design;
-use preview_core::rig::scenario::{RigLoop, RigSimulation};
-use preview_core::rig::simulation::{ForceControl, ForceLoop, RotaryLoop};
-use preview_core::rig::{PreviewSetup, RigModel, force_control, preprocessor};
+use preview_core::rig::{
+    ForceControl, ForceLoop, RigDesign, RigLoop, RigModel, RigSimulation, RotaryLoop, force_control, preprocessor,
+};
 use preview_wasm::reference::SimulationSpec;
 use preview_wasm::simulation::Run;
 use preview_wasm::{Simulator, compute, controller_json, design_json};
@@ -166,7 +166,7 @@ fn rig_simulator_steps_are_the_core_rig_loop() {
         let mut sim = Simulator::new(js(&p["design"]), js(&p["simulation"])).expect("rig simulator");
         assert_eq!(sim.total(), 90_000, "{name}");
         let design = Design::from_value(&p["design"]).unwrap();
-        let k = PreviewSetup { design }.synthesize().unwrap().controller;
+        let k = RigDesign { design }.synthesise().unwrap().controller;
         assert_eq!(k.preview, 15);
         let data = RigSimulation::standard(rig).data(k.preview).unwrap();
         let model = RigModel::thesis();

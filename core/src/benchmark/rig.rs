@@ -7,10 +7,10 @@
 use super::{Clock, Log, Options, Table, Timing, format_seconds, measure, timing_cell};
 use crate::error::Result;
 use crate::h2::PreviewController;
-use crate::rig::pid::SAMPLE_TIME;
-use crate::rig::simulation::{ForceControl, force_run, rotary_run, run_length};
-use crate::rig::test_data::{HeldData, TestData};
-use crate::rig::{PreviewSetup, RigModel, force_control, preprocessor};
+use crate::rig::{
+    ForceControl, HeldData, RigDesign, RigModel, SAMPLE_TIME, TestData, force_control, force_run, preprocessor,
+    rotary_run, run_length,
+};
 
 /// One design of the table.
 struct Row {
@@ -45,14 +45,14 @@ fn step_time(k: &PreviewController, data: &HeldData, inputs: Inputs, clock: Cloc
 
 /// Synthesis, step and whole-run times of one design; `run` is its closed-loop run.
 fn measure_row(
-    setup: &PreviewSetup,
+    setup: &RigDesign,
     inputs: Inputs,
     run: &dyn Fn(&PreviewController, &HeldData) -> Result<()>,
     options: &Options,
     clock: Clock,
 ) -> Result<Row> {
-    let synthesis = measure(clock, options.budget, || setup.synthesize())?;
-    let k = setup.synthesize()?.controller;
+    let synthesis = measure(clock, options.budget, || setup.synthesise())?;
+    let k = setup.synthesise()?.controller;
     let data = TestData::standard().held(SAMPLE_TIME, k.preview);
     let steps = run_length(&data, k.preview)?;
     let step = step_time(&k, &data, inputs, clock, options.budget)?;
@@ -98,8 +98,8 @@ pub fn run(options: &Options, clock: Clock, log: Log) -> Result<Table> {
     let rotary_loop = |k: &PreviewController, d: &HeldData| rotary_run(&rotary_gc, &model, d, Some(k)).map(|_| ());
     // A design that does not synthesise on this target is a row saying why.
     let rows = [
-        ("force control (§10.2)", measure_row(&force_control::setup()?, &force_inputs, &force_loop, options, clock)),
-        ("pre-processor (§10.3)", measure_row(&preprocessor::setup()?, &rotary_inputs, &rotary_loop, options, clock)),
+        ("force control (§10.2)", measure_row(&force_control::design()?, &force_inputs, &force_loop, options, clock)),
+        ("pre-processor (§10.3)", measure_row(&preprocessor::design()?, &rotary_inputs, &rotary_loop, options, clock)),
     ];
     let rows: Vec<Vec<String>> = rows
         .into_iter()

@@ -20,8 +20,8 @@
 //! returns K̄ in exactly that form. For N = 0, r(k−N) = r(k).
 
 use super::OuterWeight;
+use super::estimator::Estimator;
 use super::full_information::FullInformation;
-use super::output_feedback::Estimator;
 use crate::error::{Error, Result};
 use crate::linalg::{Lu, Matrix, eye, hstack, sub, vstack, zeros};
 use crate::lti::{StateSpace, TimeDomain};

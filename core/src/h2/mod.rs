@@ -6,27 +6,28 @@
 //! delay line is the sum (4.21), and the gains on the shift register are produced one
 //! block at a time. Memory is O(N·lr·(ng + m)).
 //!
-//! - [`full_information`]: Lemma 4.1, Lemma 4.2, Corollary 4.3.
-//! - [`output_feedback`]: Lemma 4.8, Lemma 4.9 and the feedforward case of §4.4
-//!   (no measurement y, Lemma 4.12).
-//! - [`controller`]: the low-order controller K̄ of (4.42) and its runnable form
-//!   (an IIR part of order ng + nr plus a ring-buffer FIR part, Fig. 4.1).
-//! - [`analysis`]: the optimal cost as a function of N, its limits N = 0 and N → ∞ and
-//!   γ%,imp (§4.5, eqs. 4.48–4.49 with the radical restored, docs/formulation.md).
-//! - [`recursion`]: the recursion (5.4) and the receding-horizon sequence Λ of (5.7), an
-//!   O(N³) oracle for tests.
+//! | file | items | thesis |
+//! |---|---|---|
+//! | `full_information.rs` | [`ControlRiccati`], [`FullInformation`] | Lemmas 4.1–4.2, Corollary 4.3 |
+//! | `estimator.rs` | [`Estimator`] | Lemma 4.8: the estimation DARE (4.38); with no y the open-loop covariance of w (§4.4, Lemma 4.12) |
+//! | `output_feedback.rs` | [`OutputFeedback`] | Lemma 4.9 and the estimation cost of §4.5 |
+//! | `controller.rs` | [`PreviewController`], [`ControllerRuntime`] | the low-order K̄ of (4.42) and its runnable form (IIR part of order ng + nr, ring-buffer FIR part, Fig. 4.1) |
+//! | `analysis.rs` | [`PreviewAnalysis`] | the cost against N, its limits N = 0 and N → ∞, γ%,imp (§4.5, eqs. 4.48–4.49 with the square root, docs/formulation.md) |
+//! | [`recursion`] | | the recursion (5.4) and the receding-horizon sequence Λ of (5.7), an O(N³) oracle for tests |
 
-pub mod analysis;
-pub mod controller;
-pub mod full_information;
-pub mod output_feedback;
+mod analysis;
+mod controller;
+mod estimator;
+mod full_information;
+mod output_feedback;
 pub mod recursion;
 mod sylvester;
 
 pub use analysis::PreviewAnalysis;
 pub use controller::{ControllerRuntime, PreviewController};
+pub use estimator::Estimator;
 pub use full_information::{ControlRiccati, FullInformation};
-pub use output_feedback::{Estimator, OutputFeedback};
+pub use output_feedback::OutputFeedback;
 
 use crate::error::{Assumption, Result};
 use crate::linalg::{Lu, Matrix};

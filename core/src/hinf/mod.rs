@@ -1,16 +1,20 @@
-//! Efficient H∞ preview synthesis (thesis chapters 6–7): the recursive reduction of the
-//! full-information DARE to a plant-sized one ([`reduction`], Lemmas 6.3–6.8), the
-//! full-information existence test and controller ([`full_information`], Lemmas
-//! 6.9–6.12, Algorithm 6.1), the lower bound γ_low ([`bounds`], Lemma 7.5) and the
-//! optimal-γ search with point-set failures stepped around ([`gamma`], §7.3), and output
-//! feedback with the low-order controller ([`output_feedback`], Algorithm 6.2, (6.79)).
+//! Efficient H∞ preview synthesis (thesis chapters 6–7).
+//!
+//! | file | holds | thesis |
+//! |---|---|---|
+//! | `reduction.rs` | the recursive reduction of the full-information DARE to a plant-sized one ([`Recursion`]) | Lemmas 6.3–6.8 |
+//! | `full_information.rs` | the full-information existence test and controller ([`existence`], [`gain`]) | Lemmas 6.9–6.12, Algorithm 6.1 |
+//! | `bounds.rs` | the lower bound γ_low ([`gamma_low`]) | Lemma 7.5 |
+//! | `gamma.rs` | designs at one γ and the optimal-γ search, point-set failures stepped around ([`hinf_output_feedback`], [`optimal_hinf_output_feedback`]) | §7.3 |
+//! | `output_feedback.rs` | output feedback and the low-order controller ([`output_feedback_existence`], [`low_order_controller`]) | Algorithm 6.2, (6.79) |
+//! | `balance.rs` | the state scaling of G the reduction runs on | |
 
-pub mod balance;
-pub mod bounds;
-pub mod full_information;
-pub mod gamma;
-pub mod output_feedback;
-pub mod reduction;
+mod balance;
+mod bounds;
+mod full_information;
+mod gamma;
+mod output_feedback;
+mod reduction;
 
 pub use bounds::{GammaLow, gamma_low};
 pub use full_information::{Existence, Failure, PreviewData, existence, gain, l_bar};

@@ -3,7 +3,7 @@
 //! while the existing PID holds the rotary motor.
 //!
 //! The generalised plant, built on Gc (inputs [IMotorl, IMotorr, θd], outputs
-//! [Ftl, Ftr, xl, xr]) of [`super::pid::closed_loop`]:
+//! [Ftl, Ftr, xl, xr]) of [`closed_loop`](super::closed_loop):
 //!
 //! ```text
 //! inputs  [r (2): demanded Ftl, Ftr;  w (8): wr = θd, wd (2), wy (5);  u (2): currents]
@@ -38,9 +38,9 @@
 //!
 //! N = 25 at Ts = 1 ms (§10.2.2: "sufficient to achieve γ%,prev = 100.0 %").
 
+use super::design::{RigDesign, transfer_function};
 use super::model::{RigModel, Signal};
 use super::pid::{RotaryPid, SAMPLE_TIME, closed_loop};
-use super::{PreviewSetup, transfer_function};
 use crate::error::Result;
 use crate::linalg::{Matrix, block, eye, from_row_slice, sub, zeros};
 use crate::lti::{StateSpace, TimeDomain, append};
@@ -102,7 +102,7 @@ impl ForceWeights {
 
 /// The unweighted generalised plant of the module documentation from Gc
 /// (inputs [IMotorl, IMotorr, θd], outputs [`GC_OUTPUTS`]).
-pub fn generalized_plant(gc: &StateSpace) -> Result<StateSpace> {
+pub fn generalised_plant(gc: &StateSpace) -> Result<StateSpace> {
     let n = gc.order();
     let cols = |m: &Matrix, c0: usize, nc: usize| sub(m, 0, c0, m.nrows(), nc);
     let rows = |m: &Matrix, r0: usize, nr: usize| sub(m, r0, 0, nr, m.ncols());
@@ -137,9 +137,9 @@ pub fn force_closed_loop() -> Result<StateSpace> {
 }
 
 /// The §10.2 design: plant, weights, N = 25, H2, output feedback.
-pub fn setup() -> Result<PreviewSetup> {
+pub fn design() -> Result<RigDesign> {
     let gc = force_closed_loop()?;
     let weights = ForceWeights::thesis()?;
     let wr = StateSpace::gain(eye(CHANNELS.r), TimeDomain::Discrete { ts: SAMPLE_TIME });
-    PreviewSetup::new(&generalized_plant(&gc)?, CHANNELS, Some(weights.wz()?), Some(weights.ww()?), wr, PREVIEW)
+    RigDesign::new(&generalised_plant(&gc)?, CHANNELS, Some(weights.wz()?), Some(weights.ww()?), wr, PREVIEW)
 }

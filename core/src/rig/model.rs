@@ -43,13 +43,13 @@
 
 use super::parameters::RigParameters;
 use crate::error::{Error, Result};
-use crate::linalg::Matrix;
 use crate::linalg::convert::from_nalgebra;
+use crate::linalg::{Matrix, max_abs, sub};
 use crate::lti::{DiscretisationMethod, StateSpace, TimeDomain};
 use nalgebra::{DMatrix, Matrix4, Matrix4x3, SMatrix};
 
 /// Number of states of the rig model.
-pub const ORDER: usize = 7;
+const ORDER: usize = 7;
 
 /// A named signal of the rig model: the sixteen unknowns of App. B.2's `solve` call and
 /// the three motor currents. Names are those of the MATLAB script (`"Ftl"`, `"xl"`,
@@ -421,4 +421,26 @@ fn first_order(
         b.set_row(4 + i, &(f.row(r) / m[(r, r)]));
     }
     (a, b)
+}
+
+/// Checks that `gc` is a closed loop Gc with inputs [IMotorl, IMotorr, θd] and `outputs`
+/// outputs, with no feed-through from the inputs to the first `fed_back` outputs: the
+/// 1 kHz runs read those at sample k before they compute the control of sample k.
+pub(super) fn check_plant(gc: &StateSpace, outputs: usize, fed_back: usize, what: &str) -> Result<()> {
+    if gc.inputs() != 3 || gc.outputs() != outputs {
+        return Err(Error::dimension(
+            what,
+            format!("3 inputs [IMotorl, IMotorr, θd] and {outputs} outputs"),
+            format!("{} inputs and {} outputs", gc.inputs(), gc.outputs()),
+            "build the plant with the scenario's closed_loop function (force_closed_loop or rotary_closed_loop)",
+        ));
+    }
+    if max_abs(&sub(&gc.d, 0, 0, fed_back, gc.inputs())) != 0.0 {
+        return Err(Error::input(
+            what,
+            "the outputs fed back have a direct feed-through from the inputs",
+            "use rig outputs that are positions or forces (no current or torque outputs)",
+        ));
+    }
+    Ok(())
 }

@@ -13,7 +13,7 @@
 //! The linear motors are not part of the design; in the runs they are driven open loop
 //! from the force demands and act on the rotary loop as disturbances (the curb strikes).
 
-use super::PreviewSetup;
+use super::design::RigDesign;
 use super::model::{RigModel, Signal};
 use super::pid::{RotaryPid, SAMPLE_TIME, closed_loop};
 use crate::error::Result;
@@ -36,7 +36,7 @@ pub fn rotary_closed_loop() -> Result<StateSpace> {
 }
 
 /// The unweighted plant of Fig. 10.11 from Gc: inputs [r, r̃], outputs [r − θs; IMotorrot].
-pub fn generalized_plant(gc: &StateSpace) -> Result<StateSpace> {
+pub fn generalised_plant(gc: &StateSpace) -> Result<StateSpace> {
     let n = gc.order();
     let demand = |m: &Matrix| sub(m, 0, 2, m.nrows(), 1);
     let b = block(&[&[&zeros(n, 1), &demand(&gc.b)]]);
@@ -49,10 +49,10 @@ pub fn generalized_plant(gc: &StateSpace) -> Result<StateSpace> {
 }
 
 /// The §10.3 design: Gc, Wz = diag(We, 1), Wr = 1, N = 25, H2 feedforward.
-pub fn setup() -> Result<PreviewSetup> {
+pub fn design() -> Result<RigDesign> {
     let gc = rotary_closed_loop()?;
     let domain = TimeDomain::Discrete { ts: SAMPLE_TIME };
     let wz = StateSpace::gain(from_row_slice(2, 2, &[ERROR_WEIGHT, 0.0, 0.0, 1.0]), domain);
     let wr = StateSpace::gain(from_row_slice(1, 1, &[1.0]), domain);
-    PreviewSetup::new(&generalized_plant(&gc)?, CHANNELS, Some(wz), None, wr, PREVIEW)
+    RigDesign::new(&generalised_plant(&gc)?, CHANNELS, Some(wz), None, wr, PREVIEW)
 }

@@ -9,7 +9,7 @@
 //! [`frozen_ripple_loop`] is the force loop with the gains frozen at given values, for the
 //! stability check at the corners of the ±10 % box.
 
-use super::simulation::check_plant;
+use super::model::check_plant;
 use crate::error::Result;
 use crate::h2::PreviewController;
 use crate::linalg::{block, from_row_slice, hstack, sub, vstack, zeros};

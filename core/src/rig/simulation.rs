@@ -14,13 +14,12 @@
 //! state directly rather than through a linear simulation for that reason.
 
 use super::force_control;
-use super::model::RigModel;
+use super::model::{RigModel, check_plant};
 use super::ripple::ForceRipple;
 use super::test_data::HeldData;
 use crate::error::{Error, Result};
 use crate::h2::{ControllerRuntime, PreviewController};
 use crate::linalg::convert::to_dmatrix;
-use crate::linalg::{max_abs, sub};
 use crate::lti::StateSpace;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
@@ -39,7 +38,7 @@ pub struct RunMetrics {
 
 /// A run: the overall metrics and, for the track rods, each side's.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Run {
+pub struct RunResult {
     #[serde(flatten)]
     pub overall: RunMetrics,
     /// Per-channel metrics (`left`, `right` for the track rods; empty for the rotary motor).
@@ -134,28 +133,6 @@ pub enum ForceControl<'a> {
     OpenLoop,
     /// The preview controller K̄ of §10.2.
     Preview(&'a PreviewController),
-}
-
-/// Checks that `gc` is a Gc with inputs [IMotorl, IMotorr, θd] and `outputs` outputs, and
-/// the timing assumption of the module documentation: no feed-through from the inputs to
-/// the first `fed_back` outputs, which are read before the control is computed.
-pub(super) fn check_plant(gc: &StateSpace, outputs: usize, fed_back: usize, what: &str) -> Result<()> {
-    if gc.inputs() != 3 || gc.outputs() != outputs {
-        return Err(Error::dimension(
-            what,
-            format!("3 inputs [IMotorl, IMotorr, θd] and {outputs} outputs"),
-            format!("{} inputs and {} outputs", gc.inputs(), gc.outputs()),
-            "build the plant with the scenario's closed_loop function (force_closed_loop or rotary_closed_loop)",
-        ));
-    }
-    if max_abs(&sub(&gc.d, 0, 0, fed_back, gc.inputs())) != 0.0 {
-        return Err(Error::input(
-            what,
-            "the outputs fed back have a direct feed-through from the inputs",
-            "use rig outputs that are positions or forces (no current or torque outputs)",
-        ));
-    }
-    Ok(())
 }
 
 /// What the force and rotary loops share: Gc stepped in time, the open-loop current per
@@ -266,7 +243,7 @@ pub fn force_run(
     data: &HeldData,
     control: ForceControl,
     ripple: Option<&ForceRipple>,
-) -> Result<Run> {
+) -> Result<RunResult> {
     let mut rig = ForceLoop::new(gc, model, control, ripple)?;
     let steps = run_length(data, rig.preview())?;
     let mut tallies = [Tally::default(); 2];
@@ -277,7 +254,7 @@ pub fn force_run(
             tally.current(s.current[side]);
         }
     }
-    Ok(Run {
+    Ok(RunResult {
         overall: Tally::merged(&tallies).metrics(),
         channels: BTreeMap::from([("left".into(), tallies[0].metrics()), ("right".into(), tallies[1].metrics())]),
     })
@@ -350,7 +327,7 @@ pub fn rotary_run(
     model: &RigModel,
     data: &HeldData,
     preprocessor: Option<&PreviewController>,
-) -> Result<Run> {
+) -> Result<RunResult> {
     let mut rig = RotaryLoop::new(gc, model, preprocessor)?;
     let steps = run_length(data, rig.preview())?;
     let mut tally = Tally::default();
@@ -359,7 +336,7 @@ pub fn rotary_run(
         tally.error((s.demand - s.angle).to_degrees());
         tally.current(s.current);
     }
-    Ok(Run { overall: tally.metrics(), channels: BTreeMap::new() })
+    Ok(RunResult { overall: tally.metrics(), channels: BTreeMap::new() })
 }
 
 /// Sample `k` and the value N ahead of it are in `data`.
