@@ -2,8 +2,8 @@
 //! on the simulation bicycle, started at v_max with zero roll; and the page preset.
 
 use preview_core::bicycle::Bicycle;
+use preview_core::bicycle::index;
 use preview_core::bicycle::scenarios::{Run, preset, run_with, scenario};
-use preview_core::bicycle::tyres::index;
 use preview_core::vehicle::design::GainSchedule;
 use preview_core::vehicle::linearise::{TrackingWeights, diag};
 use preview_core::vehicle::tracker::YawReference;

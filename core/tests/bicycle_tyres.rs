@@ -4,8 +4,8 @@
 
 use faer::c64;
 use nalgebra::{DVector, Matrix2, SMatrix, Vector2, Vector4};
-use preview_core::bicycle::tyres::{STATES, index};
 use preview_core::bicycle::{Bicycle, BicycleParameters, ParameterSet, TyreModel, WhippleMatrices};
+use preview_core::bicycle::{STATES, index};
 use preview_core::linalg::convert::from_nalgebra;
 use preview_core::linalg::eigenvalues;
 use preview_core::vehicle::{VehicleModel, numerical_jacobians};

@@ -1,24 +1,24 @@
 //! The bicycle of thesis §9.9 and Appendix C.
 //!
-//! - [`parameters`]: Table C.1 — the 25 benchmark parameters of Meijaard et al. (2007)
+//! - `parameters.rs` ([`BicycleParameters`], [`WhippleParameters`]): Table C.1 — the 25 benchmark parameters of Meijaard et al. (2007)
 //!   and the six tyre parameters of (C.1)–(C.2).
-//! - [`whipple`]: the linearised Whipple model M q̈ + v C1 q̇ + (g K0 + v² K2) q = f with
+//! - `whipple.rs` ([`WhippleMatrices`]): the linearised Whipple model M q̈ + v C1 q̇ + (g K0 + v² K2) q = f with
 //!   rigid non-slipping wheels, its eigenvalues and self-stable speed range.
-//! - [`tyres`]: the App. C extension with side-slipping, relaxing tyres: state
+//! - `tyres.rs` ([`TyreModel`]): the App. C extension with side-slipping, relaxing tyres: state
 //!   x_b = [δ, δ̇, φ̇, φ, v_f, v_l, ρ, F_r, F_f], inputs [T_d, T_δ, T_φ].
-//! - [`nonlinear`]: the simulation model as a vehicle of the class (9.3)–(9.5).
+//! - `nonlinear.rs` ([`Bicycle`]): the simulation model as a vehicle of the class (9.3)–(9.5).
 //! - [`scenarios`]: the closed-loop manoeuvres of Figs. 9.9–9.11.
 
-pub mod nonlinear;
-pub mod parameters;
+mod nonlinear;
+mod parameters;
 pub mod scenarios;
-pub mod tyres;
-pub mod whipple;
+mod tyres;
+mod whipple;
 
-pub use nonlinear::Bicycle;
-pub use parameters::{BicycleParameters, WhippleParameters};
-pub use tyres::TyreModel;
-pub use whipple::WhippleMatrices;
+pub use nonlinear::{Bicycle, check_speed};
+pub use parameters::{BicycleParameters, Body, Tyre, Wheel, WhippleParameters};
+pub use tyres::{INPUTS, Input, STATES, State, TyreModel, index};
+pub use whipple::{MassMoments, WhippleMatrices};
 
 use crate::error::Result;
 use crate::linalg::convert::from_nalgebra;

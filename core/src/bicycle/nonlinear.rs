@@ -143,7 +143,7 @@ fn fixed<const N: usize>(v: &DVector<f64>, what: &str) -> Result<nalgebra::SVect
             format!("bicycle {what}"),
             format!("{N} entries"),
             format!("{}", v.len()),
-            "pass x_b and u in the order of bicycle::tyres::index",
+            "pass x_b and u in the order of bicycle::index",
         ))
     }
 }
