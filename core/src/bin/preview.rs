@@ -1,4 +1,4 @@
-//! The `preview` command line (DESIGN §5): `preview synth DESIGN.json` prints one JSON
+//! The `preview` command line (docs/cli.md): `preview synth design.json` prints one JSON
 //! object with the synthesised controller and its norms. Bad input gives one line on
 //! stderr naming the field and the fix, and exit status 2.
 
@@ -11,9 +11,9 @@ const USAGE: &str = "\
 preview — discrete-time optimal preview controller synthesis (H2 and H∞)
 
 Usage:
-  preview synth DESIGN.json   synthesise the design in DESIGN.json and print the result as JSON
+  preview synth design.json   synthesise the design in design.json and print the result as JSON
   preview synth -             read the design from standard input
-  preview plant DESIGN.json   print the generalised plant the design builds, as a design in the
+  preview plant design.json   print the generalised plant the design builds, as a design in the
                               \"plant\" + \"weights\" form (a \"setup\" written out; `-` for stdin)
   preview scenario NAME       run a worked example of the thesis in closed loop and print its results as JSON:
                                 rig-force              §10.2 track-rod force control (Table 10.5)
@@ -21,7 +21,7 @@ Usage:
                                 bicycle-chicane        §9.9 chicane (Fig. 9.9)
                                 bicycle-curvature      §9.9 rising-and-falling curvature (Fig. 9.10)
                                 bicycle-tight-chicane  §9.9 tighter chicane, φ_max = 30° (Fig. 9.11)
-  preview export --lang c|python|matlab DESIGN.json [--out DIR] [--name NAME]
+  preview export --lang c|python|matlab design.json [--out DIR] [--name NAME]
                               synthesise the design and write its controller as C (NAME.h, NAME.c), Python
                               (NAME.py) or Octave/MATLAB (NAME.m) code, with NAME_vectors.txt, into DIR
                               (default: the current directory; NAME default preview_controller)
@@ -33,7 +33,7 @@ Usage:
   preview --help              print this help
   preview --version           print the version
 
-DESIGN.json:
+design.json:
   { \"Ts\": 0.001,
     \"plant\": { \"A\": [[..]], \"B\": [[..]], \"C\": [[..]], \"D\": [[..]],
                \"inputs\": {\"r\": 1, \"w\": 1, \"u\": 1}, \"outputs\": {\"z\": 2, \"y\": 1} },
@@ -90,7 +90,7 @@ fn run(args: &[String]) -> Result<String, String> {
         ["--version" | "-V"] => Ok(format!("preview {}", env!("CARGO_PKG_VERSION"))),
         ["synth", path] => synth(path),
         ["plant", path] => plant(path),
-        ["plant"] => Err("plant: missing the design file; run `preview plant DESIGN.json` (or `-` for stdin)".into()),
+        ["plant"] => Err("plant: missing the design file; run `preview plant design.json` (or `-` for stdin)".into()),
         ["scenario", name] => scenario(name),
         ["export", rest @ ..] => export(rest),
         ["scenario"] => Err(format!(
@@ -105,10 +105,10 @@ fn run(args: &[String]) -> Result<String, String> {
             "bicycle: run `preview bicycle linearize --speed V`, `preview bicycle basu-mandal` or `preview bicycle coast --speed V --roll DEG`"
                 .into(),
         ),
-        ["synth"] => Err("synth: missing the design file; run `preview synth DESIGN.json` (or `-` for stdin)".into()),
-        [] => Err("missing a command; run `preview synth DESIGN.json`, or `preview --help`".into()),
+        ["synth"] => Err("synth: missing the design file; run `preview synth design.json` (or `-` for stdin)".into()),
+        [] => Err("missing a command; run `preview synth design.json`, or `preview --help`".into()),
         [command, ..] => Err(format!(
-            "unknown command or arguments starting at \"{command}\"; run `preview synth DESIGN.json`, or `preview --help`"
+            "unknown command or arguments starting at \"{command}\"; run `preview synth design.json`, or `preview --help`"
         )),
     }
 }
@@ -129,11 +129,11 @@ fn plant(path: &str) -> Result<String, String> {
     serde_json::to_string_pretty(&design.general_form()).map_err(|e| format!("could not write the plant as JSON ({e})"))
 }
 
-/// `preview export --lang L DESIGN.json [--out DIR] [--name NAME]`: synthesise, write
+/// `preview export --lang L design.json [--out DIR] [--name NAME]`: synthesise, write
 /// the files (all or none), print their paths.
 fn export(args: &[&str]) -> Result<String, String> {
     use preview_core::export::{DEFAULT_NAME, Language, export, write::write_all};
-    const HOW: &str = "run `preview export --lang c|python|matlab DESIGN.json [--out DIR] [--name NAME]`";
+    const HOW: &str = "run `preview export --lang c|python|matlab design.json [--out DIR] [--name NAME]`";
     let (mut lang, mut out, mut name, mut path) = (None, ".", DEFAULT_NAME, None);
     let mut it = args.iter();
     while let Some(&arg) = it.next() {

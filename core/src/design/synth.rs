@@ -1,7 +1,11 @@
-//! `preview synth`: from a [`Design`] to its [`SynthesisResult`] (DESIGN §5).
+//! `preview synth`: from a [`Design`] to its [`SynthesisResult`] (docs/cli.md).
 //!
+<<<<<<< HEAD
 //! `"method": "efficient"` prints the [`Synthesis`] of [`super::pipeline`] (the page
 //! and the rig run the same one). `"method": "brute-force"` assembles the augmented plant P of DESIGN §1 and runs the
+=======
+//! `"method": "brute-force"` assembles the augmented plant P of docs/formulation.md and runs the
+>>>>>>> house
 //! generalised regulator of [`crate::regulator`] on it (thesis §4.2.1, §4.3.1, §6.2.1,
 //! §6.3.1). The efficient route runs the H2 synthesis of chapter 4 ([`crate::h2`]:
 //! plant-sized Riccati equations, the low-order controller K̄ of (4.42) and the cost
@@ -42,7 +46,7 @@ fn regulator_plant(problem: &PreviewProblem) -> Result<(GeneralizedPlant, Augmen
     Ok((p.generalized_plant()?, p.dims))
 }
 
-/// The block sizes of the augmented plant of `problem` (DESIGN §1), without forming it.
+/// The block sizes of the augmented plant of `problem` (docs/formulation.md), without forming it.
 fn preview_dims(problem: &PreviewProblem) -> AugmentedDims {
     let ch = problem.channels;
     AugmentedDims {

@@ -13,7 +13,7 @@
 //! The linear motors are not part of the design; in the runs they are driven open loop
 //! from the force demands and act on the rotary loop as disturbances (the curb strikes).
 
-use super::PreviewSetup;
+use super::design::RigDesign;
 use super::model::{RigModel, Signal};
 use super::pid::{RotaryPid, SAMPLE_TIME, closed_loop};
 use crate::error::Result;
@@ -53,13 +53,13 @@ pub fn preprocessing(gc: &StateSpace) -> Preprocessing {
 }
 
 /// The unweighted plant of Fig. 10.11 from Gc: inputs [r, r̃], outputs [r − θs; IMotorrot].
-pub fn generalized_plant(gc: &StateSpace) -> Result<StateSpace> {
+pub fn generalised_plant(gc: &StateSpace) -> Result<StateSpace> {
     Ok(preprocessing(gc).generalised("rig pre-processor")?.plant)
 }
 
 /// The §10.3 design: Gc, Wz = diag(We, 1), Wr = 1, N = 25, H2 feedforward.
-pub fn setup() -> Result<PreviewSetup> {
+pub fn design() -> Result<RigDesign> {
     let s = preprocessing(&rotary_closed_loop()?).generalised("rig pre-processor")?;
     let wr = s.weights.wr.unwrap_or_else(|| scalar_gain(1.0, 1, s.plant.domain));
-    PreviewSetup::new(&s.plant, s.channels, s.weights.wz, None, wr, PREVIEW)
+    RigDesign::new(&s.plant, s.channels, s.weights.wz, None, wr, PREVIEW)
 }

@@ -21,6 +21,7 @@ pub mod rig;
 pub mod series;
 pub mod simulation;
 pub mod step;
+pub mod trace;
 
 pub use series::Series;
 

@@ -11,14 +11,12 @@
 use crate::design::{Design, Information, Norm};
 use crate::error::{Error, Result};
 use crate::preview::Channels;
-use crate::rig::pid::SAMPLE_TIME;
-use crate::rig::ripple::ForceRipple;
-use crate::rig::scenario::{RigLoop, RigSimulation};
-use crate::rig::simulation::{ForceControl, ForceLoop, RotaryLoop, run_length};
-use crate::rig::test_data::HeldData;
-use crate::rig::{PreviewSetup, RigModel, force_control, preprocessor};
+use crate::rig::{
+    ForceControl, ForceLoop, ForceRipple, HeldData, RigDesign, RigLoop, RigModel, RigSimulation, RotaryLoop,
+    SAMPLE_TIME, force_control, preprocessor, run_length,
+};
 
-use super::simulation::{Trace, TraceLabels};
+use super::trace::{Trace, TraceLabels};
 
 /// The rig loop being played.
 enum Loop {
@@ -85,7 +83,7 @@ impl RigRun {
     /// Synthesises the design's controller and prepares the run over the spec's data.
     pub fn new(design: &Design, spec: &RigSimulation) -> Result<Self> {
         check_design(design, spec)?;
-        let k = PreviewSetup { design: design.clone() }.synthesize()?.controller;
+        let k = RigDesign { design: design.clone() }.synthesise()?.controller;
         let model = RigModel::thesis();
         let data = spec.data(k.preview)?;
         let rig = match spec.rig {

@@ -29,7 +29,7 @@ fn rig_pre_processor_is_an_instance_of_the_general_setup() {
     for (found, want) in [(&general.plant.b, &hand.b), (&general.plant.c, &hand.c), (&general.plant.d, &hand.d)] {
         assert_eq!(found, want);
     }
-    let rig = preprocessor::setup().unwrap().synthesize().unwrap();
+    let rig = preprocessor::design().unwrap().synthesise().unwrap();
     let problem = general.problem(preprocessor::PREVIEW).unwrap();
     let ours = h2::synthesize(&problem, Information::Output).unwrap();
     assert!(rel(ours.norm, rig.h2.norm) < 1e-12, "{} vs {}", ours.norm, rig.h2.norm);
