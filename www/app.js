@@ -8,7 +8,7 @@ import init, {
 } from './pkg/preview_wasm.js';
 import { LatestOnly } from './latest.js';
 import { WorkerClient } from './worker-client.js';
-import { clone, loadSaved, parseDesign, save } from './state.js';
+import { browserStorage, checkSaved, clone, loadSaved, parseDesign, save } from './state.js';
 import {
   EXAMPLES, WEIGHTS, GammaScale, domainFromEditor, domainToEditor, fieldTarget, forCompute, plantFromEditor,
   plantToEditor, roundGamma, stepsFromEditor, stepsToEditor, weightFromEditor, weightToEditor,
@@ -408,7 +408,7 @@ function scheduleSave() {
 }
 function saveNow() {
   clearTimeout(saveTimer);
-  if (design) save({ preset: presetId, edited, design }, { history, location, storage: localStorage });
+  if (design) save({ preset: presetId, edited, design }, { history, location, storage: browserStorage() });
 }
 addEventListener('pagehide', saveNow);
 
@@ -574,15 +574,21 @@ try {
   throw e;
 }
 
+// The link and the stored design are untrusted input: whatever they hold, the page
+// opens (a message says what could not be read) with the first preset at worst.
 const problems = [];
-const saved = loadSaved(location, localStorage, problems);
-if (saved && saved.design?.design) {
-  presetId = saved.design.preset ?? null;
-  describePreset();
-  markEdited(saved.design.edited === true);
-  writeControls(saved.design.design);
-  submit(saved.design.design);
-} else {
-  choosePreset(presets.find((p) => p.preset)?.id);
+let saved = loadSaved(location, browserStorage(), problems, checkSaved);
+if (saved) {
+  try {
+    presetId = presets.some((p) => p.id === saved.design.preset) ? saved.design.preset : null;
+    describePreset();
+    markEdited(saved.design.edited);
+    writeControls(saved.design.design);
+    submit(saved.design.design);
+  } catch (e) {
+    problems.push(`the ${saved.source === 'link' ? 'link' : 'design kept in this browser'} could not be opened (${e.message})`);
+    saved = null;
+  }
 }
+if (!saved) choosePreset(presets.find((p) => p.preset)?.id);
 if (problems.length) status(`${problems.join('; ')}: opened ${saved ? 'the stored design' : 'a preset'} instead`);

@@ -17,8 +17,18 @@ export function toBase64Url(text) {
   return btoa(binary).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
 }
 
+/**
+ * The longest design code or stored design read (characters): the presets' designs are
+ * at most a few kB and a hand-made plant rarely more; anything far longer is not one of
+ * ours, and parsing it would only stall the page.
+ */
+export const MAX_SAVED_LENGTH = 1_000_000;
+
 /** The inverse of `toBase64Url`; throws an Error naming the problem. */
 export function fromBase64Url(code) {
+  if (code.length > MAX_SAVED_LENGTH) {
+    throw new Error(`the link is damaged: its design code is ${code.length} characters long, far more than a design needs`);
+  }
   if (!/^[A-Za-z0-9_-]*$/.test(code)) {
     throw new Error('the link is damaged: its design code has characters base64url does not use');
   }
@@ -56,6 +66,9 @@ export function designFromHash(hash) {
 
 /** A design from JSON text; throws an Error naming `source` and the problem. */
 export function parseDesign(text, source) {
+  if (typeof text !== 'string' || text.length > MAX_SAVED_LENGTH) {
+    throw new Error(`${source} is not a design: it is ${typeof text === 'string' ? `${text.length} characters long` : typeof text}`);
+  }
   let value;
   try {
     value = JSON.parse(text);
@@ -69,14 +82,43 @@ export function parseDesign(text, source) {
   return value;
 }
 
+/** Whether `v` is a JSON object (not null, not an array). */
+const isObject = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);
+
+/**
+ * What `save` keeps, `{ preset, edited, design }`, checked as untrusted input: `design`
+ * an object, `preset` a short name or null, `edited` a boolean. Throws an Error naming
+ * `source` when it is not that shape.
+ */
+export function checkSaved(value, source) {
+  if (!isObject(value.design)) {
+    throw new Error(`${source} holds no design (its "design" is ${Array.isArray(value.design) ? 'an array' : typeof value.design})`);
+  }
+  const preset = typeof value.preset === 'string' && /^[\w.-]{1,64}$/.test(value.preset) ? value.preset : null;
+  return { preset, edited: value.edited === true, design: value.design };
+}
+
+/**
+ * The page's local storage, or null where the browser refuses it (reading
+ * `window.localStorage` itself throws when storage is switched off).
+ */
+export function browserStorage() {
+  try {
+    return globalThis.localStorage ?? null;
+  } catch {
+    return null;
+  }
+}
+
 /**
  * The design to start with: the link's, else the stored one, else null. `problems`
- * collects messages for a link or a stored design that could not be read.
+ * collects messages for a link or a stored design that could not be read; `check(value,
+ * source)` returns the value to use or throws (the page passes `checkSaved`).
  */
-export function loadSaved(location, storage, problems = []) {
+export function loadSaved(location, storage, problems = [], check = (value) => value) {
   try {
-    const fromLink = designFromHash(location.hash);
-    if (fromLink) return { design: fromLink, source: 'link' };
+    const fromLink = designFromHash(String(location.hash ?? ''));
+    if (fromLink) return { design: check(fromLink, 'the link'), source: 'link' };
   } catch (e) {
     problems.push(e.message);
   }
@@ -87,8 +129,9 @@ export function loadSaved(location, storage, problems = []) {
     // Storage can be switched off by the browser; the page works without it.
   }
   if (stored) {
+    const source = 'the design kept in this browser';
     try {
-      return { design: parseDesign(stored, 'the design kept in this browser'), source: 'storage' };
+      return { design: check(parseDesign(stored, source), source), source: 'storage' };
     } catch (e) {
       problems.push(e.message);
     }

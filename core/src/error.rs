@@ -9,6 +9,13 @@ use std::fmt;
 /// Result alias used throughout the crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// A number for a message, short: as written between 10⁻³ and 10⁶ (`0.25`, `30`,
+/// `3.7`), else in scientific notation with the fewest digits that give it back exactly
+/// (`1e-300`, `1.8e308`), never a 300-digit decimal.
+pub fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-3..1e6).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
+}
+
 /// The standard assumptions of the generalised regulator (thesis §6.2.1, §6.3.1, and
 /// their H2 counterparts in §4.2.1, §4.3.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -166,7 +173,7 @@ pub enum Error {
     Riccati { equation: String, failure: RiccatiFailure },
 
     /// The requested H∞ level is below what any controller achieves.
-    #[error("γ = {gamma} is not achievable: {detail}; choose γ above {}", achievable.map_or_else(|| "the optimum (use \"gamma\": null to compute it)".to_string(), |g| format!("{g:.6} (the optimum)")))]
+    #[error("γ = {} is not achievable: {detail}; choose γ above {}", short(*gamma), achievable.map_or_else(|| "the optimum (use \"gamma\": null to compute it)".to_string(), |g| format!("{} (the optimum)", short_up(g))))]
     GammaTooLow { gamma: f64, achievable: Option<f64>, detail: String },
 
     /// The problem would need more memory or time than is sensible.
@@ -174,8 +181,21 @@ pub enum Error {
     TooLarge { what: String, detail: String, fix: String },
 
     /// A numerical routine (eigenvalues, SVD, …) failed to converge.
-    #[error("numerical failure in {what}: {detail}")]
+    #[error(
+        "{what} could not be computed in floating point ({detail}); extreme or badly scaled entries are the usual cause: rescale the plant and weights so that their entries are nearer 1"
+    )]
     Numerical { what: String, detail: String },
+}
+
+/// `x` rounded up to seven significant digits, so that a level printed as "choose γ
+/// above" is itself achievable when `x` is.
+fn short_up(x: f64) -> String {
+    if !(x.is_finite() && x > 0.0) {
+        return short(x);
+    }
+    let scale = 10f64.powi(6 - x.log10().floor() as i32);
+    let up = (x * scale).ceil() / scale;
+    short(if up.is_finite() && up >= x { up } else { x })
 }
 
 impl Error {
@@ -207,5 +227,23 @@ impl Error {
     /// A numerical routine that did not converge.
     pub fn numerical(what: impl Into<String>, detail: impl Into<String>) -> Self {
         Error::Numerical { what: what.into(), detail: detail.into() }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(short(0.25), "0.25");
+        assert_eq!(short(30.0), "30");
+        assert_eq!(short(-0.0), "-0");
+        assert_eq!(short(1e-300), "1e-300");
+        assert_eq!(short(1.7e308), "1.7e308");
+        assert_eq!(short(5e-324), "5e-324");
+        assert_eq!(short(1e7), "1e7");
+        let e = Error::GammaTooLow { gamma: 1e-300, achievable: Some(1.0 / 3.0), detail: "x".into() }.to_string();
+        assert!(e.starts_with("γ = 1e-300 is not achievable") && e.contains("above 0.3333334 (the optimum)"), "{e}");
     }
 }

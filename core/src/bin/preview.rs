@@ -129,8 +129,17 @@ fn bicycle_linearize(speed: &str, set: &str) -> Result<String, String> {
             ));
         }
     };
-    let result = linearize(v, set).map_err(|e| e.to_string())?;
-    serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))
+    let at = || format!("--speed: at {} m/s", preview_core::error::short(v));
+    let result = linearize(v, set).map_err(|e| format!("{} the linearisation fails ({e})", at()))?;
+    let text = serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))?;
+    // serde_json writes a NaN or infinite number as null: an overflow in the v² terms.
+    if text.contains("null") {
+        return Err(format!(
+            "{} the linearisation overflows (its matrices grow with v²); give the speed of a ridden bicycle, e.g. --speed 5",
+            at()
+        ));
+    }
+    Ok(text)
 }
 
 /// The design text from a file, or from stdin for `-`.

@@ -14,15 +14,19 @@
 //! Instead of `"plant"` and `"weights"` a design may give a `"setup"`: a tracking or
 //! disturbance-rejection problem stated by its plant and weights ([`setup`]).
 
+mod budget;
+mod json;
 mod output;
 mod parse;
+mod range;
 pub mod setup;
 mod synth;
 
+pub use budget::{Budget, Cost, estimate};
 pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, SignalBlock, SynthesisResult};
 pub use synth::synthesize;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, short};
 use crate::linalg::{Matrix, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::preview::{Channels, PreviewProblem, Weights};
@@ -35,6 +39,13 @@ pub type Rows = Vec<Vec<f64>>;
 
 /// The largest preview length a design may ask for (10⁶ samples).
 pub const MAX_PREVIEW: u64 = 1_000_000;
+
+/// The sample times a design may use, in seconds (a picosecond to 30 000 years): the
+/// discretisation divides by Ts, and the plant's poles must stay inside the doubles.
+const SAMPLE_TIMES: (f64, f64) = (1e-12, 1e12);
+
+/// The largest level γ a design may ask for: γ² stays far inside the doubles.
+const LARGEST_GAMMA: f64 = 1e75;
 
 /// A preview design (DESIGN §5).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -151,15 +162,10 @@ const SS_KEYS: [&str; 4] = ["A", "B", "C", "D"];
 impl Design {
     /// Parses and checks a design. Malformed JSON is reported with its line and column;
     /// every other error names the JSON field.
+    /// A key given twice in one object is an error naming it; a leading byte-order mark
+    /// is skipped.
     pub fn from_json(text: &str) -> Result<Design> {
-        let value: Value = serde_json::from_str(text).map_err(|e| {
-            Error::input(
-                "design",
-                format!("is not valid JSON ({e})"),
-                "fix the JSON at that line and column (quotes around keys, commas between entries, no trailing commas, numbers within ±1.8e308)",
-            )
-        })?;
-        Design::from_value(&value)
+        Design::from_value(&json::parse(text)?)
     }
 
     /// Reads a design from a parsed JSON value (see [`Design::from_json`]).
@@ -169,7 +175,19 @@ impl Design {
         if ts <= 0.0 {
             return Err(Error::input(
                 "Ts",
-                format!("{ts} is not positive"),
+                format!("{} is not positive", short(ts)),
+                "give the sample time in seconds, e.g. 0.001",
+            ));
+        }
+        if !(SAMPLE_TIMES.0..=SAMPLE_TIMES.1).contains(&ts) {
+            return Err(Error::input(
+                "Ts",
+                format!(
+                    "{} s is outside the sample times a design can use ({} s to {} s): discretisation divides by it and the plant's poles would overflow or vanish",
+                    short(ts),
+                    short(SAMPLE_TIMES.0),
+                    short(SAMPLE_TIMES.1)
+                ),
                 "give the sample time in seconds, e.g. 0.001",
             ));
         }
@@ -230,8 +248,11 @@ impl Design {
     }
 
     /// As [`Design::to_problem`] with another preview length (e.g. N = 0 for the
-    /// zero-preview reference cost).
+    /// zero-preview reference cost). Entries whose products would overflow are refused
+    /// by name, and so is a synthesis that would not fit [`Budget::DEFAULT`].
     pub fn to_problem_with_preview(&self, preview: usize) -> Result<PreviewProblem> {
+        range::check_design(self)?;
+        budget::estimate_with_preview(self, preview).within(&Budget::DEFAULT)?;
         let ch = self.channels();
         ch.validate()?;
         let domain = self.domain();
@@ -348,8 +369,21 @@ fn read_gamma(v: &Value, norm: Norm) -> Result<f64> {
     if gamma <= 0.0 {
         return Err(Error::input(
             "gamma",
-            format!("{gamma} is not positive"),
+            format!("{} is not positive", short(gamma)),
             "give a positive H∞ level, or null for the optimum",
+        ));
+    }
+    if gamma > LARGEST_GAMMA {
+        return Err(Error::input(
+            "gamma",
+            format!(
+                "{} is too large: γ² enters the Riccati equations (R = D'D − γ²I) and products with it overflow",
+                short(gamma)
+            ),
+            format!(
+                "give a level of at most {} (the central controller at so high a level is practically the H2 one: \"norm\": \"h2\")",
+                short(LARGEST_GAMMA)
+            ),
         ));
     }
     Ok(gamma)
@@ -359,7 +393,7 @@ impl<'de> Deserialize<'de> for Design {
     /// Deserialises through [`Design::from_value`], so every format (JSON text, a
     /// JavaScript object via serde-wasm-bindgen) gets the same checks and messages.
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
-        let value = Value::deserialize(deserializer)?;
+        let value = json::from_deserializer(deserializer)?;
         Design::from_value(&value).map_err(serde::de::Error::custom)
     }
 }

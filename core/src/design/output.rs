@@ -25,6 +25,38 @@ pub struct SynthesisResult {
     pub notes: Vec<String>,
 }
 
+impl SynthesisResult {
+    /// An error naming the first number of the result that is not finite (JSON would
+    /// print it as `null`): the answer is refused rather than printed with a NaN.
+    pub fn check_finite(&self) -> crate::Result<()> {
+        let rows = |m: &Rows| m.iter().flatten().all(|x| x.is_finite());
+        let mut numbers = vec![("closed_loop_norm", self.closed_loop_norm)];
+        if let Some(h2) = &self.h2 {
+            numbers.push(("h2.zero_preview", h2.zero_preview));
+            numbers.extend(h2.infinite_preview.map(|x| ("h2.infinite_preview", x)));
+            numbers.extend(h2.gamma_imp_percent.map(|x| ("h2.gamma_imp_percent", x)));
+        }
+        if let Some(h) = &self.hinf {
+            numbers.push(("hinf.gamma", h.gamma));
+            numbers.extend(h.gamma_low.map(|x| ("hinf.gamma_low", x)));
+        }
+        let controller = match &self.controller {
+            Controller::FullInformation { d, .. } => rows(d),
+            Controller::OutputFeedback { a, b, c, d, .. } => rows(a) && rows(b) && rows(c) && rows(d),
+        };
+        let bad = numbers.iter().find(|(_, x)| !x.is_finite()).map(|(name, _)| *name);
+        match bad.or((!controller).then_some("controller")) {
+            None => Ok(()),
+            Some(name) => Err(crate::Error::numerical(
+                "the synthesis",
+                format!(
+                    "{name} came out infinite or NaN: an intermediate product overflowed or a near-singular matrix was inverted; rescale the plant and weights so that their entries and the achievable norm are closer to 1"
+                ),
+            )),
+        }
+    }
+}
+
 /// The H2 cost for N = 0, for N → ∞, and the share of the possible reduction that N
 /// achieves (§4.5, eqs. (4.48), (4.49); DESIGN §3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

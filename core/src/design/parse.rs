@@ -1,7 +1,7 @@
 //! Reading a JSON value field by field, so that every error names the JSON path of the
 //! offending field (`plant.B`, `weights.Wr.A[1][0]`) and says what to write instead.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, short};
 use serde_json::{Map, Value};
 
 /// A JSON object at `path` whose keys have been checked against the allowed set.
@@ -10,9 +10,24 @@ pub(super) struct Object<'a> {
     path: String,
 }
 
-/// `parent.key`, or `key` at the top level.
+/// `parent.key`, or `key` at the top level (a very long key is cut, see [`quote`]).
 pub(super) fn join(parent: &str, key: &str) -> String {
-    if parent.is_empty() { key.to_string() } else { format!("{parent}.{key}") }
+    let key = quote(key);
+    if parent.is_empty() { key } else { format!("{parent}.{key}") }
+}
+
+/// The most characters of the user's own text a message quotes.
+const QUOTE_LIMIT: usize = 80;
+
+/// `text` for a message: whole when it is short, else its first characters and how
+/// many more there are (a 10 MB string must not become a 10 MB error line).
+pub(super) fn quote(text: &str) -> String {
+    let mut chars = text.chars();
+    let head: String = chars.by_ref().take(QUOTE_LIMIT).collect();
+    match chars.count() {
+        0 => head,
+        more => format!("{head}… ({more} more characters)"),
+    }
 }
 
 /// What kind of JSON value `v` is, for messages.
@@ -20,8 +35,8 @@ fn kind(v: &Value) -> String {
     match v {
         Value::Null => "null".into(),
         Value::Bool(b) => format!("the boolean {b}"),
-        Value::Number(n) => format!("the number {n}"),
-        Value::String(s) => format!("the string \"{}\"", s.chars().take(40).collect::<String>()),
+        Value::Number(n) => format!("the number {}", n.as_f64().map_or_else(|| n.to_string(), short)),
+        Value::String(s) => format!("the string \"{}\"", quote(s)),
         Value::Array(_) => "an array".into(),
         Value::Object(_) => "an object".into(),
     }
@@ -48,6 +63,9 @@ fn edit_distance(a: &str, b: &str) -> usize {
 
 /// The allowed name closest to `given`, if it is close enough to be a likely typo.
 fn closest<'b>(given: &str, allowed: &[&'b str]) -> Option<&'b str> {
+    if given.len() > 2 * QUOTE_LIMIT {
+        return None;
+    }
     allowed
         .iter()
         .map(|a| (edit_distance(given, a), *a))
@@ -114,22 +132,24 @@ pub(super) fn number(v: &Value, path: &str) -> Result<f64> {
     })
 }
 
-/// `v` as a non-negative whole number at most `max`.
+/// `v` as a non-negative whole number at most `max`. A whole number may be written as
+/// any JSON number with that value: `30`, `30.0`, `3e1`, `-0`.
 pub(super) fn count(v: &Value, path: &str, max: u64) -> Result<usize> {
+    let too_large =
+        |n: &str| Error::input(path, format!("{n} is larger than the supported {max}"), format!("use at most {max}"));
     if let Some(n) = v.as_u64() {
         if n > max {
-            return Err(Error::input(
-                path,
-                format!("{n} is larger than the supported {max}"),
-                format!("use at most {max}"),
-            ));
+            return Err(too_large(&n.to_string()));
         }
         return usize::try_from(n)
             .map_err(|_| Error::input(path, format!("{n} is too large for this machine"), "use a smaller value"));
     }
     let problem = match v.as_f64() {
-        Some(x) if x < 0.0 => format!("{x} is negative"),
-        Some(x) => format!("{x} is not a whole number"),
+        // Every whole f64 up to `max` (≤ 2⁵³ here) is exactly that integer.
+        Some(x) if x.fract() == 0.0 && x >= 0.0 && x <= max as f64 => return Ok(x.abs() as usize),
+        Some(x) if x.fract() == 0.0 && x > 0.0 => return Err(too_large(&short(x))),
+        Some(x) if x < 0.0 => format!("{} is negative", short(x)),
+        Some(x) => format!("{} is not a whole number", short(x)),
         None => format!("expected a whole number, found {}", kind(v)),
     };
     Err(Error::input(path, problem, "give a whole number ≥ 0, e.g. 30"))
@@ -140,11 +160,9 @@ pub(super) fn choice<'b>(v: &Value, path: &str, allowed: &[&'b str]) -> Result<&
     let given = v
         .as_str()
         .ok_or_else(|| Error::input(path, format!("expected a string, found {}", kind(v)), suggestion("", allowed)))?;
-    allowed
-        .iter()
-        .find(|a| **a == given)
-        .copied()
-        .ok_or_else(|| Error::input(path, format!("\"{given}\" is not a valid choice"), suggestion(given, allowed)))
+    allowed.iter().find(|a| **a == given).copied().ok_or_else(|| {
+        Error::input(path, format!("\"{}\" is not a valid choice", quote(given)), suggestion(given, allowed))
+    })
 }
 
 /// `v` as a matrix written as an array of rows of numbers (`[]` for an empty matrix,
@@ -210,6 +228,33 @@ mod tests {
         assert_eq!(choice(&json!("h2"), "norm", &["h2", "hinf"]).unwrap(), "h2");
         let err = choice(&json!("H2"), "norm", &["h2", "hinf"]).unwrap_err().to_string();
         assert!(err.contains("did you mean \"h2\""), "{err}");
+    }
+
+    #[test]
+    fn a_whole_number_may_be_written_as_any_json_number_with_that_value() {
+        for v in [json!(30), json!(30.0), json!(3e1), serde_json::from_str::<Value>("3.0e1").unwrap()] {
+            assert_eq!(count(&v, "preview", 100).unwrap(), 30, "{v}");
+        }
+        assert_eq!(count(&serde_json::from_str("-0").unwrap(), "preview", 100).unwrap(), 0);
+        assert_eq!(count(&json!(-0.0), "preview", 100).unwrap(), 0);
+        assert!(count(&json!(-3.0), "preview", 100).unwrap_err().to_string().contains("-3 is negative"));
+        let e = count(&json!(1e7), "preview", 1_000_000).unwrap_err().to_string();
+        assert!(e.contains("1e7 is larger than the supported 1000000"), "{e}");
+        let e = count(&json!(1e-300), "preview", 100).unwrap_err().to_string();
+        assert!(e.contains("1e-300 is not a whole number"), "{e}");
+    }
+
+    #[test]
+    fn long_user_text_is_quoted_short() {
+        assert_eq!(quote("norm"), "norm");
+        let q = quote(&"é".repeat(1000));
+        assert!(q.starts_with(&"é".repeat(80)) && q.ends_with("… (920 more characters)"), "{q}");
+        let e = choice(&json!("x".repeat(1 << 20)), "norm", &["h2", "hinf"]).unwrap_err().to_string();
+        assert!(e.len() < 300, "{} bytes", e.len());
+        let key = "k".repeat(100_000);
+        let v = Value::Object([(key, json!(1))].into_iter().collect());
+        let e = Object::new(&v, "", &["preview"]).err().unwrap().to_string();
+        assert!(e.len() < 300, "{} bytes", e.len());
     }
 
     #[test]

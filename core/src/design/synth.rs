@@ -36,6 +36,7 @@ pub fn synthesize(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisR
         Method::BruteForce => brute_force(design, &problem),
     }?;
     result.seconds = clock() - start;
+    result.check_finite()?;
     Ok(result)
 }
 

@@ -177,16 +177,18 @@ pub fn low_order_controller(
     let rb = &fi.reduced.r_bar;
     let (r2, r3) = (sub(rb, l, 0, m, l), sub(rb, l, l, m, m));
     let (l1, l2) = (sub(&lb, 0, 0, l, width), sub(&lb, l, 0, m, width));
-    let r3_lu = Lu::new(&r3, "R̄3 in (6.75)")?;
+    let r3_lu = Lu::new(&r3, "the control weighting of the controller (R̄3 in (6.75))")?;
     let r3_r2 = r3_lu.solve(&r2);
     let l_nabla = &l1 - r3_r2.transpose() * &l2;
-    let nabla_lu = Lu::new(&fi.nabla, "∇ in (6.75)")?;
+    let nabla_lu = Lu::new(&fi.nabla, "the disturbance weighting of the controller (∇ in (6.75))")?;
     let nabla_l = nabla_lu.solve(&l_nabla);
     let nabla_d21t = nabla_lu.solve(&rows.d21.transpose().to_owned());
     // In the balanced coordinates of `data.parts`: X̃gg = D·Xgg·D, Ỹg = D⁻¹·Yg·D⁻¹.
     let xgg = cost_to_balanced(&fi.xgg, &data.scaling);
     let yg = cost_to_original(&e.estimation.yg, &data.scaling);
-    let zg = &yg * Lu::new(&(eye(ng) - Scale(1.0 / g2) * &xgg * &yg), "I − γ⁻²XggYg")?.inverse();
+    let zg = &yg
+        * Lu::new(&(eye(ng) - Scale(1.0 / g2) * &xgg * &yg), "the coupling of control and estimation (I − γ⁻²XggYg)")?
+            .inverse();
     let at_g = &rows.ag - &rows.b1g * &nabla_l;
     let c1_hat = r3_lu.solve(&(&l2 - &r2 * &nabla_l));
     let ct2 = &rows.c2 - &rows.d21 * &nabla_l;
@@ -195,7 +197,7 @@ pub fn low_order_controller(
     let mt2g = Scale(-g2) * (&rows.b1g * &nabla_d21t) + first(&at_g) * &zg * ct2_g.transpose();
     let s2_hat = Scale(-g2) * (&r3_r2 * &nabla_d21t) + first(&c1_hat) * &zg * ct2_g.transpose();
     let st3 = Scale(-g2) * (&rows.d21 * &nabla_d21t) + &ct2_g * &zg * ct2_g.transpose();
-    let st3_lu = Lu::new(&st3, "St3 in (6.75)")?;
+    let st3_lu = Lu::new(&st3, "the measurement weighting of the controller (St3 in (6.75))")?;
     let mt2_st3 = st3_lu.solve_right(&mt2g);
     let s2_st3 = st3_lu.solve_right(&s2_hat);
     let b2g = &data.parts.b2g;
@@ -222,7 +224,7 @@ fn assemble(
     let wr = &data.wr;
     let nr = wr.a.nrows();
     let np = n * lr;
-    let dr_lu = Lu::new(&wr.d, "Dr (Wr must be outer)")?;
+    let dr_lu = Lu::new(&wr.d, "the feedthrough of Wr, which the controller inverts (Dr)")?;
     let br_dr = dr_lu.solve_right(&wr.b);
     let ar_inv = &wr.a - &br_dr * &wr.c;
     let cols = |mat: &Matrix, c0: usize, nc: usize| sub(mat, 0, c0, mat.nrows(), nc);

@@ -85,7 +85,7 @@ impl std::fmt::Display for SingularStep {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "reduction step {} of Lemma 6.7 is singular (kernel head conditioning {:.3e} < {:.1e})",
+            "at this level γ the reduction of preview step {} is numerically singular, so the level gets no verdict (Lemma 6.7: kernel head conditioning {:.3e} < {:.1e})",
             self.step, self.conditioning, KERNEL_CONDITION_LIMIT
         )
     }

@@ -215,7 +215,17 @@ pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
     if !is_finite(a) {
         return Err(Error::NonFinite { what: "matrix passed to the eigenvalue solver".into() });
     }
-    a.eigenvalues().map_err(|e| Error::numerical("eigenvalues", format!("{e:?}")))
+    // faer's QR iteration squares entries: a matrix near the overflow threshold is first
+    // scaled by a power of two (exactly), and its eigenvalues scaled back.
+    let top = max_abs(a);
+    let scale = if top > 2f64.powi(100) || (top > 0.0 && top < 2f64.powi(-100)) {
+        2f64.powi(-(top.log2().round() as i32))
+    } else {
+        1.0
+    };
+    let ev = if scale == 1.0 { a.eigenvalues() } else { (faer::Scale(scale) * a).eigenvalues() };
+    let ev = ev.map_err(|e| Error::numerical("eigenvalues", format!("the QR iteration did not converge ({e:?})")))?;
+    Ok(if scale == 1.0 { ev } else { ev.into_iter().map(|l| l / scale).collect() })
 }
 
 /// The spectral radius max |λᵢ(a)| (0 for an empty matrix).
@@ -232,7 +242,7 @@ pub fn symmetric_eigenvalues(a: &Matrix) -> Result<Vec<f64>> {
     symmetrize(&mut s);
     let mut ev = s
         .self_adjoint_eigenvalues(Side::Lower)
-        .map_err(|e| Error::numerical("symmetric eigenvalues", format!("{e:?}")))?;
+        .map_err(|e| Error::numerical("symmetric eigenvalues", format!("the iteration did not converge: {e:?}")))?;
     ev.sort_by(f64::total_cmp);
     Ok(ev)
 }
@@ -316,7 +326,9 @@ pub fn singular_values(a: &Matrix) -> Result<Vec<f64>> {
     if a.nrows() == 0 || a.ncols() == 0 {
         return Ok(Vec::new());
     }
-    let mut s = a.singular_values().map_err(|e| Error::numerical("singular values", format!("{e:?}")))?;
+    let mut s = a
+        .singular_values()
+        .map_err(|e| Error::numerical("singular values", format!("the iteration did not converge: {e:?}")))?;
     s.sort_by(|x, y| y.total_cmp(x));
     Ok(s)
 }

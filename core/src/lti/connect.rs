@@ -141,12 +141,16 @@ pub fn stack_inputs(systems: &[&StateSpace]) -> Result<StateSpace> {
 }
 
 /// The closed loop `y = G(r ± K y)`, i.e. `G(I ∓ KG)⁻¹` from `r` to `y`, computed as the
-/// lower LFT of `P = [G G; G G]` with `±K` (see [`lft`]).
+/// lower LFT of `P = [G G; G G]` with `±K` (see [`lft`]), or, when K is a static gain,
+/// by [`static_feedback`].
 pub fn feedback(g: &StateSpace, k: &StateSpace, sign: FeedbackSign) -> Result<StateSpace> {
     common_domain("feedback", &[g, k])?;
     let fix = "K must have as many inputs as G has outputs, and as many outputs as G has inputs";
     sizes_agree("feedback", "controller inputs (the outputs of G)", g.outputs(), k.inputs(), fix)?;
     sizes_agree("feedback", "controller outputs (the inputs of G)", g.inputs(), k.outputs(), fix)?;
+    if k.order() == 0 {
+        return static_feedback(g, &k.d, sign);
+    }
     let p = StateSpace {
         a: g.a.clone(),
         b: hstack(&[&g.b, &g.b]),
@@ -159,6 +163,29 @@ pub fn feedback(g: &StateSpace, k: &StateSpace, sign: FeedbackSign) -> Result<St
         FeedbackSign::Positive => k.clone(),
     };
     lft(&p, &k, g.outputs(), g.inputs())
+}
+
+/// The closed loop `y = G(r ± K y)` around a static gain K, in the sizes of G alone:
+/// with `E = (I ∓ D K)⁻¹` (outputs × outputs of G), `A ← A ± B K E C`,
+/// `B ← B ± B K E D`, `C ← E C`, `D ← E D`. The LFT of [`lft`] would factor a matrix of
+/// the size of G's inputs plus outputs, which grows with a long input vector (the
+/// preview controller's `[y; r(k−N); …; r(k)]`) where this does not.
+fn static_feedback(g: &StateSpace, k: &Matrix, sign: FeedbackSign) -> Result<StateSpace> {
+    let s = match sign {
+        FeedbackSign::Negative => -1.0,
+        FeedbackSign::Positive => 1.0,
+    };
+    let loop_gain = eye(g.outputs()) - times(s, &(&g.d * k));
+    let lu = Lu::new(&loop_gain, "I ∓ D·K").map_err(|_| {
+        Error::input(
+            "feedback",
+            "I ∓ D·K is singular: the direct feedthroughs of G and of the static gain K close an algebraic loop with no solution",
+            "make G strictly proper (zero D), or change the gains so that I ∓ D·K is invertible",
+        )
+    })?;
+    let (ec, ed) = (lu.solve(&g.c), lu.solve(&g.d));
+    let bk = times(s, &(&g.b * k));
+    Ok(StateSpace { a: &g.a + &(&bk * &ec), b: &g.b + &(&bk * &ed), c: ec, d: ed, domain: g.domain })
 }
 
 /// The lower LFT `Fl(P, K) = P₁₁ + P₁₂K(I − P₂₂K)⁻¹P₂₁` (thesis, Notation), where the
@@ -301,6 +328,26 @@ mod tests {
                 assert!(distance(&response(&cl, x), &want) < 1e-11, "{sign:?} at {x}");
             }
         }
+    }
+
+    #[test]
+    fn feedback_around_a_static_gain_matches_the_closed_loop_formula() {
+        // G with many inputs and few outputs (a preview controller's shape), K static.
+        let (g, k) = (system(3, 40, 2, 0.61), system(0, 2, 40, 1.3));
+        for (sign, sigma) in [(FeedbackSign::Negative, -1.0), (FeedbackSign::Positive, 1.0)] {
+            let cl = feedback(&g, &k, sign).unwrap();
+            assert_eq!((cl.order(), cl.inputs(), cl.outputs()), (3, 40, 2));
+            for x in points() {
+                let (hg, hk) = (response(&g, x), response(&k, x));
+                // y = G(r + σKy)  ⇒  y = (I − σGK)⁻¹G r
+                let loop_gain = Mat::<c64>::identity(2, 2) - faer::Scale(c64::new(sigma, 0.0)) * (&hg * &hk);
+                let want = inverse(&loop_gain) * &hg;
+                assert!(distance(&response(&cl, x), &want) < 1e-10, "{sign:?} at {x}");
+            }
+        }
+        let unit = StateSpace::gain(scalar(1.0), TS);
+        let e = feedback(&unit, &unit, FeedbackSign::Positive).unwrap_err().to_string();
+        assert!(e.contains("algebraic loop"), "{e}");
     }
 
     #[test]

@@ -83,7 +83,10 @@ impl StateSpace {
         let lu = Lu::new(&(eye(n) - &scaled_a), "I - A/α").map_err(|_| {
             Error::input(
                 FIELD,
-                format!("A has an eigenvalue at s = {alpha} (= 2/Ts for Tustin), where the bilinear map is singular"),
+                format!(
+                    "A has an eigenvalue at s = {} (= 2/Ts for Tustin), where the bilinear map is singular",
+                    crate::error::short(alpha)
+                ),
                 "change the sample time or the prewarp frequency slightly, or use the zero-order hold",
             )
         })?;

@@ -1,0 +1,84 @@
+//! The range of numbers a design's matrices may hold. The synthesis multiplies entries
+//! together — `D'D`, `B'XB` with X of the size of `C'C`, `A'XA` — so products of four
+//! entries must stay inside the doubles: entries up to [`LARGEST`] in size keep them
+//! below 1e300 (the largest double is 1.8e308), where an entry of 1e300 would square to
+//! infinity and come back as NaN. Numbers below the normal range (subnormals, under
+//! 2.2e-308) carry only a few bits and vanish in any product, and the previewed-signal
+//! weight Wr is inverted by the controller, so its entries must be large enough for
+//! that. Each refusal names the entry and says how to rescale.
+
+use super::{Design, Rows, Weight, join};
+use crate::error::{Error, Result, short};
+
+/// The largest entry a design's matrices may hold (products of four stay below 1e300).
+pub const LARGEST: f64 = 1e75;
+
+/// The smallest non-zero entry Wr may hold: its inverse, in the controller, stays below
+/// [`LARGEST`].
+const SMALLEST_WR: f64 = 1e-75;
+
+/// An error for the first entry of `rows` (named `field`) outside the range, if any.
+fn check(rows: &Rows, field: &str, smallest: f64) -> Result<()> {
+    for (i, row) in rows.iter().enumerate() {
+        for (j, &x) in row.iter().enumerate() {
+            let entry = format!("{field}[{i}][{j}]");
+            if x.abs() > LARGEST {
+                return Err(Error::input(
+                    entry,
+                    format!(
+                        "{} is too large: the synthesis multiplies entries together (D'D, B'XB), and products of entries this size overflow the largest double (1.8e308)",
+                        short(x)
+                    ),
+                    format!("express the plant and weights in units that keep every entry below {}", short(LARGEST)),
+                ));
+            }
+            if x != 0.0 && x.abs() < smallest {
+                let why = if smallest > f64::MIN_POSITIVE {
+                    "is so small that its inverse (the controller inverts Wr) would overflow"
+                } else {
+                    "is below the normal range of doubles (2.2e-308): it keeps only a few bits and every product with it underflows"
+                };
+                return Err(Error::input(
+                    entry,
+                    format!("{} {why}", short(x)),
+                    format!("write 0, or rescale so that the entry is at least {} in size", short(smallest)),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every matrix of a weight (`field` names it); `smallest_d` bounds its D's non-zero
+/// entries (A, B and C only need to be normal numbers).
+fn check_weight(w: &Option<Weight>, field: &str, smallest_d: f64) -> Result<()> {
+    match w {
+        None => Ok(()),
+        Some(Weight::Gain(d)) => check(d, field, smallest_d),
+        Some(Weight::StateSpace { a, b, c, d }) => {
+            for (m, key) in [(a, "A"), (b, "B"), (c, "C")] {
+                check(m, &join(field, key), f64::MIN_POSITIVE)?;
+            }
+            check(d, &join(field, "D"), smallest_d)
+        }
+    }
+}
+
+/// An error naming the first entry of the plant or the weights outside the range.
+pub(super) fn check_design(design: &Design) -> Result<()> {
+    let p = &design.plant;
+    let w = &design.weights;
+    let checked = [(&p.a, "A"), (&p.b, "B"), (&p.c, "C"), (&p.d, "D")]
+        .into_iter()
+        .try_for_each(|(m, key)| check(m, &join("plant", key), f64::MIN_POSITIVE))
+        .and_then(|()| check_weight(&w.wz, "weights.Wz", f64::MIN_POSITIVE))
+        .and_then(|()| check_weight(&w.ww, "weights.Ww", f64::MIN_POSITIVE))
+        .and_then(|()| check_weight(&w.wr, "weights.Wr", SMALLEST_WR));
+    // A setup's plant and weights are built from its fields: say so with the entry.
+    match checked {
+        Err(Error::Input { field, problem, fix }) if design.setup.is_some() => {
+            Err(Error::Input { field: format!("setup (its {field})"), problem, fix })
+        }
+        other => other,
+    }
+}

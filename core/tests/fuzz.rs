@@ -1,0 +1,400 @@
+//! A seeded, time-bounded structured fuzzer of the design reader and the synthesis: every
+//! preset of `www/presets/` and every design of `tests/data/designs/` is mutated (deleted
+//! keys, wrong types, ragged and empty matrices, extreme and subnormal numbers, NaN and
+//! Infinity as text, odd preview lengths and levels γ, unstable plants, damaged text,
+//! repeated keys, deep nesting, long strings) and run through `Design::from_json` and
+//! `synthesize` in this process. Every case must end in a finite answer or an error;
+//! a panic, a NaN in an answer, an error message that echoes more than a short quote of
+//! the input, or a case far slower than the resource estimate fails the test.
+//!
+//! `cargo test -p preview-core --test fuzz` runs it for about a minute. The soak
+//! (docs/robustness.md): `PREVIEW_FUZZ_SECONDS=1800 PREVIEW_FUZZ_SEED=7 cargo test
+//! --release -p preview-core --test fuzz -- --nocapture`, which prints the counts per
+//! mutation class and outcome.
+
+use preview_core::Error;
+use preview_core::design::{Budget, Controller, Design, SynthesisResult, estimate, synthesize};
+use preview_core::random::SplitMix64;
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::Path;
+use std::time::Instant;
+
+/// What a case may cost by the estimate before it is run (the rest count as refused):
+/// small enough that a debug build runs a few thousand cases a minute.
+const CASE_BUDGET: Budget = Budget { bytes: 64e6, seconds: 0.05 };
+
+/// A case slower than this (seconds) is a hang.
+const HANG_SECONDS: f64 = 30.0;
+
+/// The longest error message accepted (a message quotes at most ~80 characters of the
+/// user's text).
+const MESSAGE_LIMIT: usize = 1200;
+
+/// The designs the mutations start from.
+fn seeds() -> Vec<(String, Value)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut out = Vec::new();
+    for dir in ["www/presets", "tests/data/designs"] {
+        let mut files: Vec<_> = std::fs::read_dir(root.join(dir)).unwrap().map(|e| e.unwrap().path()).collect();
+        files.sort();
+        for file in files.into_iter().filter(|f| f.extension().is_some_and(|e| e == "json")) {
+            let v: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+            let design = v.get("design").cloned().unwrap_or(v);
+            if design.get("Ts").is_some() {
+                out.push((file.file_name().unwrap().to_string_lossy().into_owned(), design));
+            }
+        }
+    }
+    assert!(out.len() >= 10, "found only {} seed designs", out.len());
+    out
+}
+
+/// The mutation classes.
+const CLASSES: [&str; 12] = [
+    "delete key",
+    "wrong type",
+    "ragged or empty matrix",
+    "extreme number",
+    "NaN or Infinity",
+    "odd preview",
+    "odd gamma",
+    "unstable or unstabilisable plant",
+    "damaged text",
+    "repeated key or BOM",
+    "deep nesting or long string",
+    "switches only",
+];
+
+struct Rng(SplitMix64);
+
+impl Rng {
+    fn below(&mut self, n: usize) -> usize {
+        (self.0.next_u64() % n.max(1) as u64) as usize
+    }
+    fn pick<T: Clone>(&mut self, items: &[T]) -> T {
+        items[self.below(items.len())].clone()
+    }
+    fn chance(&mut self, p: f64) -> bool {
+        self.0.unit() < p
+    }
+}
+
+/// The JSON pointers of every node below `v`.
+fn pointers(v: &Value, at: String, out: &mut Vec<String>) {
+    match v {
+        Value::Object(m) => m.iter().for_each(|(k, c)| pointers(c, format!("{at}/{}", escape(k)), out)),
+        Value::Array(a) => a.iter().enumerate().for_each(|(i, c)| pointers(c, format!("{at}/{i}"), out)),
+        _ => {}
+    }
+    out.push(at);
+}
+
+fn escape(key: &str) -> String {
+    key.replace('~', "~0").replace('/', "~1")
+}
+
+fn nodes(v: &Value, keep: impl Fn(&Value) -> bool) -> Vec<String> {
+    let mut all = Vec::new();
+    pointers(v, String::new(), &mut all);
+    all.into_iter().filter(|p| v.pointer(p).is_some_and(&keep)).collect()
+}
+
+/// Replaces a random node for which `keep` holds by `make()`; false when there is none.
+fn replace(v: &mut Value, rng: &mut Rng, keep: impl Fn(&Value) -> bool, make: Value) -> bool {
+    let found = nodes(v, keep);
+    if found.is_empty() {
+        return false;
+    }
+    let at = rng.pick(&found);
+    *v.pointer_mut(&at).unwrap() = make;
+    true
+}
+
+const EXTREMES: [f64; 12] = [1e308, -1e308, 1e300, -1e300, 5e-324, -5e-324, 1e-300, 1e154, 5e149, 1e-154, 0.0, -0.0];
+
+/// The design text of one case of `class`.
+fn mutate(class: &str, mut v: Value, rng: &mut Rng) -> String {
+    if rng.chance(0.5) {
+        switch(&mut v, rng);
+    }
+    match class {
+        "delete key" => {
+            let keys = nodes(&v, |_| true).into_iter().filter(|p| !p.is_empty()).collect::<Vec<_>>();
+            let at = rng.pick(&keys);
+            let (parent, key) = at.rsplit_once('/').unwrap();
+            match v.pointer_mut(parent).unwrap() {
+                Value::Object(m) => {
+                    m.remove(&key.replace("~1", "/").replace("~0", "~"));
+                }
+                Value::Array(a) => {
+                    a.remove(key.parse::<usize>().unwrap());
+                }
+                _ => {}
+            }
+        }
+        "wrong type" => {
+            let make =
+                rng.pick(&[json!("text"), json!(true), json!(null), json!({}), json!([]), json!(7), json!([[1, "x"]])]);
+            replace(&mut v, rng, |_| true, make);
+        }
+        "ragged or empty matrix" => {
+            let matrices = nodes(&v, |n| n.as_array().is_some_and(|a| !a.is_empty() && a.iter().all(Value::is_array)));
+            if let Some(at) = (!matrices.is_empty()).then(|| rng.pick(&matrices)) {
+                let m = v.pointer_mut(&at).unwrap().as_array_mut().unwrap();
+                match rng.below(5) {
+                    0 => *m = vec![],
+                    1 => *m = vec![json!([])],
+                    2 => m.push(json!([1.0])),
+                    3 => m.truncate(m.len() - 1),
+                    _ => {
+                        let i = rng.below(m.len());
+                        m[i].as_array_mut().unwrap().push(json!(0.5));
+                    }
+                }
+            }
+        }
+        "extreme number" => {
+            let x = rng.pick(&EXTREMES);
+            if !replace(&mut v, rng, Value::is_f64, json!(x)) {
+                replace(&mut v, rng, Value::is_number, json!(x));
+            }
+        }
+        "NaN or Infinity" => {
+            let text = rng.pick(&["NaN", "Infinity", "-Infinity", "nan", "1e999"]);
+            if rng.chance(0.5) {
+                replace(&mut v, rng, Value::is_number, json!(text));
+            } else {
+                // As bare text: not JSON at all.
+                replace(&mut v, rng, Value::is_number, json!("@@BARE@@"));
+                return v.to_string().replace("\"@@BARE@@\"", text);
+            }
+        }
+        "odd preview" => {
+            let (long, short) = (rng.below(400), rng.below(40));
+            let n = rng.pick(&[
+                json!(1e7),
+                json!(1e300),
+                json!(2.5),
+                json!(-1),
+                json!(30.0),
+                json!(3e1),
+                json!(-0.0),
+                json!(1e6),
+                json!(u64::MAX),
+                json!(1_000_000),
+                json!("30"),
+                json!(long),
+                json!(short),
+            ]);
+            v["preview"] = n;
+        }
+        "odd gamma" => {
+            v["norm"] = json!("hinf");
+            v["gamma"] = rng.pick(&[
+                json!(0),
+                json!(-1),
+                json!(1e-300),
+                json!(1e300),
+                json!(5e-324),
+                json!(1.0),
+                json!(1e3),
+                json!("abc"),
+                json!(null),
+                json!(1e154),
+            ]);
+        }
+        "unstable or unstabilisable plant" => {
+            let scale = rng.pick(&[10.0, -7.0, 1e3, 0.0, 1e100]);
+            let matrices = nodes(&v, |n| n.as_array().is_some_and(|a| !a.is_empty() && a.iter().all(Value::is_array)));
+            if !matrices.is_empty() {
+                let at = rng.pick(&matrices);
+                scale_numbers(v.pointer_mut(&at).unwrap(), scale);
+            } else if let Some(tf) = nodes(&v, Value::is_string).first() {
+                *v.pointer_mut(tf).unwrap() = json!("1/(z - 3)");
+            }
+        }
+        "damaged text" => {
+            let mut text = v.to_string();
+            match rng.below(3) {
+                0 => text.truncate(floor_char(&text, rng.below(text.len()))),
+                1 => {
+                    let at = floor_char(&text, rng.below(text.len()));
+                    text.insert(at, rng.pick(&['{', '}', ',', '"', '[', '\\', 'x', ':']));
+                }
+                _ => text = text.replace(':', if rng.chance(0.5) { "=" } else { ": :" }),
+            }
+            return text;
+        }
+        "repeated key or BOM" => {
+            let text = v.to_string();
+            return match rng.below(3) {
+                0 => format!("\u{feff}{text}"),
+                1 => text.replacen('{', "{\"norm\": \"h2\", ", 1),
+                _ => {
+                    let body = &text[1..];
+                    format!("{{\"preview\": 3, {body}")
+                }
+            };
+        }
+        "deep nesting or long string" => {
+            let filler = match rng.below(3) {
+                0 => json!("x".repeat(1 << 20)),
+                1 => serde_json::from_str(&format!("{}1{}", "[".repeat(100), "]".repeat(100))).unwrap(),
+                _ => Value::Object([("k".repeat(100_000), json!(1))].into_iter().collect()),
+            };
+            if rng.chance(0.3) {
+                let text = v.to_string();
+                let depth = 1 + rng.below(200_000);
+                return format!("{}{text}{}", "[".repeat(depth), "]".repeat(depth));
+            }
+            replace(&mut v, rng, |_| true, filler);
+        }
+        _ => {}
+    }
+    v.to_string()
+}
+
+/// Random norm, information, method and γ (the well-posed variations).
+fn switch(v: &mut Value, rng: &mut Rng) {
+    let Some(o) = v.as_object_mut() else { return };
+    o.insert("norm".into(), json!(rng.pick(&["h2", "hinf"])));
+    o.insert("information".into(), json!(rng.pick(&["output", "full"])));
+    o.insert("method".into(), json!(rng.pick(&["efficient", "efficient", "brute-force"])));
+    o.remove("gamma");
+    if o["norm"] == "hinf" && rng.chance(0.3) {
+        o.insert("gamma".into(), json!(rng.pick(&[2.0, 10.0, 1e3])));
+    }
+    if rng.chance(0.3) {
+        o.insert("preview".into(), json!(rng.below(30)));
+    }
+}
+
+fn scale_numbers(v: &mut Value, k: f64) {
+    match v {
+        Value::Array(a) => a.iter_mut().for_each(|x| scale_numbers(x, k)),
+        Value::Number(n) => *v = json!(n.as_f64().unwrap() * k),
+        _ => {}
+    }
+}
+
+fn floor_char(s: &str, mut i: usize) -> usize {
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+/// How a case ended.
+fn outcome(text: &str) -> Result<String, String> {
+    let started = Instant::now();
+    let run = catch_unwind(AssertUnwindSafe(|| -> Result<Option<SynthesisResult>, Error> {
+        let design = Design::from_json(text)?;
+        estimate(&design).within(&CASE_BUDGET)?;
+        synthesize(&design, &|| 0.0).map(Some)
+    }));
+    let seconds = started.elapsed().as_secs_f64();
+    if seconds > HANG_SECONDS {
+        return Err(format!("hang: {seconds:.1} s"));
+    }
+    match run {
+        Err(panic) => Err(format!(
+            "internal error (panic: {})",
+            panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default()
+        )),
+        Ok(Ok(Some(result))) if !finite(&result) => Err("an answer with a NaN or infinite number".into()),
+        Ok(Ok(_)) => Ok("answer".into()),
+        Ok(Err(e)) => {
+            let message = e.to_string();
+            if message.len() > MESSAGE_LIMIT {
+                return Err(format!(
+                    "a {}-byte error message: {}…",
+                    message.len(),
+                    &message[..floor_char(&message, 200)]
+                ));
+            }
+            if has_long_decimal(&message) {
+                return Err(format!("a number printed in long form: {message}"));
+            }
+            Ok(format!("refused: {}", kind(&e)))
+        }
+    }
+}
+
+/// Whether a message holds a run of more than 24 digits (a number not in short form).
+fn has_long_decimal(message: &str) -> bool {
+    message.split(|c: char| !c.is_ascii_digit()).any(|run| run.len() > 24)
+}
+
+fn kind(e: &Error) -> &'static str {
+    match e {
+        Error::Input { .. } => "input",
+        Error::Dimension { .. } => "dimension",
+        Error::NonFinite { .. } => "non-finite",
+        Error::Assumption { .. } => "assumption",
+        Error::NotOuter { .. } => "Wr not outer",
+        Error::Riccati { .. } => "Riccati",
+        Error::GammaTooLow { .. } => "gamma too low",
+        Error::TooLarge { .. } => "too large",
+        Error::Numerical { .. } => "numerical",
+    }
+}
+
+/// Whether every number of the answer is finite.
+fn finite(r: &SynthesisResult) -> bool {
+    let rows = |m: &Vec<Vec<f64>>| m.iter().flatten().all(|x| x.is_finite());
+    let mut numbers = vec![r.closed_loop_norm];
+    if let Some(h2) = &r.h2 {
+        numbers.extend([Some(h2.zero_preview), h2.infinite_preview, h2.gamma_imp_percent].into_iter().flatten());
+    }
+    if let Some(h) = &r.hinf {
+        numbers.push(h.gamma);
+        numbers.extend(h.gamma_low);
+        numbers.extend(h.point_set_failures.iter().map(|p| p.gamma));
+    }
+    let controller = match &r.controller {
+        Controller::FullInformation { d, .. } => rows(d),
+        Controller::OutputFeedback { a, b, c, d, .. } => rows(a) && rows(b) && rows(c) && rows(d),
+    };
+    controller && numbers.iter().all(|x| x.is_finite())
+}
+
+fn env(name: &str, default: u64) -> u64 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+#[test]
+fn mutated_designs_give_a_finite_answer_or_a_reason() {
+    let (seconds, seed) = (env("PREVIEW_FUZZ_SECONDS", 60) as f64, env("PREVIEW_FUZZ_SEED", 16));
+    let max_cases = env("PREVIEW_FUZZ_CASES", u64::MAX);
+    let seeds = seeds();
+    let mut rng = Rng(SplitMix64::new(seed));
+    let mut counts: BTreeMap<(&str, String), usize> = BTreeMap::new();
+    let mut failures = Vec::new();
+    let started = Instant::now();
+    let mut cases = 0u64;
+    while started.elapsed().as_secs_f64() < seconds && cases < max_cases {
+        let class = CLASSES[(cases % CLASSES.len() as u64) as usize];
+        let (name, design) = rng.pick(&seeds);
+        let text = mutate(class, design, &mut rng);
+        let result = outcome(&text);
+        let label = result.clone().unwrap_or_else(|e| format!("FAILED: {}", e.split(':').next().unwrap_or("")));
+        *counts.entry((class, label)).or_default() += 1;
+        if let Err(why) = result {
+            let shown = if text.len() > 600 { format!("{}…", &text[..floor_char(&text, 600)]) } else { text };
+            failures.push(format!("case {cases} ({class}, from {name}): {why}\n  design: {shown}"));
+        }
+        cases += 1;
+    }
+    println!("{cases} cases in {:.0} s (seed {seed})", started.elapsed().as_secs_f64());
+    for ((class, label), n) in &counts {
+        println!("  {class:34} {label:28} {n:6}");
+    }
+    assert!(cases >= CLASSES.len() as u64, "only {cases} cases ran");
+    assert!(failures.is_empty(), "{} failing cases:\n{}", failures.len(), failures.join("\n"));
+}

@@ -1,0 +1,232 @@
+//! Bad and extreme input through `preview synth` and `preview bicycle`: every run ends
+//! with a finite answer (exit 0) or one line naming the cause (exit 2), never an
+//! internal error or NaN; resources are estimated and refused up front; the JSON is read
+//! exactly as written. One test per class of failure found by fuzzing (tests/fuzz.rs).
+
+use serde_json::{Value, json};
+use std::io::Write;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_preview");
+
+fn run(args: &[&str], stdin: &[u8]) -> Output {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the preview binary runs");
+    child.stdin.take().unwrap().write_all(stdin).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn synth_text(text: &[u8]) -> Output {
+    run(&["synth", "-"], text)
+}
+
+fn synth(design: &Value) -> Output {
+    synth_text(design.to_string().as_bytes())
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Exit 0 with every number of the answer finite (JSON has no NaN: serde writes it as
+/// `null`, so no `null` may stand where a number was due).
+fn assert_finite_answer(out: &Output) -> Value {
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(out));
+    let v: Value = serde_json::from_slice(&out.stdout).expect("stdout is JSON");
+    assert!(v["closed_loop_norm"].as_f64().is_some_and(f64::is_finite), "{v}");
+    for key in ["A", "B", "C", "D"] {
+        if let Some(rows) = v["controller"][key].as_array() {
+            for x in rows.iter().flat_map(|r| r.as_array().unwrap()) {
+                assert!(x.as_f64().is_some_and(f64::is_finite), "controller.{key} holds {x}");
+            }
+        }
+    }
+    for (block, key) in [("h2", "zero_preview"), ("hinf", "gamma")] {
+        if let Some(x) = v.get(block).map(|b| &b[key]) {
+            assert!(x.as_f64().is_some_and(f64::is_finite), "{block}.{key} = {x}");
+        }
+    }
+    v
+}
+
+/// Exit 2 with one short line that contains every one of `words`.
+fn assert_refused(out: &Output, words: &[&str]) -> String {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}, stdout: {}", String::from_utf8_lossy(&out.stdout));
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(err.len() < 1200, "a short message, not {} bytes", err.len());
+    for w in words {
+        assert!(err.contains(w), "the message names {w:?}: {err}");
+    }
+    assert!(!err.contains("internal error") && !err.contains("panicked"), "{err}");
+    err
+}
+
+/// Exit 0 with a finite answer, or exit 2 with a message containing `words`.
+fn assert_answer_or_reason(out: &Output, words: &[&str]) {
+    if out.status.code() == Some(0) {
+        assert_finite_answer(out);
+    } else {
+        assert_refused(out, words);
+    }
+}
+
+/// The repository's test design: ng = 4, lr = 3, lw = 2, m = 1, q = 1, D22 ≠ 0.
+fn test_design() -> Value {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/designs/h2_of_ng4_lr3_n100.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A small SISO plant with r, w and u (one each), z = 2, y = 1.
+fn small() -> Value {
+    json!({
+        "Ts": 1.0,
+        "plant": {
+            "A": [[0.5]], "B": [[0.0, 0.3, 1.0]], "C": [[0.55], [0.0], [1.0]],
+            "D": [[1.0, 0.2, -1.0], [0.0, 0.0, 0.1], [0.0, 0.5, 0.0]],
+            "inputs": {"r": 1, "w": 1, "u": 1}, "outputs": {"z": 2, "y": 1}
+        },
+        "preview": 3, "norm": "h2", "information": "output"
+    })
+}
+
+fn with(mut v: Value, pointer: &str, value: Value) -> Value {
+    *v.pointer_mut(pointer).unwrap_or_else(|| panic!("{pointer}")) = value;
+    v
+}
+
+fn with_key(mut v: Value, key: &str, value: Value) -> Value {
+    v.as_object_mut().unwrap().insert(key.into(), value);
+    v
+}
+
+#[test]
+fn entries_whose_products_overflow_are_named_not_answered_with_nan() {
+    for norm in ["h2", "hinf"] {
+        let d = with_key(with(small(), "/plant/D/0/1", json!(1e300)), "norm", json!(norm));
+        let err = assert_refused(&synth(&d), &["plant.D[0][1]", "1e300"]);
+        assert!(err.contains("overflow"), "{err}");
+    }
+}
+
+#[test]
+fn an_extreme_static_wr_is_a_gain_that_is_scaled_out() {
+    for (wr, method) in [(1e308, "efficient"), (5e-324, "efficient"), (1e308, "brute-force"), (1e-300, "efficient")] {
+        for norm in ["h2", "hinf"] {
+            let d = with_key(
+                with_key(with_key(small(), "weights", json!({"Wr": wr})), "norm", json!(norm)),
+                "method",
+                json!(method),
+            );
+            assert_answer_or_reason(&synth(&d), &["weights.Wr"]);
+        }
+    }
+}
+
+#[test]
+fn an_extreme_setup_disturbance_is_an_answer_or_a_reason() {
+    let d = json!({"Ts": 0.1, "setup": {"kind": "disturbance", "G": {"tf": [["1/(z - 0.5)", "1/(z - 0.8)"]]}, "domain": "discrete",
+        "previewed_inputs": 1, "disturbance": 1e308, "Wu": 0.1}, "preview": 5, "norm": "h2", "information": "full"});
+    assert_answer_or_reason(&synth(&d), &["setup", "1e308"]);
+}
+
+#[test]
+fn a_huge_entry_in_a_brute_force_design_is_refused_by_name() {
+    let d = with(test_design(), "/plant/A/2/0", json!(1e308));
+    assert_refused(&synth(&d), &["plant.A[2][0]"]);
+}
+
+#[test]
+fn a_huge_state_matrix_with_a_dynamic_wr_is_an_answer_or_a_reason() {
+    let d = json!({"Ts": 1.0, "plant": {"A": [[5e149]], "B": [[1.0, 1.0]], "C": [[1.0], [0.0]],
+        "D": [[1.0, -1.0], [0.0, 1.0]], "inputs": {"r": 1, "w": 0, "u": 1}, "outputs": {"z": 2, "y": 0}},
+        "weights": {"Wr": {"A": [[0.5]], "B": [[1.0]], "C": [[0.5]], "D": [[1.0]]}},
+        "preview": 4, "norm": "hinf", "information": "full"});
+    assert_answer_or_reason(&synth(&d), &["plant.A[0][0]"]);
+}
+
+#[test]
+fn hinf_output_feedback_at_long_preview_runs_in_linear_memory() {
+    // N = 3000: the order-(q + (N+1)·lr) loop of the old D22 restoration needed 3.8 GB.
+    let d = with_key(
+        with_key(with_key(test_design(), "norm", json!("hinf")), "method", json!("efficient")),
+        "preview",
+        json!(3000),
+    );
+    let v = assert_finite_answer(&synth(&with_key(d, "gamma", json!(6.0))));
+    assert_eq!(v["controller"]["B"][0].as_array().unwrap().len(), 1 + 3001 * 3);
+}
+
+#[test]
+fn a_design_too_large_is_refused_up_front_naming_a_preview_that_fits() {
+    let d = with_key(test_design(), "preview", json!(20_000));
+    let err = assert_refused(&synth(&d), &["preview", "at most", "efficient"]);
+    let n: u64 = err.split("at most ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert!(n > 10 && n < 20_000, "{err}");
+    let d = with_key(with_key(test_design(), "method", json!("efficient")), "preview", json!(1_000_000));
+    let d = with_key(with_key(d, "norm", json!("hinf")), "information", json!("full"));
+    assert_refused(&synth(&d), &["preview", "memory"]);
+}
+
+#[test]
+fn a_repeated_key_is_an_error_naming_it() {
+    let text = br#"{"norm": "h2", "norm": "hinf", "Ts": 1}"#;
+    assert_refused(&synth_text(text), &["norm", "twice"]);
+}
+
+#[test]
+fn whole_numbers_may_be_written_as_floats_and_a_bom_is_skipped() {
+    for n in ["30.0", "3e1", "30"] {
+        let text = small().to_string().replace("\"preview\":3", &format!("\"preview\":{n}"));
+        let v = assert_finite_answer(&synth_text(text.as_bytes()));
+        assert_eq!(v["controller"]["B"][0].as_array().unwrap().len(), 1 + 31, "{n}");
+    }
+    let zero = small().to_string().replace("\"preview\":3", "\"preview\":-0");
+    assert_finite_answer(&synth_text(zero.as_bytes()));
+    let text = format!("\u{feff}{}", small());
+    assert_finite_answer(&synth_text(text.as_bytes()));
+    assert_refused(&synth(&with_key(small(), "preview", json!(1e7))), &["preview", "larger than"]);
+    assert_refused(&synth(&with_key(small(), "preview", json!(2.5))), &["preview", "2.5", "whole"]);
+}
+
+#[test]
+fn messages_quote_little_of_the_input_and_numbers_in_short_form() {
+    let long = "x".repeat(10_000_000);
+    let err = assert_refused(&synth(&with_key(small(), "norm", json!(long))), &["norm"]);
+    assert!(err.len() < 600, "{} bytes", err.len());
+    let err = assert_refused(&synth(&with_key(small(), &"k".repeat(100_000), json!(1))), &["is not a known field"]);
+    assert!(err.len() < 600, "{} bytes", err.len());
+    let d = with_key(with_key(small(), "norm", json!("hinf")), "gamma", json!(1e-300));
+    let err = assert_refused(&synth(&d), &["1e-300"]);
+    assert!(!err.contains("0.0000000000"), "{err}");
+    assert_refused(&synth_text(b"{\"Ts\": \xff\xfe}"), &["UTF-8"]);
+}
+
+#[test]
+fn messages_say_in_plain_words_before_internal_names() {
+    // Every message that names an internal symbol explains it first.
+    let d = with_key(with_key(test_design(), "norm", json!("hinf")), "method", json!("efficient"));
+    for gamma in [0.5, 1e-3] {
+        let err = stderr(&synth(&with_key(d.clone(), "gamma", json!(gamma))));
+        assert!(err.contains("not achievable"), "{err}");
+        for symbol in ["St3", "kernel head conditioning", "NoConvergence"] {
+            if let Some(at) = err.find(symbol) {
+                assert!(err[..at].contains('('), "{symbol} without a plain explanation before it: {err}");
+            }
+        }
+    }
+}
+
+#[test]
+fn bicycle_speed_out_of_range_names_the_option() {
+    for speed in ["1e154", "1e300", "-1", "NaN", "inf"] {
+        let out = run(&["bicycle", "linearize", "--speed", speed], b"");
+        assert_refused(&out, &["--speed"]);
+    }
+}
