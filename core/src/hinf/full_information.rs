@@ -51,24 +51,42 @@ impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Failure::Riccati(e) => {
-                write!(f, "the reduced full-information DARE (6.59) has no stabilising solution: {e}")
+                write!(
+                    f,
+                    "no full-information controller reaches this level (the reduced DARE (6.59) has no stabilising solution: {e})"
+                )
             }
             Failure::NotFeasible { max_eigenvalue } => {
-                write!(f, "∇ < 0 (6.4) fails (largest eigenvalue {max_eigenvalue:.6e})")
+                write!(
+                    f,
+                    "the worst-case disturbance is not bounded at this level (∇ < 0 of (6.4) fails: largest eigenvalue {max_eigenvalue:.6e})"
+                )
             }
             Failure::NotStabilising { spectral_radius } => write!(
                 f,
-                "condition 2 of Lemma 6.9 fails (spectral radius {spectral_radius:.6e}): X would not be non-negative"
+                "the control law at this level does not stabilise the plant (condition 2 of Lemma 6.9: spectral radius {spectral_radius:.6e})"
             ),
-            Failure::FilterRiccati(e) => write!(f, "the estimation DARE (6.76) has no stabilising solution: {e}"),
+            Failure::FilterRiccati(e) => write!(
+                f,
+                "no estimator reaches this level from the measurements (the estimation DARE (6.76) has no stabilising solution: {e})"
+            ),
             Failure::FilterNotNonnegative { min_eigenvalue } => {
-                write!(f, "Yg ≥ 0 fails for (6.76) (smallest eigenvalue {min_eigenvalue:.6e})")
+                write!(
+                    f,
+                    "no estimator reaches this level from the measurements (Yg ≥ 0 fails for (6.76): smallest eigenvalue {min_eigenvalue:.6e})"
+                )
             }
             Failure::FilterNotFeasible { max_eigenvalue } => {
-                write!(f, "the feasibility condition of (6.76) fails (largest eigenvalue {max_eigenvalue:.6e})")
+                write!(
+                    f,
+                    "no estimator reaches this level from the measurements (the feasibility condition of (6.76) fails: largest eigenvalue {max_eigenvalue:.6e})"
+                )
             }
             Failure::Coupling { spectral_radius, gamma_squared } => {
-                write!(f, "ρ(Xgg·Yg) = {spectral_radius:.6e} is not below γ² = {gamma_squared:.6e}")
+                write!(
+                    f,
+                    "the controller and the estimator each reach this level but not together (ρ(Xgg·Yg) = {spectral_radius:.6e} is not below γ² = {gamma_squared:.6e})"
+                )
             }
             Failure::Singular { detail } => write!(f, "{detail}"),
         }
