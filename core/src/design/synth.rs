@@ -1,11 +1,7 @@
 //! `preview synth`: from a [`Design`] to its [`SynthesisResult`] (docs/cli.md).
 //!
-<<<<<<< HEAD
 //! `"method": "efficient"` prints the [`Synthesis`] of [`super::pipeline`] (the page
-//! and the rig run the same one). `"method": "brute-force"` assembles the augmented plant P of DESIGN §1 and runs the
-=======
-//! `"method": "brute-force"` assembles the augmented plant P of docs/formulation.md and runs the
->>>>>>> house
+//! and the rig run the same one). `"method": "brute-force"` assembles the augmented plant P of docs/formulation.md and runs the
 //! generalised regulator of [`crate::regulator`] on it (thesis §4.2.1, §4.3.1, §6.2.1,
 //! §6.3.1). The efficient route runs the H2 synthesis of chapter 4 ([`crate::h2`]:
 //! plant-sized Riccati equations, the low-order controller K̄ of (4.42) and the cost
@@ -37,6 +33,7 @@ pub fn synthesize(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisR
         Method::BruteForce => brute_force(design, &problem),
     }?;
     result.seconds = clock() - start;
+    result.check_finite()?;
     Ok(result)
 }
 

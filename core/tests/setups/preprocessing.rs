@@ -32,8 +32,8 @@ fn rig_pre_processor_is_an_instance_of_the_general_setup() {
     let rig = preprocessor::design().unwrap().synthesise().unwrap();
     let problem = general.problem(preprocessor::PREVIEW).unwrap();
     let ours = h2::synthesize(&problem, Information::Output).unwrap();
-    assert!(rel(ours.norm, rig.h2.norm) < 1e-12, "{} vs {}", ours.norm, rig.h2.norm);
-    assert!(rel(ours.gamma_imp_percent(), rig.h2.gamma_imp_percent()) < 1e-12);
+    assert!(rel(ours.norm, rig.h2_norm) < 1e-12, "{} vs {}", ours.norm, rig.h2_norm);
+    assert!(rel(ours.gamma_imp_percent(), rig.gamma_imp_percent) < 1e-12);
     let (k1, k2) = (ours.output_feedback.unwrap().controller.state_space(), rig.controller.state_space());
     assert!(max_abs(&(&k1.c - &k2.c)) <= 1e-12 * max_abs(&k2.c) && max_abs(&(&k1.d - &k2.d)) <= 1e-12 * max_abs(&k2.d));
 }
