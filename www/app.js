@@ -417,8 +417,10 @@ function status(text) {
   ui.actionStatus.textContent = text;
 }
 
-function download(name, text) {
-  const url = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+/** Saves `content` (text, or a Blob such as a zip) as the file `name`. */
+function download(name, content) {
+  const type = content instanceof Blob ? content.type : 'application/json';
+  const url = URL.createObjectURL(new Blob([content], { type }));
   const link = document.createElement('a');
   link.href = url;
   link.download = name;
@@ -438,7 +440,7 @@ $('export-design').addEventListener('click', async () => {
   }
 });
 
-setUpExport({ worker, current: () => ({ design, presetId }), status, showError });
+setUpExport({ worker, current: () => ({ design, presetId }), download, status, showError });
 
 $('import-design').addEventListener('change', async (event) => {
   const [file] = event.target.files;

@@ -75,23 +75,13 @@ export function zip(files) {
 
 // --- the control ----------------------------------------------------------------------
 
-function save(name, blob) {
-  const url = URL.createObjectURL(blob);
-  const link = document.createElement('a');
-  link.href = url;
-  link.download = name;
-  document.body.append(link);
-  link.click();
-  link.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 10_000);
-}
-
 /**
  * Wires the button `#export-controller` and the format menu `#export-format`.
  * `worker` is the synthesis worker client, `current()` returns { design, presetId },
- * `status(text)` and `showError(error)` report back on the page.
+ * `download(name, blobOrText)` saves a file, `status(text)` and `showError(error)` report
+ * back on the page.
  */
-export function setUpExport({ worker, current, status, showError }) {
+export function setUpExport({ worker, current, download, status, showError }) {
   const button = document.getElementById('export-controller');
   const menu = document.getElementById('export-format');
   menu.replaceChildren(...FORMATS.map(({ label }, i) => new Option(label, String(i))));
@@ -101,13 +91,13 @@ export function setUpExport({ worker, current, status, showError }) {
     try {
       if (language === null) {
         const { value } = await worker.call('controllerJson', { design });
-        save('preview-controller.json', new Blob([value], { type: 'application/json' }));
+        download('preview-controller.json', value);
         status('controller downloaded (JSON)');
         return;
       }
       const name = controllerName(presetId);
       const { value: files } = await worker.call('exportController', { design, language, name });
-      save(`${name}-${language}.zip`, zip(files));
+      download(`${name}-${language}.zip`, zip(files));
       status(`controller downloaded (${label}: ${files.map((f) => f.name).join(', ')})`);
     } catch (e) {
       showError(e);

@@ -2,7 +2,7 @@
 //! the step, the matrices, and the controller as `ss` objects with its sample time. Only
 //! `NAME('ss')` needs a toolbox (Octave's control package, which it loads).
 
-use super::text::{number, prefixed, row_major, wrapped};
+use super::text::{fill, prefixed, row_major, wrapped};
 use super::{File, Runnable};
 use crate::linalg::Matrix;
 
@@ -125,21 +125,7 @@ fn literal(m: &Matrix) -> String {
 
 /// `NAME.m`.
 pub fn generate(r: &Runnable, name: &str) -> File {
-    let s = |x: usize| x.to_string();
-    let k = &r.controller;
-    let body = [
-        ("@NAME@", name.to_string()),
-        ("@NY@", s(k.measurements)),
-        ("@NR@", s(k.previewed)),
-        ("@NU@", s(r.controls())),
-        ("@NX@", s(r.order())),
-        ("@N@", s(r.taps())),
-        ("@NV@", s(r.fir_rows())),
-        ("@TS@", number(r.provenance.ts)),
-        ("@K@", literal(&r.k_matrix())),
-        ("@F@", literal(&k.fir)),
-    ]
-    .iter()
-    .fold(TEMPLATE.to_string(), |t, (key, value)| t.replace(key, value));
+    let extra = [("@NAME@", name.to_string()), ("@K@", literal(&r.k_matrix())), ("@F@", literal(&r.controller.fir))];
+    let body = fill(TEMPLATE, r, &extra);
     File { name: format!("{name}.m"), contents: format!("{}\n{body}", prefixed(&r.description(name), "% ")) }
 }

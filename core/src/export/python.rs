@@ -3,7 +3,7 @@
 //! controller's realisations as numpy matrices) and `ss()`, the same as `control.ss`
 //! objects with the sample time where python-control is installed.
 
-use super::text::{number, prefixed, row_major, wrapped};
+use super::text::{fill, prefixed, row_major, wrapped};
 use super::{File, Runnable};
 
 const TEMPLATE: &str = r#"import numpy as np
@@ -109,21 +109,15 @@ def ss():
 
 /// `NAME.py`.
 pub fn generate(r: &Runnable, name: &str) -> File {
-    let s = |x: usize| x.to_string();
     let k = &r.controller;
-    let body = [
-        ("@NY@", s(k.measurements)),
-        ("@NR@", s(k.previewed)),
-        ("@NU@", s(r.controls())),
-        ("@NX@", s(r.order())),
-        ("@N@", s(r.taps())),
-        ("@NV@", s(r.fir_rows())),
-        ("@TS@", number(r.provenance.ts)),
-        ("@K@", wrapped(&row_major(&r.k_matrix()), 4, "    ", ",\n")),
-        ("@F@", wrapped(&row_major(&k.fir), 4, "    ", ",\n")),
-    ]
-    .iter()
-    .fold(TEMPLATE.to_string(), |t, (key, value)| t.replace(key, value));
+    let body = fill(
+        TEMPLATE,
+        r,
+        &[
+            ("@K@", wrapped(&row_major(&r.k_matrix()), 4, "    ", ",\n")),
+            ("@F@", wrapped(&row_major(&k.fir), 4, "    ", ",\n")),
+        ],
+    );
     let doc = prefixed(&r.description(name), "");
     let use_line =
         format!("Use: from {name} import Controller; c = Controller(); u = c.step(y, r_new) once per sample.");

@@ -1,5 +1,6 @@
 //! Numbers and number lists as source text, shared by the language generators.
 
+use super::Runnable;
 use crate::linalg::Matrix;
 
 /// The shortest decimal that reads back as exactly `x` (C, Python and MATLAB all parse
@@ -26,4 +27,20 @@ pub fn wrapped(values: &[f64], per_line: usize, indent: &str, line_end: &str) ->
 /// `text` with every line prefixed by `prefix` (trailing spaces trimmed).
 pub fn prefixed(text: &str, prefix: &str) -> String {
     text.lines().map(|l| format!("{prefix}{l}").trim_end().to_string()).collect::<Vec<_>>().join("\n")
+}
+
+/// `template` with the size placeholders (`@NY@`, `@NR@`, `@NU@`, `@NX@`, `@N@`, `@NV@`,
+/// `@TS@`) of `r` and then the `extra` ones replaced.
+pub fn fill(template: &str, r: &Runnable, extra: &[(&str, String)]) -> String {
+    let k = &r.controller;
+    let sizes = [
+        ("@NY@", k.measurements.to_string()),
+        ("@NR@", k.previewed.to_string()),
+        ("@NU@", r.controls().to_string()),
+        ("@NX@", r.order().to_string()),
+        ("@NV@", r.fir_rows().to_string()),
+        ("@N@", r.taps().to_string()),
+        ("@TS@", number(r.provenance.ts)),
+    ];
+    sizes.iter().chain(extra).fold(template.to_string(), |t, (key, value)| t.replace(key, value))
 }
