@@ -53,7 +53,7 @@ pub struct CoprimeFactors {
 /// The normalised left coprime factorisation G = M⁻¹N (module documentation).
 pub fn normalised_left_coprime(g: &StateSpace) -> Result<CoprimeFactors> {
     ensure_discrete(g, "robust-tracking G")?;
-    let (n, p) = (g.order(), g.outputs());
+    let p = g.outputs();
     let q = &g.b * transpose(&g.b);
     let s = eye(p) + &g.d * transpose(&g.d);
     let cross = &g.b * transpose(&g.d);
@@ -66,7 +66,6 @@ pub fn normalised_left_coprime(g: &StateSpace) -> Result<CoprimeFactors> {
     let m = StateSpace::named("M", ak.clone(), k.clone(), -(&l_inv * &g.c), l_inv.clone(), domain)?;
     let big_n = StateSpace::named("N", ak, &g.b - k * &g.d, &l_inv * &g.c, &l_inv * &g.d, domain)?;
     let m_inverse = StateSpace::named("M⁻¹", g.a.clone(), k * &l, g.c.clone(), l.clone(), domain)?;
-    debug_assert_eq!(m_inverse.order(), n);
     Ok(CoprimeFactors { m, n: big_n, m_inverse })
 }
 

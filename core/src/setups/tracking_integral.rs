@@ -19,7 +19,7 @@
 //! syntheses apply.
 
 use super::wiring::{Junctions, rows, wire};
-use super::{GeneralisedSetup, ensure_discrete, ensure_rows, ensure_square, scalar_gain};
+use super::{GeneralisedSetup, ensure_discrete, ensure_rows, ensure_square};
 use crate::error::Result;
 use crate::linalg::{Matrix, eye, sub, zeros};
 use crate::lti::{StateSpace, append};
@@ -66,8 +66,7 @@ impl TrackingIntegral {
         let (lo, lv) = (self.output_disturbance.ncols(), self.measurement_noise.ncols());
         let q = if self.measured { 2 * p } else { 0 };
         let d_o = &self.output_disturbance;
-        let integrator = scalar_gain(1.0, p, self.g.domain);
-        let integrator = StateSpace { a: eye(p), b: eye(p), c: eye(p), d: zeros(p, p), ..integrator };
+        let integrator = StateSpace::named("integrator", eye(p), eye(p), eye(p), zeros(p, p), self.g.domain)?;
         let parts = append(&[&self.g, &integrator])?;
         let (i, o) = (eye(p), zeros(p, p));
         let wn = &self.measurement_noise;
@@ -110,6 +109,7 @@ mod tests {
     use super::*;
     use crate::linalg::{from_row_slice, to_rows};
     use crate::lti::TimeDomain;
+    use crate::setups::scalar_gain;
 
     const TS: TimeDomain = TimeDomain::Discrete { ts: 0.1 };
 

@@ -1,17 +1,20 @@
-//! The `"setup"` alternative to `"plant"` in a design: a tracking or disturbance-rejection
-//! problem ([`crate::setup`]) stated by its plant G and weights, with G given as a
+//! The `"setup"` alternative to `"plant"` in a design: one of the problems of the
+//! thesis' §1.4 ([`crate::setups`]) stated by its plant G and weights, with G given as a
 //! transfer function (text), a transfer matrix (rows of text), zero-pole-gain or state
-//! space, continuous (discretised by Tustin or ZOH at the design's Ts) or discrete.
+//! space, continuous (discretised by Tustin or ZOH at the design's Ts) or discrete. The
+//! keys every kind shares are read here, the kind's own keys in [`kinds`] (and described
+//! for users in `docs/setups.md`).
 //!
 //! ```text
-//! "setup": { "kind": "tracking" | "disturbance",
+//! "setup": { "kind": "tracking" | "disturbance" | "tracking-integral" | "uncertain-preview"
+//!                  | "robust-tracking" | "mixed-sensitivity" | "preprocessing" | "smoothing",
 //!            "G": {"tf": "101/(s*(s^2+2*s+101))"} | {"tf": [["1/(s+1)", "2/(s+3)"]]}
 //!               | {"zpk": {"zeros": [..], "poles": [1, [1, 10], [1, -10]], "gain": 100}}
 //!               | {"A": .., "B": .., "C": .., "D": ..},
 //!            "domain": "continuous" | "discrete",          // default "discrete"
 //!            "discretise": "tustin" | "zoh",               // default "tustin"
+//!            …the kind's keys, e.g. tracking:
 //!            "We": "100/(1-z)", "Wu": 1, "Wr": "1",        // each default 1
-//!            "previewed_inputs": 1,                        // disturbance: G's inputs [r; u]
 //!            "disturbance": 20, "noise": 1,                // Do, Dv; default none
 //!            "measured": true }                            // false: feedforward, no y
 //! ```
