@@ -10,14 +10,27 @@
 use crate::design::{Design, Levels, Synthesis};
 use crate::error::{Error, Result};
 use crate::rig::RigSimulation;
-use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::closed_loop::{ClosedLoop, OutputSignal};
 use super::reference::{Reference, SimulationSpec};
 use super::rig::RigRun;
-use super::series::Series;
 pub use super::trace::{Trace, TraceLabels};
+
+/// A running simulation.
+#[derive(Debug, Clone)]
+pub struct Run {
+    loop_: ClosedLoop,
+    reference: Reference,
+    ts: f64,
+    preview: usize,
+    lr: usize,
+    output: OutputSignal,
+    /// Samples done, counted from t = −N·Ts.
+    done: usize,
+    /// Samples in the whole run.
+    total: usize,
+}
 
 impl Run {
     /// Synthesises the design's controller and prepares the run.

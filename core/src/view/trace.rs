@@ -38,18 +38,3 @@ impl Default for TraceLabels {
         }
     }
 }
-
-/// A running simulation.
-#[derive(Debug, Clone)]
-pub struct Run {
-    loop_: ClosedLoop,
-    reference: Reference,
-    ts: f64,
-    preview: usize,
-    lr: usize,
-    output: OutputSignal,
-    /// Samples done, counted from t = −N·Ts.
-    done: usize,
-    /// Samples in the whole run.
-    total: usize,
-}

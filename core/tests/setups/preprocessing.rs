@@ -51,7 +51,7 @@ fn preprocessing_json_gives_the_rig_optimum() {
         "setup": {"kind": "preprocessing", "G": g, "tracked": 1, "We": 1000, "Wc": 1, "Wr": 1},
         "preview": 25, "norm": "h2", "information": "output"
     }));
-    let rig: Design = preprocessor::setup().unwrap().design;
+    let rig: Design = preprocessor::design().unwrap().design;
     let (ours, theirs) = (synth(&setup).closed_loop_norm, synth(&rig).closed_loop_norm);
     assert!(rel(ours, theirs) < 1e-12, "{ours} vs {theirs}");
 }
