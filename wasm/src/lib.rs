@@ -110,6 +110,29 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
         .map_err(|e| js_sys::Error::new(&format!("cannot pass the result to JavaScript: {e}")).into())
 }
 
+/// `value` (a [`to_js`] result) with every non-empty array of numbers (the core's
+/// [`view::Series`]) turned into a `Float64Array`: long series cross to the main thread
+/// as one transferable buffer each.
+fn typed_series(value: JsValue) -> JsValue {
+    if let Some(array) = value.dyn_ref::<js_sys::Array>() {
+        if array.length() > 0 && array.get(0).as_f64().is_some() {
+            return js_sys::Float64Array::new(array).into();
+        }
+        for i in 0..array.length() {
+            array.set(i, typed_series(array.get(i)));
+        }
+    } else if value.is_object() {
+        let object: &js_sys::Object = value.unchecked_ref();
+        for key in js_sys::Object::keys(object).iter() {
+            if let Ok(item) = js_sys::Reflect::get(object, &key) {
+                // Setting a property of a plain object made by `to_js` cannot fail.
+                let _ = js_sys::Reflect::set(object, &key, &typed_series(item));
+            }
+        }
+    }
+    value
+}
+
 /// Milliseconds on the JavaScript clock (`Date.now()`, available in workers too).
 fn now_ms() -> f64 {
     js_sys::Date::now()
@@ -166,7 +189,7 @@ pub fn compute(design: JsValue) -> Result<JsValue, JsValue> {
     let v = SESSION
         .with(|s| s.borrow_mut().compute(&design, &steps, &now_ms))
         .map_err(|e| js_error(&e, design.setup.is_some()))?;
-    to_js(&v)
+    to_js(&v).map(typed_series)
 }
 
 /// Draws `chart` into `canvas` or throws.
@@ -254,7 +277,7 @@ impl Simulator {
     /// The next `steps` samples as `{t, r, z, u}` (Float64Arrays; fewer at the end).
     pub fn advance(&mut self, steps: usize) -> Result<JsValue, JsValue> {
         let trace = self.run.advance(steps).map_err(|e| js_error(&e, false))?;
-        to_js(&trace)
+        to_js(&trace).map(typed_series)
     }
 
     /// Back to the start, at rest.
