@@ -129,8 +129,11 @@ fn simulation_chart_draws_reference_output_and_control() {
     let mut run = Run::new(&design, &spec).unwrap();
     let trace = run.advance(3000);
     let out = render(|a| simulation::draw(a, &trace, Style::default()).unwrap());
-    assert_eq!(lines(&out, palette::series(0), 100)[0].len(), 3000, "output");
-    assert_eq!(lines(&out, palette::series(1), 100)[0].len(), 3000, "control");
+    // 3000 samples thinned to the pixel columns (at most four points each, every extreme kept).
+    for (colour, what) in [(palette::series(0), "output"), (palette::series(1), "control")] {
+        let drawn = lines(&out, colour, 100)[0].len();
+        assert!(drawn > 100 && drawn <= 3000, "{what}: {drawn} points");
+    }
     assert!(has_text(&out, "Closed-loop simulation") && has_text(&out, "time (s)"));
 }
 
