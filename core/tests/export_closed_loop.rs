@@ -13,9 +13,9 @@ mod export_support;
 
 use export_support::*;
 use preview_core::export::{Language, Runnable};
-use preview_core::rig::force_control::force_closed_loop;
 use preview_core::rig::SAMPLE_TIME;
 use preview_core::rig::TestData;
+use preview_core::rig::force_control::force_closed_loop;
 use serde_json::Value;
 use std::io::{Read, Write};
 use std::process::{Command, Stdio};

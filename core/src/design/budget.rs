@@ -3,7 +3,7 @@
 //! refusal, naming the largest preview length that fits, of a design that would not.
 //!
 //! - `"method": "brute-force"` solves Riccati equations of the augmented plant, order
-//!   n = ng + N·lr + nr (DESIGN §1): memory O(n²), time O(n³) per equation (doubling
+//!   n = ng + N·lr + nr (docs/formulation.md): memory O(n²), time O(n³) per equation (doubling
 //!   steps and the pencil checks), and an H∞ optimum takes a few dozen levels γ.
 //! - `"method": "efficient"` keeps per preview step only plant-sized blocks (the
 //!   recursion of Lemma 6.7, the H2 preview gains of chapter 4) and the controller's
