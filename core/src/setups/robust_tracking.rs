@@ -87,7 +87,7 @@ impl RobustTracking {
         if !(self.rho.is_finite() && self.rho >= 0.0) {
             return Err(Error::input(
                 format!("{field}.rho"),
-                format!("{} is not a non-negative number", self.rho),
+                format!("{} is not a non-negative number", crate::error::short(self.rho)),
                 "give the tracking weight ρ ≥ 0, e.g. 1",
             ));
         }
