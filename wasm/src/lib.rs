@@ -279,7 +279,13 @@ impl Simulator {
     /// The next `steps` samples as `{t, r, z, u}` (Float64Arrays; fewer at the end).
     pub fn advance(&mut self, steps: usize) -> Result<JsValue, JsValue> {
         let trace = self.run.advance(steps).map_err(|e| js_error(&e, false))?;
-        to_js(&trace).map(typed_series)
+        let object = to_js(&trace)?;
+        // Each series a Float64Array, empty ones too (past the end of the run).
+        for (key, series) in [("t", &trace.t), ("r", &trace.r), ("z", &trace.z), ("u", &trace.u)] {
+            let typed = js_sys::Float64Array::from(series.as_slice());
+            js_sys::Reflect::set(&object, &key.into(), &typed)?;
+        }
+        Ok(object)
     }
 
     /// Back to the start, at rest.
