@@ -123,7 +123,11 @@ fn vstack_rows(rows: &[(Matrix, bool)]) -> Matrix {
 /// brute-force regulator solves it; σ = 0 is the preview problem itself.
 pub fn noisy_preview_plant(problem: &PreviewProblem, sigma: f64) -> Result<GeneralizedPlant> {
     if !(sigma.is_finite() && sigma >= 0.0) {
-        return Err(Error::input("preview noise", format!("{} is not a non-negative number", crate::error::short(sigma)), "give σ ≥ 0"));
+        return Err(Error::input(
+            "preview noise",
+            format!("{} is not a non-negative number", crate::error::short(sigma)),
+            "give σ ≥ 0",
+        ));
     }
     let p = problem.augmented()?.generalized_plant()?;
     let sys = p.system();
