@@ -2,7 +2,8 @@
 //! synthesises and for random designs, the C compiles with `cc -std=c99 -Wall -Wextra
 //! -Werror -pedantic`, calls nothing outside itself and holds no writable global, and
 //! on the test vectors reproduces the Rust controller's u to 1e-12 (double) and 1e-4
-//! (float build; see [`FLOAT_EXCEPTIONS`]), relative to each channel's size so far.
+//! (float build, whose K is in modal form where that is well defined), each sample's
+//! error relative to the largest |u| of its channel so far.
 
 mod export_support;
 
@@ -103,14 +104,6 @@ fn check_self_contained(dir: &Path, name: &str) {
     }
 }
 
-/// Designs whose float build is looser than 1e-4, with the bound they are held to. The
-/// rig force controller (§10.2) has near-integrating weight states (Wz = 1/(z − 0.999),
-/// Wzu's double zero at z = 1) in a realisation with entries up to 7e4: float's rounding
-/// of its coefficients moves u by 0.46 % of its range over the 2000 white-noise samples
-/// (a modal realisation would give 8e-6, at the price of a transformation of condition
-/// 1e9; not done).
-const FLOAT_EXCEPTIONS: [(&str, f64); 1] = [("rig_force", 1e-2)];
-
 fn inputs(r: &Runnable) -> usize {
     r.controller.measurements + r.controller.previewed
 }
@@ -128,8 +121,7 @@ fn c_builds_reproduce_the_rust_controller() {
         // overflows float long before the file's 1e150).
         let in_range = v.u.iter().take_while(|u| u.iter().all(|x| x.abs() < 1e30)).count();
         let float = relative_error(&v.u[..in_range], &run_c(&dir, name, true)[..in_range]);
-        let float_bound = FLOAT_EXCEPTIONS.iter().find(|(n, _)| n == name).map_or(1e-4, |&(_, b)| b);
-        let verdict = if double <= 1e-12 && float <= float_bound { "" } else { "  FAILS" };
+        let verdict = if double <= 1e-12 && float <= 1e-4 { "" } else { "  FAILS" };
         report.push(format!(
             "{name}: n_K = {}, N = {}: double {double:.1e}, float {float:.1e}{verdict}",
             runnable.order(),
@@ -140,7 +132,7 @@ fn c_builds_reproduce_the_rust_controller() {
     eprintln!("{report}");
     assert!(
         !report.contains("FAILS"),
-        "the C builds must match the Rust controller to 1e-12 (double) and 1e-4 (float, but for FLOAT_EXCEPTIONS)"
+        "the C builds must match the Rust controller to 1e-12 (double) and 1e-4 (float)"
     );
 }
 

@@ -26,7 +26,7 @@ mod synth;
 pub use budget::{Budget, Cost, estimate};
 pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, SignalBlock, SynthesisResult};
 pub use pipeline::{HinfLevels, Levels, Synthesis};
-pub use synth::synthesize;
+pub use synth::{full_information_blocks, synthesize};
 
 use crate::error::{Error, Result, short};
 use crate::linalg::{Matrix, zeros};

@@ -69,6 +69,11 @@ fn full_information_inputs(d: &AugmentedDims) -> Vec<SignalBlock> {
     ]
 }
 
+/// The input blocks `[x_g; x_p; x_r; η_r; w]` of `problem`'s full-information gain.
+pub fn full_information_blocks(problem: &PreviewProblem) -> Vec<SignalBlock> {
+    full_information_inputs(&preview_dims(problem))
+}
+
 /// The input blocks of the full-order output-feedback controller: `[y; r(k)]`.
 fn output_feedback_inputs(d: &AugmentedDims) -> Vec<SignalBlock> {
     vec![SignalBlock::new("y", d.y), SignalBlock::new("r(k)", d.eta_r)]
@@ -85,7 +90,7 @@ fn low_order_inputs(problem: &PreviewProblem) -> Vec<SignalBlock> {
 fn efficient(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
     let s = Synthesis::of_problem(design, problem, Levels::AsAsked)?;
     let controller = match &s.full_information_gain {
-        Some(gain) => Controller::full_information(gain, full_information_inputs(&preview_dims(problem))),
+        Some(gain) => Controller::full_information(gain, full_information_blocks(problem)),
         None => Controller::output_feedback(&s.controller.state_space(), low_order_inputs(problem)),
     };
     Ok(match (&s.hinf, &s.analysis) {

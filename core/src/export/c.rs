@@ -1,13 +1,14 @@
 //! The controller as C99: `NAME.h` (sizes, state struct, init/reset/step) and `NAME.c`
 //! (the matrices as `static const` arrays and the step), with no allocation, no global
 //! state and no library calls. Compiling with `-DNAME_FLOAT` makes every number a
-//! `float`.
+//! `float`, with K in the modal form of [`modal`] when that realisation is well defined.
 //!
 //! The step computes each product with four partial sums in the order of
 //! [`crate::h2::ControllerRuntime`], so the double build repeats the Rust controller's
 //! rounding. The ring buffer holds r(k−N) … r(k−1) once, oldest at `head`; the FIR part
 //! walks it from `head`, wrapping at the end, so no sample is ever shifted.
 
+use super::modal;
 use super::text::{number, prefixed, row_major, wrapped};
 use super::{File, Runnable};
 
@@ -130,12 +131,23 @@ fn source(r: &Runnable, name: &str, s: &Sizes) -> String {
         version = r.provenance.version,
         hash = r.provenance.design_hash,
     );
-    out += &array(
-        name,
-        &format!("K = [A B; C D], {}x{} row-major, on [xi; y; r(k-N); r(k); v] -> [xi(k+1); u(k)]", s.nx + s.nu, cols),
-        &format!("{name}_K"),
-        &row_major(&k),
-    );
+    let what =
+        format!("K = [A B; C D], {}x{} row-major, on [xi; y; r(k-N); r(k); v] -> [xi(k+1); u(k)]", s.nx + s.nu, cols);
+    let k_array = array(name, &what, &format!("{name}_K"), &row_major(&k));
+    out += &match modal::float_k(r) {
+        Some(modal) => format!(
+            "#ifdef {name}_FLOAT\n{}#else\n{k_array}#endif\n",
+            array(
+                name,
+                &format!(
+                    "{what}, in modal form (xi = V xi_m, A block diagonal): float's rounding of these coefficients moves each pole only by its own rounding"
+                ),
+                &format!("{name}_K"),
+                &row_major(&modal),
+            )
+        ),
+        None => k_array,
+    };
     if s.nv > 0 && np > 0 {
         out += "\n";
         out += &array(

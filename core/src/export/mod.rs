@@ -17,6 +17,7 @@
 
 pub mod c;
 pub mod matlab;
+mod modal;
 pub mod python;
 pub mod runnable;
 mod text;

@@ -2,20 +2,25 @@
 //! an IIR part [A B; C D] on ζ = [y; r(k−N); r(k); v] and FIR taps F with
 //! v = F·[r(k−N); …; r(k−1)], run by [`crate::h2::ControllerRuntime`].
 //!
+//! The efficient designs come from the one [`Synthesis`] of [`crate::design::pipeline`],
+//! synthesised once; brute-force designs from the generalised regulator of `preview synth`.
+//!
 //! - H2 output feedback (efficient): K̄ of (4.42) as the synthesis builds it, with
 //!   v = F2p·x_p (m taps rows), the cheapest step.
-//! - H∞ output feedback (efficient): K̄ of (6.79) from its state space with inputs
-//!   [y; r(k−N); …; r(k)]; its shift-register columns feed the state as well as u, so
-//!   v = [B_p; D_p]·x_p has n_K + m rows.
+//! - H∞ output feedback (efficient): K̄ of (6.79); its shift-register columns feed the
+//!   state as well as u, so v holds the nonzero rows of [B_p; D_p]·x_p (n_K + m of them
+//!   when every row is used).
 //! - Full information: u = D·[x_g; x_p; x_r; η_r; w] with x_p = [r(k−N); …; r(k−1)]
 //!   kept in the ring buffer: no state, y = [x_g; x_r; η_r; w], v = D_p·x_p.
 //! - Output feedback by brute force: the full-order controller on [y; r(k)] holds the
 //!   delay line in its own state, so the ring buffer is empty.
 
-use crate::design::{Controller, Design, Information, Method, Norm, SignalBlock, SynthesisResult, synthesize};
+use crate::design::{
+    Controller, Design, Information, Levels, Method, Norm, SignalBlock, Synthesis, full_information_blocks, synthesize,
+};
 use crate::error::{Error, Result};
-use crate::h2::{self, PreviewController};
-use crate::linalg::{Matrix, eye, from_rows, hstack, sub, vstack, zeros};
+use crate::h2::PreviewController;
+use crate::linalg::{Matrix, ensure_finite, eye, from_rows, hstack, sub, vstack, zeros};
 use crate::lti::TimeDomain;
 
 /// Which synthesis the controller came from (it decides what `y` holds).
@@ -47,7 +52,7 @@ pub struct Provenance {
 }
 
 impl Provenance {
-    fn new(design: &Design, result: &SynthesisResult) -> Result<Self> {
+    fn new(design: &Design, closed_loop_norm: f64) -> Result<Self> {
         let json = serde_json::to_string(design).map_err(|e| Error::numerical("design JSON", e.to_string()))?;
         Ok(Provenance {
             version: env!("CARGO_PKG_VERSION"),
@@ -57,7 +62,7 @@ impl Provenance {
             norm: design.norm,
             information: design.information,
             method: design.method,
-            closed_loop_norm: result.closed_loop_norm,
+            closed_loop_norm,
         })
     }
 
@@ -100,34 +105,61 @@ pub struct Runnable {
 }
 
 impl Runnable {
-    /// Synthesises `design` (as `preview synth` does) and brings the controller to the
-    /// runnable form.
+    /// Synthesises `design` (as `preview synth` does: the efficient methods through the
+    /// one [`Synthesis`] pipeline, brute force through the generalised regulator) and
+    /// brings the controller to the runnable form.
     pub fn new(design: &Design) -> Result<Self> {
-        let result = synthesize(design, &|| 0.0)?;
-        let provenance = Provenance::new(design, &result)?;
+        let runnable = match design.method {
+            Method::Efficient => Self::efficient(design),
+            Method::BruteForce => Self::brute_force(design),
+        }?;
+        ensure_finite(&runnable.k_matrix(), "the exported controller K")?;
+        ensure_finite(&runnable.controller.fir, "the exported controller's FIR taps F")?;
+        Ok(runnable)
+    }
+
+    /// K̄ of the pipeline as it is, or its full-information gain on the stated signals.
+    fn efficient(design: &Design) -> Result<Self> {
+        let problem = design.to_problem()?;
+        let s = Synthesis::of_problem(design, &problem, Levels::AsAsked)?;
+        let provenance = Provenance::new(design, s.closed_loop_norm)?;
         let (lr, domain) = (design.plant.inputs.r, design.domain());
-        let low_order = design.method == Method::Efficient;
-        let (controller, kind, measurement) = match &result.controller {
-            Controller::FullInformation { d, inputs } => {
-                let (k, y) = full_information(&from_rows("controller.D", d)?, inputs, lr, domain)?;
-                (k, Kind::FullInformation, y)
+        Ok(match &s.full_information_gain {
+            Some(gain) => {
+                let (controller, measurement) = full_information(gain, &full_information_blocks(&problem), lr, domain)?;
+                Runnable { controller, kind: Kind::FullInformation, measurement, provenance }
             }
-            Controller::OutputFeedback { .. } if low_order && design.norm == Norm::H2 => {
-                (h2_low_order(design)?, Kind::LowOrder, plant_measurement(design))
+            None => Runnable {
+                controller: s.controller,
+                kind: Kind::LowOrder,
+                measurement: plant_measurement(design),
+                provenance,
+            },
+        })
+    }
+
+    /// The brute-force controller: a full-information gain, or the full-order
+    /// controller on [y; r(k)] whose own state holds the delay line.
+    fn brute_force(design: &Design) -> Result<Self> {
+        let result = synthesize(design, &|| 0.0)?;
+        let provenance = Provenance::new(design, result.closed_loop_norm)?;
+        let (lr, domain) = (design.plant.inputs.r, design.domain());
+        Ok(match &result.controller {
+            Controller::FullInformation { d, inputs } => {
+                let (controller, measurement) = full_information(&from_rows("controller.D", d)?, inputs, lr, domain)?;
+                Runnable { controller, kind: Kind::FullInformation, measurement, provenance }
             }
             Controller::OutputFeedback { a, b, c, d, .. } => {
-                let taps = if low_order { design.preview } else { 0 };
                 let (a, b) = (from_rows("controller.A", a)?, from_rows("controller.B", b)?);
                 let (c, d) = (from_rows("controller.C", c)?, from_rows("controller.D", d)?);
                 let q = design.plant.outputs.y;
                 let cols = |m: &Matrix, c0, nc| sub(m, 0, c0, m.nrows(), nc);
                 let (by, bt) = (cols(&b, 0, q), cols(&b, q, b.ncols() - q));
                 let (dy, dt) = (cols(&d, 0, q), cols(&d, q, d.ncols() - q));
-                let k = from_taps(&Taps { a, by, bt, c, dy, dt, n: taps, lr, domain });
-                (k, if low_order { Kind::LowOrder } else { Kind::FullOrder }, plant_measurement(design))
+                let controller = from_taps(&Taps { a, by, bt, c, dy, dt, n: 0, lr, domain });
+                Runnable { controller, kind: Kind::FullOrder, measurement: plant_measurement(design), provenance }
             }
-        };
-        Ok(Runnable { controller, kind, measurement, provenance })
+        })
     }
 
     /// The order n_K of the IIR part.
@@ -173,15 +205,6 @@ impl Runnable {
 /// The plant measurement as the one block `y`.
 fn plant_measurement(design: &Design) -> Vec<SignalBlock> {
     vec![SignalBlock::new("y", design.plant.outputs.y)]
-}
-
-/// K̄ of (4.42) exactly as the efficient H2 synthesis builds it (the form whose FIR part
-/// has only m rows).
-fn h2_low_order(design: &Design) -> Result<PreviewController> {
-    let d = h2::synthesize(&design.to_problem()?, h2::Information::Output)?;
-    d.output_feedback
-        .map(|of| of.controller)
-        .ok_or_else(|| Error::numerical("controller export", "the output-feedback H2 synthesis returned no controller"))
 }
 
 /// A controller given tap by tap: ξ⁺ = A ξ + B_y y + Σ_j B_j r(k−N+j),

@@ -190,3 +190,62 @@ fn numbers_read_back_exactly() {
     let m = zeros(0, 3);
     assert!(text::row_major(&m).is_empty());
 }
+
+/// The first four Markov parameters D, CB, CAB, CA²B of K = [A B; C D] (A of order nx).
+fn markov(k: &Matrix, nx: usize) -> Vec<Matrix> {
+    let (rows, cols) = (k.nrows(), k.ncols());
+    let part = |r0, c0, nr, nc| crate::linalg::sub(k, r0, c0, nr, nc);
+    let (a, b, c, d) = (
+        part(0, 0, nx, nx),
+        part(0, nx, nx, cols - nx),
+        part(nx, 0, rows - nx, nx),
+        part(nx, nx, rows - nx, cols - nx),
+    );
+    vec![d, &c * &b, &c * &a * &b, &c * &a * &a * &b]
+}
+
+#[test]
+fn the_modal_form_separates_the_poles_and_keeps_the_transfer_function() {
+    // A far from normal: a real pole at 0.999 coupled by 5e3 to the pair 0.995 ± 0.01i.
+    let k = from_rows(
+        "K",
+        &[
+            vec![0.999, 5e3, 0.0, 1.0, 0.0],
+            vec![0.0, 0.995, 0.01, 0.5, 1.0],
+            vec![0.0, -0.01, 0.995, -1.0, 0.0],
+            vec![1.0, 2.0, 3.0, 0.25, 0.0],
+        ],
+    )
+    .unwrap();
+    let m = modal::modal_k(&k, 3).unwrap();
+    let am = crate::linalg::sub(&m, 0, 0, 3, 3);
+    // One real block and one 2×2 block: the real pole's row and column hold only itself.
+    let real = (0..3).find(|&i| (am[(i, i)] - 0.999).abs() < 1e-9).expect("the real pole on the diagonal");
+    for j in (0..3).filter(|&j| j != real) {
+        assert!(am[(real, j)].abs() < 1e-9 && am[(j, real)].abs() < 1e-9, "{am:?}");
+    }
+    let pair: Vec<usize> = (0..3).filter(|&j| j != real).collect();
+    let (p, q) = (pair[0], pair[1]);
+    assert!((am[(p, p)] - 0.995).abs() < 1e-9 && (am[(q, q)] - 0.995).abs() < 1e-9, "{am:?}");
+    assert!((am[(p, q)] * am[(q, p)] + 1e-4).abs() < 1e-12, "the pair's block has determinant |λ|²: {am:?}");
+    for (want, got) in markov(&k, 3).iter().zip(&markov(&m, 3)) {
+        let scale = crate::linalg::max_abs(want).max(1.0);
+        assert!(crate::linalg::max_abs(&(want - got)) <= 1e-9 * scale, "{want:?} vs {got:?}");
+    }
+}
+
+#[test]
+fn the_float_build_keeps_k_when_the_modal_form_is_not_accurate() {
+    let mut r = Runnable::new(&siso("h2", "output", "efficient", 2)).unwrap();
+    assert_eq!(r.order(), 1);
+    // A defective A (a Jordan block at 0.5): its eigenvectors are parallel, the modal
+    // form cannot be computed accurately, and the float build must keep K.
+    let k = &mut r.controller;
+    k.a = from_rows("A", &[vec![0.5, 1.0], vec![0.0, 0.5]]).unwrap();
+    k.b = crate::linalg::vstack(&[&k.b, &k.b]);
+    k.c = crate::linalg::hstack(&[&k.c, &k.c]);
+    assert!(modal::float_k(&r).is_none());
+    // A diagonalisable A of the same size has one.
+    r.controller.a = from_rows("A", &[vec![0.5, 1.0], vec![0.0, 0.25]]).unwrap();
+    assert!(modal::float_k(&r).is_some());
+}

@@ -81,3 +81,23 @@ pub fn file(r: &Runnable, name: &str) -> Result<File> {
     }
     Ok(File { name: format!("{name}_vectors.txt"), contents: text })
 }
+
+/// The largest error of `got` against `want`, each sample's |got − want| divided by the
+/// largest |want| of its channel up to that sample (an unstable controller's growing
+/// output is judged on its own scale at every step); a NaN counts as infinite. This is
+/// the relative error the exported builds are held to (docs/export.md).
+pub fn relative_error(want: &[Vec<f64>], got: &[Vec<f64>]) -> f64 {
+    let mut scale = vec![f64::MIN_POSITIVE; want.first().map_or(0, Vec::len)];
+    let mut worst = if want.len() == got.len() { 0.0f64 } else { f64::INFINITY };
+    for (w, g) in want.iter().zip(got) {
+        if w.len() != g.len() || w.len() != scale.len() {
+            return f64::INFINITY;
+        }
+        for (i, (a, b)) in w.iter().zip(g).enumerate() {
+            scale[i] = scale[i].max(a.abs());
+            let e = (a - b).abs() / scale[i];
+            worst = worst.max(if e.is_nan() { f64::INFINITY } else { e });
+        }
+    }
+    worst
+}

@@ -148,22 +148,11 @@ pub fn parse_rows(text: &str) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The largest error of `got` against `want`, each sample relative to the largest |u|
-/// of its channel so far (an unstable controller's growing output is judged on its
-/// own scale at every step).
+/// The relative error the exports are held to (docs/export.md): each sample's error
+/// over the largest |u| of its channel so far; the sample counts must agree.
 pub fn relative_error(want: &[Vec<f64>], got: &[Vec<f64>]) -> f64 {
     assert_eq!(want.len(), got.len(), "sample count");
-    let mut scale = vec![f64::MIN_POSITIVE; want.first().map_or(0, Vec::len)];
-    let mut worst = 0.0f64;
-    for (w, g) in want.iter().zip(got) {
-        assert_eq!(w.len(), g.len(), "channel count");
-        for (i, (a, b)) in w.iter().zip(g).enumerate() {
-            scale[i] = scale[i].max(a.abs());
-            let e = (a - b).abs() / scale[i];
-            worst = worst.max(if e.is_nan() { f64::INFINITY } else { e });
-        }
-    }
-    worst
+    preview_core::export::vectors::relative_error(want, got)
 }
 
 /// Runs `cmd`, failing the test with its stderr if it cannot start or fails; `missing`
