@@ -3,28 +3,11 @@
 //! with status 2 and exactly one stderr line that names the field; nothing panics.
 
 use serde_json::{Value, json};
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
-const BIN: &str = env!("CARGO_BIN_EXE_preview");
+mod cli_support;
 
-/// Runs `preview args…` with `stdin` piped in.
-fn run(args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the preview binary runs");
-    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
-    child.wait_with_output().unwrap()
-}
-
-/// `preview synth -` on a design.
-fn synth(design: &Value) -> Output {
-    run(&["synth", "-"], &design.to_string())
-}
+use cli_support::{run, synth};
 
 /// The §1.2 example (G = (Z − 1.05)/(Z − 0.5), e = Φr − G·u, control weight 1e-5) with
 /// N = 3, brute force.

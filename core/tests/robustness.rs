@@ -4,31 +4,12 @@
 //! exactly as written. One test per class of failure found by fuzzing (tests/fuzz.rs).
 
 use serde_json::{Value, json};
-use std::io::Write;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
-const BIN: &str = env!("CARGO_BIN_EXE_preview");
+mod cli_support;
 
-fn run(args: &[&str], stdin: &[u8]) -> Output {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the preview binary runs");
-    child.stdin.take().unwrap().write_all(stdin).unwrap();
-    child.wait_with_output().unwrap()
-}
-
-fn synth_text(text: &[u8]) -> Output {
-    run(&["synth", "-"], text)
-}
-
-fn synth(design: &Value) -> Output {
-    synth_text(design.to_string().as_bytes())
-}
+use cli_support::{run, synth, synth_text};
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()

@@ -126,6 +126,31 @@ impl Reader<'_> {
     }
 }
 
+/// The keys tracking, disturbance rejection and uncertain preview read alike.
+struct TrackingBlocks {
+    we: StateSpace,
+    wu: StateSpace,
+    wr: StateSpace,
+    noise: crate::linalg::Matrix,
+    measured: bool,
+}
+
+impl Reader<'_> {
+    /// We on the p outputs, Wu on the m − `ld` controls that are not previewed inputs,
+    /// Wr (outer) on the `lr` previewed channels, the noise gain on y and `measured`
+    /// (y = zg unless false).
+    fn tracking_blocks(&self, ld: usize, lr: usize) -> Result<TrackingBlocks> {
+        let (p, m) = (self.g.outputs(), self.g.inputs());
+        Ok(TrackingBlocks {
+            we: self.weight("We", p)?,
+            wu: self.weight("Wu", m.saturating_sub(ld))?,
+            wr: self.outer(lr)?,
+            noise: self.gain("noise", p)?,
+            measured: self.flag("measured", true, "y = zg")?,
+        })
+    }
+}
+
 /// Reads the kind-specific keys of `kind`.
 pub(super) fn read(kind: SetupKind, r: &Reader) -> Result<Setup> {
     let g = r.g.clone();
@@ -135,14 +160,15 @@ pub(super) fn read(kind: SetupKind, r: &Reader) -> Result<Setup> {
             let disturbance = kind == SetupKind::Disturbance;
             let ld = if disturbance { r.count("previewed_inputs", 1)? } else { 0 };
             let lr = if disturbance { ld } else { p };
+            let b = r.tracking_blocks(ld, lr)?;
             Setup::Tracking(Tracking {
                 role: if disturbance { Role::Disturbance } else { Role::Tracking },
-                we: r.weight("We", p)?,
-                wu: r.weight("Wu", m.saturating_sub(ld))?,
-                wr: r.outer(lr)?,
+                we: b.we,
+                wu: b.wu,
+                wr: b.wr,
                 output_disturbance: r.gain("disturbance", p)?,
-                measurement_noise: r.gain("noise", p)?,
-                measured: r.flag("measured", true, "y = zg")?,
+                measurement_noise: b.noise,
+                measured: b.measured,
                 previewed_inputs: ld,
                 g,
             })
@@ -159,14 +185,15 @@ pub(super) fn read(kind: SetupKind, r: &Reader) -> Result<Setup> {
         }),
         SetupKind::UncertainPreview => {
             let ld = r.count("previewed_inputs", 1)?;
+            let b = r.tracking_blocks(ld, ld)?;
             Setup::UncertainPreview(UncertainPreview {
                 previewed_inputs: ld,
-                we: r.weight("We", p)?,
-                wu: r.weight("Wu", m.saturating_sub(ld))?,
-                wr: r.outer(ld)?,
+                we: b.we,
+                wu: b.wu,
+                wr: b.wr,
                 wmu: r.weight("Wmu", ld)?,
-                measurement_noise: r.gain("noise", p)?,
-                measured: r.flag("measured", true, "y = zg")?,
+                measurement_noise: b.noise,
+                measured: b.measured,
                 correction_measured: r.flag("correction_measured", false, "the controller measures µ")?,
                 g,
             })
