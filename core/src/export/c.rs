@@ -83,7 +83,7 @@ fn header(r: &Runnable, name: &str, s: &Sizes) -> String {
     }
     fields.push("    unsigned int head;                  /* slot of r(k-N) in ring */".to_string());
     format!(
-        "/*\n{description}\n *\n * Use: {name}_state s; {name}_init(&s); then once per sample {name}_step(&s, y, r_new, u).\n * Build: cc -std=c99 -c {name}.c (add -D{name}_FLOAT to compute in float).\n */\n\
+        "/*\n{description}\n *\n * Use: {name}_state s; {name}_init(&s); then once per sample {name}_step(&s, y, r_new, u).\n * Build: cc -std=c99 -c {name}.c (add -D{name}_FLOAT to compute in float, with K in modal form where\n * that realisation is accurate: see {name}.c).\n */\n\
          #ifndef {guard}\n#define {guard}\n\n\
          #ifdef {name}_FLOAT\ntypedef float {name}_real;\n#else\ntypedef double {name}_real;\n#endif\n\n\
          #define {name}_NY {ny}  /* measurements y */\n\
