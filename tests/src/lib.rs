@@ -133,13 +133,17 @@ impl ErrorWeight {
 /// plant inputs `[r, u]`, outputs z = [e; u] with e = Φr − Ĝu, Wz = diag(We, 1),
 /// Wr = 1, full information, H2, brute force.
 pub fn table81_design(we: ErrorWeight, preview: usize) -> Design {
-    let g = tustin(&chapter8_continuous(), 0.001);
+    table81_design_with(&tustin(&chapter8_continuous(), 0.001), we, preview)
+}
+
+/// [`table81_design`] with G given in any state coordinates (same transfer function).
+pub fn table81_design_with(g: &StateSpace, we: ErrorWeight, preview: usize) -> Design {
     // [e; u] = [−Cg; 0]·x + [1, −Dg; 0, 1]·[r_d; u]
     let c = from_row_slice(2, 3, &[-g.c[(0, 0)], -g.c[(0, 1)], -g.c[(0, 2)], 0.0, 0.0, 0.0]);
     let d = from_row_slice(2, 2, &[1.0, -g.d[(0, 0)], 0.0, 1.0]);
     let b = preview_core::linalg::hstack(&[&Matrix::zeros(3, 1), &g.b]);
     let v = json!({
-        "Ts": 0.001,
+        "Ts": g.domain.sample_time().expect("a discrete plant"),
         "plant": {"A": rows(&g.a), "B": rows(&b), "C": rows(&c), "D": rows(&d),
                   "inputs": {"r": 1, "w": 0, "u": 1}, "outputs": {"z": 2, "y": 0}},
         "weights": {"Wz": we.wz()},

@@ -13,9 +13,11 @@
 
 use preview_core::h2::{self, Information};
 use preview_core::hinf::optimal_hinf_full_information as efficient_hinf;
+use preview_core::linalg::{Matrix, eye, from_row_slice, hstack, inverse, solve};
+use preview_core::lti::StateSpace;
 use preview_core::preview::PreviewProblem;
 use preview_core::regulator::{h2_full_information, optimal_hinf_full_information};
-use preview_tests::{ErrorWeight, data, table81_design};
+use preview_tests::{ErrorWeight, chapter8_continuous, data, table81_design, table81_design_with, tustin};
 use serde_json::Value;
 
 /// Relative agreement with the scipy reference. Both sides solve DAREs by backward-stable
@@ -209,4 +211,56 @@ fn hinf_column() {
     let printed: Vec<Printed> =
         printed.iter().map(|(case, bracket)| Printed { case, quantity: "hinf_norm", bracket: *bracket }).collect();
     check_printed(&printed, d["discrepancies"].as_array().unwrap());
+}
+
+/// G of (8.1) in the controllable companion form that `scipy.signal.tf2ss` and MATLAB's
+/// `tf2ss` give: A = [−a₁, −a₂, −a₃; 1, 0, 0; 0, 1, 0], B = e₁, C ≈ 1e-8 (the 1 ms
+/// plant's numerator), reached from the project's realisation by x = T·x_c with
+/// T = W·W_c⁻¹ (W, W_c the controllability matrices; the coefficients by Cayley–Hamilton,
+/// W·[−a₃; −a₂; −a₁] = A³b).
+fn companion_form() -> StateSpace {
+    let g = tustin(&chapter8_continuous(), 0.001);
+    let controllability = |a: &Matrix, b: &Matrix| hstack(&[b, &(a * b), &(a * a * b)]);
+    let w = controllability(&g.a, &g.b);
+    let coefficients = solve(&w, &(&g.a * &g.a * &g.a * &g.b), "W").unwrap();
+    let (a3, a2, a1) = (-coefficients[(0, 0)], -coefficients[(1, 0)], -coefficients[(2, 0)]);
+    let ac = from_row_slice(3, 3, &[-a1, -a2, -a3, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    let bc = from_row_slice(3, 1, &[1.0, 0.0, 0.0]);
+    let t = &w * inverse(&controllability(&ac, &bc), "W_c").unwrap();
+    StateSpace::new(ac, bc, &g.c * &t, g.d.clone(), g.domain).unwrap()
+}
+
+/// G in the coordinates x = s·x′: (A, B/s, C·s, D).
+fn scaled(g: &StateSpace, s: f64) -> StateSpace {
+    let t = faer::Scale(s) * eye(g.order());
+    StateSpace::new(g.a.clone(), faer::Scale(1.0 / s) * &g.b, &g.c * &t, g.d.clone(), g.domain).unwrap()
+}
+
+/// The H∞ column does not depend on G's state coordinates: the project's realisation, the
+/// companion form (B ~ 1, C ~ 1e-8), and the companion form in x = 10⁻⁴·x′ and x = 10⁴·x′
+/// give 1000.0 (We = 1000, N = 30), 1536.25 (We = 100/(1 − Z), N = 30; the bracket
+/// [1536.23, 1536.33] of the project's realisation) and 1331.742 (N = 50, the
+/// frequency-wise bound of `hinf_column`) to 2e-4.
+#[test]
+fn hinf_column_in_other_realisations() {
+    let companion = companion_form();
+    assert!(companion.c.norm_l2() < 1e-6, "the companion form's C is tiny: {:?}", companion.c);
+    let realisations = [
+        ("project", tustin(&chapter8_continuous(), 0.001)),
+        ("companion", companion.clone()),
+        ("companion, x = 1e-4·x′", scaled(&companion, 1e-4)),
+        ("companion, x = 1e4·x′", scaled(&companion, 1e4)),
+    ];
+    let cases = [
+        (ErrorWeight::Static1000, 30, 1000.0),
+        (ErrorWeight::Integrator100, 30, 1536.25),
+        (ErrorWeight::Integrator100, 50, 1331.742),
+    ];
+    for (name, g) in &realisations {
+        for (we, n, expected) in cases {
+            let pr = table81_design_with(g, we, n).to_problem().unwrap();
+            let gamma = efficient_hinf(&pr).unwrap().design.gamma;
+            assert!(relative(gamma, expected) < 2e-4, "{name}, {we:?}, N = {n}: γ_opt = {gamma}, expected {expected}");
+        }
+    }
 }

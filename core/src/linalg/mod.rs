@@ -208,7 +208,11 @@ pub fn inverse(a: &Matrix, what: &str) -> Result<Matrix> {
     Ok(Lu::new(a, what)?.inverse())
 }
 
-/// The eigenvalues of a square matrix.
+/// The eigenvalues of a square matrix, computed on its Osborne-balanced similar
+/// D⁻¹aD (D diagonal, powers of two, so exact) as LAPACK's `geev` does: a matrix whose
+/// entries span many orders of magnitude (e.g. XY with X, Y in badly scaled state
+/// coordinates) otherwise loses its small eigenvalues' digits to rounding of the large
+/// entries.
 pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
     if a.nrows() == 0 {
         return Ok(Vec::new());
@@ -216,15 +220,17 @@ pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
     if !is_finite(a) {
         return Err(Error::NonFinite { what: "matrix passed to the eigenvalue solver".into() });
     }
+    let d = balance::osborne(a, &[], &[]);
+    let a = balance::scale_rows(&balance::scale_columns(a, &d), &d);
     // faer's QR iteration squares entries: a matrix near the overflow threshold is first
     // scaled by a power of two (exactly), and its eigenvalues scaled back.
-    let top = max_abs(a);
+    let top = max_abs(&a);
     let scale = if top > 2f64.powi(100) || (top > 0.0 && top < 2f64.powi(-100)) {
         2f64.powi(-(top.log2().round() as i32))
     } else {
         1.0
     };
-    let ev = if scale == 1.0 { a.eigenvalues() } else { (faer::Scale(scale) * a).eigenvalues() };
+    let ev = if scale == 1.0 { a.eigenvalues() } else { (faer::Scale(scale) * &a).eigenvalues() };
     let ev = ev.map_err(|e| Error::numerical("eigenvalues", format!("the QR iteration did not converge ({e:?})")))?;
     Ok(if scale == 1.0 { ev } else { ev.into_iter().map(|l| l / scale).collect() })
 }
