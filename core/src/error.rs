@@ -83,6 +83,9 @@ pub enum RiccatiFailure {
     /// The iteration produced a singular or non-finite intermediate (the pencil is not
     /// disconjugate, or R + B'XB is singular).
     Breakdown { detail: String },
+    /// The solvers themselves failed (e.g. the QZ iteration did not converge): this says
+    /// nothing about whether a solution exists.
+    SolverFailed { detail: String },
     /// The iteration did not converge in the allowed number of steps.
     NotConverged { iterations: usize, residual: f64 },
     /// The residual of the returned solution is too large to trust, even after scaling.
@@ -99,6 +102,22 @@ pub enum RiccatiFailure {
     NotStable { measure: String },
 }
 
+impl RiccatiFailure {
+    /// Whether the failure is a verdict on the equation (no stabilising solution
+    /// exists, or the one found fails a sign condition) rather than a failure of the
+    /// solvers to compute it: a γ search may take a verdict as "infeasible", but must
+    /// move γ aside and try again after a solver failure.
+    pub fn decides_existence(&self) -> bool {
+        !matches!(
+            self,
+            RiccatiFailure::SolverFailed { .. }
+                | RiccatiFailure::NotConverged { .. }
+                | RiccatiFailure::Inaccurate { .. }
+                | RiccatiFailure::BadScaling { .. }
+        )
+    }
+}
+
 impl fmt::Display for RiccatiFailure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -108,11 +127,15 @@ impl fmt::Display for RiccatiFailure {
             ),
             RiccatiFailure::NotStabilising { spectral_radius } => write!(
                 f,
-                "the solution does not stabilise the closed loop (spectral radius {spectral_radius:.6} ≥ 1); check that (A, B) is stabilisable (A1) and, for H∞, raise γ"
+                "the solution found does not stabilise the closed loop (spectral radius {spectral_radius:.6} ≥ 1); for an H∞ equation raise γ; in a design whose assumptions passed (they are checked before solving) this is a solver failure — please report the design; for a bare equation check that (A, B) is stabilisable"
             ),
             RiccatiFailure::Breakdown { detail } => write!(
                 f,
-                "no stabilising solution: {detail}; check that (A, B) is stabilisable (A1) and, for H∞, move γ (a point value of γ can make the pencil non-disconjugate)"
+                "no stabilising solution: {detail}; for an H∞ equation move γ (a point value of γ can make the pencil non-disconjugate); in a design whose assumptions passed (they are checked before solving) this is a solver failure — please report the design; for a bare equation check that (A, B) is stabilisable"
+            ),
+            RiccatiFailure::SolverFailed { detail } => write!(
+                f,
+                "the solvers failed ({detail}); this is a numerical failure, not a property of the problem: a nearby γ or weight usually avoids it — please report the design"
             ),
             RiccatiFailure::NotConverged { iterations, residual } => write!(
                 f,

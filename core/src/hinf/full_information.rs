@@ -41,9 +41,14 @@ pub enum Failure {
 }
 
 impl Failure {
-    /// Whether the failure is a point-set (numerical) one rather than a verdict.
+    /// Whether the failure is a point-set (numerical) one or a failure of the Riccati
+    /// solvers, rather than a verdict on γ.
     pub fn is_singular(&self) -> bool {
-        matches!(self, Failure::Singular { .. })
+        match self {
+            Failure::Singular { .. } => true,
+            Failure::Riccati(f) | Failure::FilterRiccati(f) => !f.decides_existence(),
+            _ => false,
+        }
     }
 }
 

@@ -22,13 +22,10 @@ use super::reduction::Recursion;
 use crate::error::{Error, Result};
 use crate::lti::StateSpace;
 use crate::preview::PreviewProblem;
-use crate::regulator::{FullInformationGain, validate_gamma};
+use crate::regulator::{FullInformationGain, decided_trial, validate_gamma};
 
 /// The search stops when (γ_feasible − γ_infeasible) ≤ this × γ_feasible (0.01 %).
 pub const GAMMA_RELATIVE_TOLERANCE: f64 = 1e-4;
-
-/// Relative offsets tried in turn when a level hits a point-set failure (§7.3).
-const ASIDE: [f64; 6] = [1e-7, -1e-7, 1e-6, -1e-6, 1e-5, -1e-5];
 
 /// Doublings of the upper end before giving up.
 const MAX_DOUBLINGS: usize = 80;
@@ -76,27 +73,20 @@ struct Log {
     stepped_around: Vec<PointSetFailure>,
 }
 
-/// The existence test `test` at `gamma`, stepping aside on point-set failures.
+/// The existence test `test` at `gamma`, stepping aside on point-set and solver
+/// failures ([`decided_trial`]), each recorded in the log.
 fn trial<T>(
     gamma: f64,
     test: &mut impl FnMut(f64) -> Result<std::result::Result<T, Failure>>,
     log: &mut Log,
 ) -> Result<Trial<T>> {
-    let mut level = gamma;
-    let mut offsets = ASIDE.iter();
-    loop {
+    let mut counted = |g| {
         log.trials += 1;
-        match test(level)? {
-            Err(f) if f.is_singular() => {
-                log.stepped_around.push(PointSetFailure { gamma: level, detail: f.to_string() });
-                match offsets.next() {
-                    Some(d) => level = gamma * (1.0 + d),
-                    None => return Ok((gamma, Err(f))),
-                }
-            }
-            verdict => return Ok((level, verdict)),
-        }
-    }
+        test(g)
+    };
+    decided_trial(gamma, &mut counted, Failure::is_singular, |level, f: &Failure| {
+        log.stepped_around.push(PointSetFailure { gamma: level, detail: f.to_string() })
+    })
 }
 
 /// A trial's margin: a quantity continuous in γ across the feasibility boundary,

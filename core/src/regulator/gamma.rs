@@ -22,12 +22,44 @@ use super::{GeneralizedPlant, HinfFullInformation, HinfOutputFeedback, Infeasibi
 use crate::error::{Error, Result};
 use crate::linalg::{Lu, Matrix, max_abs, norm_fro, singular_values};
 use crate::lti::StateSpace;
+use std::cell::Cell;
 
 /// The bisection stops when (γ_feasible − γ_infeasible) ≤ this × γ_feasible.
 pub const GAMMA_RELATIVE_TOLERANCE: f64 = 1e-4;
 
 /// Doublings of the upper end before giving up.
 const MAX_DOUBLINGS: usize = 60;
+
+/// Relative offsets tried in turn when a level gives no verdict (a failure of the
+/// solvers, or a point-set failure of the reduction, thesis §7.3).
+pub(crate) const ASIDE: [f64; 6] = [1e-7, -1e-7, 1e-6, -1e-6, 1e-5, -1e-5];
+
+/// The existence test `test` at `gamma`, moved aside by the offsets [`ASIDE`] in turn
+/// while its outcome is no verdict (`undecided`); each level without a verdict is passed
+/// to `skipped`. Returns the level decided at with its outcome, or `gamma` with the
+/// last failure when no level gave a verdict (the caller then takes it as infeasible,
+/// the cautious reading).
+pub(crate) fn decided_trial<T, F>(
+    gamma: f64,
+    test: &mut impl FnMut(f64) -> Result<std::result::Result<T, F>>,
+    undecided: impl Fn(&F) -> bool,
+    mut skipped: impl FnMut(f64, &F),
+) -> Result<(f64, std::result::Result<T, F>)> {
+    let mut level = gamma;
+    let mut offsets = ASIDE.iter();
+    loop {
+        match test(level)? {
+            Err(f) if undecided(&f) => {
+                skipped(level, &f);
+                match offsets.next() {
+                    Some(d) => level = gamma * (1.0 + d),
+                    None => return Ok((gamma, Err(f))),
+                }
+            }
+            verdict => return Ok((level, verdict)),
+        }
+    }
+}
 
 /// The result of a γ search.
 #[derive(Debug, Clone)]
@@ -99,14 +131,21 @@ fn bisect<T>(
     mut trial: impl FnMut(f64) -> Result<Result<T, Infeasibility>>,
     closed: impl Fn(&T) -> Result<StateSpace>,
 ) -> Result<GammaOptimum<T>> {
-    let mut trials = 0;
+    let trials = Cell::new(0);
+    let mut counted = |g| {
+        trials.set(trials.get() + 1);
+        trial(g)
+    };
+    let mut decide = |g| decided_trial(g, &mut counted, |why: &Infeasibility| !why.is_verdict(), |_, _| {});
     let mut lo = lower;
     let mut hi = first;
+    let mut doublings = 0;
     let mut design = loop {
-        trials += 1;
-        match trial(hi)? {
+        let (level, verdict) = decide(hi)?;
+        hi = level;
+        match verdict {
             Ok(d) => break d,
-            Err(why) if trials > MAX_DOUBLINGS => {
+            Err(why) if doublings == MAX_DOUBLINGS => {
                 return Err(Error::numerical(
                     "γ search",
                     format!("no feasible γ up to {hi:.3e} ({why}); the problem data may be badly scaled"),
@@ -115,14 +154,14 @@ fn bisect<T>(
             Err(_) => {
                 lo = lo.max(hi);
                 hi *= 2.0;
+                doublings += 1;
             }
         }
     };
     let floor = f64::EPSILON * hi;
     while hi - lo > GAMMA_RELATIVE_TOLERANCE * hi && hi > floor {
-        let mid = 0.5 * (lo + hi);
-        trials += 1;
-        match trial(mid)? {
+        let (mid, verdict) = decide(0.5 * (lo + hi))?;
+        match verdict {
             Ok(d) => {
                 design = d;
                 hi = mid;
@@ -131,7 +170,7 @@ fn bisect<T>(
         }
     }
     let closed_loop_norm = certify(&closed(&design)?, hi)?;
-    Ok(GammaOptimum { gamma: hi, lower: lo, design, trials, closed_loop_norm })
+    Ok(GammaOptimum { gamma: hi, lower: lo, design, trials: trials.get(), closed_loop_norm })
 }
 
 /// ‖`closed`‖∞ when the closed loop is stable with a norm below `gamma` (to the
@@ -168,4 +207,48 @@ fn column_projector(d: &Matrix) -> Result<Matrix> {
 /// σ̄(m) (0 for an empty matrix).
 fn largest_singular_value(m: &Matrix) -> Result<f64> {
     Ok(singular_values(m)?.first().copied().unwrap_or(0.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::RiccatiFailure;
+    use crate::linalg::{from_row_slice, zeros};
+    use crate::lti::TimeDomain;
+
+    /// A test with optimum 3.7 whose solvers fail at exactly γ = 8 (the first level).
+    fn test_failing_at_eight(gamma: f64) -> Result<std::result::Result<f64, Infeasibility>> {
+        Ok(if gamma == 8.0 {
+            Err(Infeasibility::ControlRiccati(RiccatiFailure::SolverFailed { detail: "QZ".into() }))
+        } else if gamma > 3.7 {
+            Ok(gamma)
+        } else {
+            Err(Infeasibility::ControlNotNonnegative { min_eigenvalue: -1.0 })
+        })
+    }
+
+    /// The closed loop a feasible level certifies: a static gain of 3.7.
+    fn static_loop(_: &f64) -> Result<StateSpace> {
+        let d = from_row_slice(1, 1, &[3.7]);
+        StateSpace::new(zeros(0, 0), zeros(0, 1), zeros(1, 0), d, TimeDomain::Discrete { ts: 1.0 })
+    }
+
+    /// A level at which the solvers fail is moved aside and decided there; taken as
+    /// infeasible it would lift the bracket's lower end to 8, above the optimum.
+    #[test]
+    fn a_solver_failure_is_stepped_around_not_taken_as_infeasible() {
+        let opt = bisect(1.0, 8.0, test_failing_at_eight, static_loop).unwrap();
+        assert!(opt.gamma > 3.7 && opt.gamma < 3.7 * (1.0 + GAMMA_RELATIVE_TOLERANCE), "γ = {}", opt.gamma);
+        assert!(opt.lower <= 3.7, "lower end {}", opt.lower);
+    }
+
+    /// Infeasibility verdicts and solver failures are told apart.
+    #[test]
+    fn solver_failures_are_not_verdicts() {
+        let failed = Infeasibility::FilterRiccati(RiccatiFailure::SolverFailed { detail: "QZ".into() });
+        let circle = Infeasibility::FilterRiccati(RiccatiFailure::UnitCircleEigenvalues { closest_modulus: 1.0 });
+        assert!(!failed.is_verdict());
+        assert!(circle.is_verdict());
+        assert!(Infeasibility::Coupling { spectral_radius: 2.0, gamma_squared: 1.0 }.is_verdict());
+    }
 }

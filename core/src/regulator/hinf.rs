@@ -68,6 +68,16 @@ impl fmt::Display for Infeasibility {
 }
 
 impl Infeasibility {
+    /// Whether this is a verdict on γ rather than a failure of the Riccati solvers
+    /// ([`RiccatiFailure::decides_existence`]), after which γ must be moved and tried
+    /// again.
+    pub fn is_verdict(&self) -> bool {
+        match self {
+            Infeasibility::ControlRiccati(f) | Infeasibility::FilterRiccati(f) => f.decides_existence(),
+            _ => true,
+        }
+    }
+
     /// The verdict as the crate's [`Error::GammaTooLow`] for level `gamma`.
     pub fn into_error(self, gamma: f64) -> Error {
         Error::GammaTooLow { gamma, achievable: None, detail: self.to_string() }
@@ -298,11 +308,11 @@ fn upper_cholesky(m: &Matrix, what: &str) -> Result<Matrix> {
 }
 
 /// The failure of a DARE solve as a [`RiccatiFailure`] (a singular R or R̄, reported by
-/// the solver as a numerical error, becomes a breakdown).
+/// the solver as a numerical error, is a solver failure at this γ).
 fn riccati_failure(e: Error) -> RiccatiFailure {
     match e {
         Error::Riccati { failure, .. } => failure,
-        other => RiccatiFailure::Breakdown { detail: other.to_string() },
+        other => RiccatiFailure::SolverFailed { detail: other.to_string() },
     }
 }
 

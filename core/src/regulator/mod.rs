@@ -35,6 +35,7 @@ pub use assumptions::{
 };
 pub(crate) use connect::absorb_d22;
 pub use connect::{closed_loop, closed_loop_full_information};
+pub(crate) use gamma::decided_trial;
 pub use gamma::{
     CERTIFICATE_TOLERANCE, GAMMA_RELATIVE_TOLERANCE, GammaOptimum, gamma_lower_bound_full_information,
     gamma_lower_bound_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,

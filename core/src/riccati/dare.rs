@@ -213,7 +213,9 @@ impl<'a> Dare<'a> {
     ///    its infinite eigenvalues deflated (`pencil::schur_solution`). Unit-circle
     ///    eigenvalues give [`RiccatiFailure::UnitCircleEigenvalues`], a wrong count of
     ///    stable eigenvalues or a singular U₁ (not disconjugate)
-    ///    [`RiccatiFailure::Breakdown`] with the numbers.
+    ///    [`RiccatiFailure::Breakdown`] with the numbers. A QZ iteration that does not
+    ///    converge is retried on the unbalanced data, then reported as
+    ///    [`RiccatiFailure::SolverFailed`] (no verdict on the equation).
     /// 4. Newton refinement (each step a Stein equation in the closed loop, kept while the
     ///    residual falls), then the checks in the caller's coordinates: closed-loop
     ///    spectral radius below 1 − 1e-10 ([`RiccatiFailure::NotStabilising`]) and relative
@@ -257,13 +259,17 @@ impl<'a> Dare<'a> {
         if self.a.nrows() > SCHUR_MAX_ORDER {
             return Err(fail(most_telling(failures)));
         }
-        match balanced.schur() {
-            Ok(x) => match balanced.refine_and_check(x, 0, DareMethod::Schur) {
-                Ok(solution) => return Ok(solution),
-                Err(failure) => failures.push(failure),
-            },
+        let mut schur = balanced.schur_and_check();
+        if balance && matches!(schur, Err(RiccatiFailure::SolverFailed { .. })) {
+            // Whether QZ converges depends on the data's scaling: try the caller's own.
+            schur = Balanced::new(*self, StateScaling::identity(self.a.nrows())).schur_and_check();
+        }
+        match schur {
+            Ok(solution) => return Ok(solution),
             // The pencil's spectrum decides: no stabilising solution exists.
             Err(failure @ RiccatiFailure::UnitCircleEigenvalues { .. }) => return Err(fail(failure)),
+            // Doubling failed and so did QZ: nothing is known about the equation.
+            Err(failure @ RiccatiFailure::SolverFailed { .. }) => return Err(fail(failure)),
             Err(failure) => failures.push(failure),
         }
         Err(fail(most_telling(failures)))
@@ -387,10 +393,15 @@ impl<'a> Balanced<'a> {
                     "the pencil (6.6) is dichotomic but not disconjugate: U₁ of its stable deflating subspace has σ_min = {sigma_min:.3e} (Lemma 6.2)"
                 ),
             },
-            SubspaceFailure::Qz(detail) => {
-                RiccatiFailure::Breakdown { detail: format!("the QZ algorithm failed on the deflated pencil (6.6): {detail}") }
-            }
+            SubspaceFailure::Qz(detail) => RiccatiFailure::SolverFailed {
+                detail: format!("the QZ algorithm failed on the deflated pencil (6.6): {detail}"),
+            },
         })
+    }
+
+    /// The Schur method's solution, refined and checked.
+    fn schur_and_check(&self) -> Result<DareSolution, RiccatiFailure> {
+        self.schur().and_then(|x| self.refine_and_check(x, 0, DareMethod::Schur))
     }
 
     /// Newton steps `Ac'ΔAc − Δ + (D(X) − X) = 0` from `x` in balanced coordinates, kept
