@@ -26,6 +26,7 @@
 //! | [`scenario`] | the named worked examples of `preview scenario NAME` |
 //! | [`vehicle`] | chapter 9's vehicle preview framework: trims, Σt, FI H2 preview design, gain schedule, tracker, path planning, closed-loop simulation |
 //! | [`view`] | what the page shows, computed from a design's synthesis: step and frequency responses, poles and zeros, γ%,imp curve, the closed-loop simulator; incremental over edits |
+//! | [`walking`] | ZMP preview control of a walking robot: the cart-table model, the servo design, a footstep walk |
 //! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the nonlinear multibody Whipple bicycle (rigid or relaxed-tyre contact), the scenarios of Figs. 9.9–9.11 |
 
 pub mod benchmark;
@@ -46,5 +47,6 @@ pub mod scenario;
 pub mod setups;
 pub mod vehicle;
 pub mod view;
+pub mod walking;
 
 pub use error::{Error, Result};

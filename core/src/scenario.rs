@@ -4,11 +4,12 @@
 use crate::bicycle::scenarios;
 use crate::error::{Error, Result};
 use crate::rig;
+use crate::walking;
 use serde_json::Value;
 
 /// The scenario names, in the order `preview --help` lists them.
-pub const NAMES: [&str; 5] =
-    ["rig-force", "rig-preprocessor", "bicycle-chicane", "bicycle-curvature", "bicycle-tight-chicane"];
+pub const NAMES: [&str; 6] =
+    ["rig-force", "rig-preprocessor", "bicycle-chicane", "bicycle-curvature", "bicycle-tight-chicane", "zmp-walking"];
 
 /// Runs the scenario called `name`.
 /// - `rig-force`: §10.2 track-rod force control, runs `open_loop`, `closed_loop`,
@@ -17,6 +18,8 @@ pub const NAMES: [&str; 5] =
 ///   (Table 10.7).
 /// - `bicycle-chicane`, `bicycle-curvature`, `bicycle-tight-chicane`: the manoeuvres of
 ///   Figs. 9.9–9.11 tracked by the gain-scheduled FI H2 preview controller.
+/// - `zmp-walking`: ZMP preview control of a walking robot (Kajita et al. 2003), the
+///   summed-form gains and the ZMP errors of a footstep walk.
 pub fn run(name: &str) -> Result<Value> {
     match name {
         "rig-force" => rig::RigRuns::force()?.to_json(),
@@ -25,6 +28,7 @@ pub fn run(name: &str) -> Result<Value> {
             let run = scenarios::run_named(name)?;
             serde_json::to_value(&run.metrics).map_err(|e| Error::numerical("scenario metrics", e.to_string()))
         }
+        "zmp-walking" => walking::ZmpWalking::kajita().to_json(),
         _ => Err(Error::input(
             "scenario",
             format!("\"{name}\" is not a scenario"),

@@ -21,6 +21,7 @@ Usage:
                                 bicycle-chicane        §9.9 chicane (Fig. 9.9)
                                 bicycle-curvature      §9.9 rising-and-falling curvature (Fig. 9.10)
                                 bicycle-tight-chicane  §9.9 tighter chicane, φ_max = 30° (Fig. 9.11)
+                                zmp-walking            ZMP preview control of a walking robot (Kajita 2003)
   preview export --lang c|python|matlab design.json [--out DIR] [--name NAME]
                               synthesise the design and write its controller as C (NAME.h, NAME.c), Python
                               (NAME.py) or Octave/MATLAB (NAME.m) code, with NAME_vectors.txt, into DIR

@@ -13,6 +13,7 @@
 //! | `mixed-sensitivity` | §1.4.4: weights on S, KS and T with a previewed reference | [`mixed_sensitivity`] |
 //! | `preprocessing` | §1.4.5, Fig. 10.11: a pre-processor for an existing loop Gc | [`preprocessing`] |
 //! | `smoothing` | §1.4.6: a fixed-lag smoother as the dual of a preview problem | [`smoothing`] |
+//! | `servo` | Katayama's servo form: increments and the error state, `z = [We·e; Wx·Δx; Wu·Δu]` | [`servo`] |
 //!
 //! Every setup is a special case of Fig. 1.5, so the efficient syntheses of chapters 4–7
 //! apply to each directly. The one structure they do not cover is noise on the previewed
@@ -23,6 +24,7 @@
 pub mod mixed_sensitivity;
 pub mod preprocessing;
 pub mod robust_tracking;
+pub mod servo;
 pub mod smoothing;
 pub mod tracking;
 pub mod tracking_integral;
@@ -32,6 +34,7 @@ mod wiring;
 pub use mixed_sensitivity::MixedSensitivity;
 pub use preprocessing::Preprocessing;
 pub use robust_tracking::{CoprimeFactors, RobustTracking, normalised_left_coprime};
+pub use servo::{Servo, ServoGains};
 pub use smoothing::Smoothing;
 pub use tracking::{Role, Tracking};
 pub use tracking_integral::TrackingIntegral;
@@ -53,11 +56,12 @@ pub enum SetupKind {
     MixedSensitivity,
     Preprocessing,
     Smoothing,
+    Servo,
 }
 
 impl SetupKind {
     /// Every kind, in the order of the module documentation.
-    pub const ALL: [SetupKind; 8] = [
+    pub const ALL: [SetupKind; 9] = [
         SetupKind::Tracking,
         SetupKind::Disturbance,
         SetupKind::TrackingIntegral,
@@ -66,6 +70,7 @@ impl SetupKind {
         SetupKind::MixedSensitivity,
         SetupKind::Preprocessing,
         SetupKind::Smoothing,
+        SetupKind::Servo,
     ];
 
     /// The name in the design JSON.
@@ -79,6 +84,7 @@ impl SetupKind {
             SetupKind::MixedSensitivity => "mixed-sensitivity",
             SetupKind::Preprocessing => "preprocessing",
             SetupKind::Smoothing => "smoothing",
+            SetupKind::Servo => "servo",
         }
     }
 
@@ -111,6 +117,7 @@ pub enum Setup {
     MixedSensitivity(MixedSensitivity),
     Preprocessing(Preprocessing),
     Smoothing(Smoothing),
+    Servo(Servo),
 }
 
 /// The generalised plant a setup describes, before weighting.
@@ -137,6 +144,7 @@ impl Setup {
             Setup::MixedSensitivity(_) => SetupKind::MixedSensitivity,
             Setup::Preprocessing(_) => SetupKind::Preprocessing,
             Setup::Smoothing(_) => SetupKind::Smoothing,
+            Setup::Servo(_) => SetupKind::Servo,
         }
     }
 
@@ -150,6 +158,7 @@ impl Setup {
             Setup::MixedSensitivity(s) => s.generalised(field),
             Setup::Preprocessing(s) => s.generalised(field),
             Setup::Smoothing(s) => s.generalised(field),
+            Setup::Servo(s) => s.generalised(field),
         }
     }
 

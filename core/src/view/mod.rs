@@ -14,8 +14,10 @@
 //! on them.
 
 pub mod closed_loop;
+pub mod figures;
 pub mod frequency;
 pub mod pole_zero;
+pub mod preview_gains;
 pub mod reference;
 pub mod rig;
 pub mod series;
@@ -72,6 +74,8 @@ pub struct StepResponse {
     pub reference: Series,
     pub output: Series,
     pub control: Series,
+    /// Rise, overshoot, settling, steady-state error, peak |u|, anticipation.
+    pub figures: figures::StepFigures,
 }
 
 /// Bode magnitudes (absolute, not dB) of the loop from the previewed r₁.
@@ -132,6 +136,8 @@ pub struct View {
     pub steps: Vec<StepResponse>,
     pub bode: BodeView,
     pub gamma_imp_curve: GammaImpCurve,
+    /// The design's gains on the reference j samples ahead.
+    pub preview_gains: preview_gains::PreviewGains,
     /// Remarks to show with the numbers.
     pub notes: Vec<String>,
 }
@@ -227,6 +233,7 @@ impl Session {
             steps: step_views,
             bode: bode(design, &main)?,
             gamma_imp_curve: thin_curve(&curve),
+            preview_gains: preview_gains::preview_gains(&main.controller),
             notes,
         })
     }
@@ -316,6 +323,7 @@ impl Session {
                 reference: thin(&r.reference),
                 output: thin(&r.output),
                 control: thin(&r.control),
+                figures: figures::step_figures(&r.t, &r.reference, &r.output, &r.control),
             })
             .collect())
     }

@@ -10,21 +10,22 @@
 //! mixed-sensitivity  We (on S) Wu (on KS) WT (on T) Wr
 //! preprocessing      tracked We Wc Wu Wr                           G is the closed loop Gc
 //! smoothing          estimated noise                               G: w → [s; y]
+//! servo              We Wx (on Δx) Wu (on Δu)                      full information
 //! ```
 
 use super::{Context, Object, at, check_outer, count, gain_matrix};
 use crate::error::{Error, Result};
 use crate::lti::StateSpace;
 use crate::setups::{
-    MixedSensitivity, Preprocessing, RobustTracking, Role, Setup, SetupKind, Smoothing, Tracking, TrackingIntegral,
-    UncertainPreview,
+    MixedSensitivity, Preprocessing, RobustTracking, Role, Servo, Setup, SetupKind, Smoothing, Tracking,
+    TrackingIntegral, UncertainPreview,
 };
 use serde_json::Value;
 
 const COMMON: [&str; 4] = ["kind", "G", "domain", "discretise"];
 
 /// Every key any kind accepts (to read `kind` before the kind's own keys are known).
-pub(super) const ALL_KEYS: [&str; 19] = [
+pub(super) const ALL_KEYS: [&str; 20] = [
     "kind",
     "G",
     "domain",
@@ -35,6 +36,7 @@ pub(super) const ALL_KEYS: [&str; 19] = [
     "Wr",
     "Wmu",
     "WT",
+    "Wx",
     "Wc",
     "previewed_inputs",
     "disturbance",
@@ -59,6 +61,7 @@ pub(super) fn keys(kind: SetupKind) -> Vec<&'static str> {
         SetupKind::MixedSensitivity => &["We", "Wu", "WT", "Wr"],
         SetupKind::Preprocessing => &["tracked", "We", "Wc", "Wu", "Wr"],
         SetupKind::Smoothing => &["estimated", "noise"],
+        SetupKind::Servo => &["We", "Wx", "Wu"],
     };
     COMMON.iter().chain(own).copied().collect()
 }
@@ -201,5 +204,11 @@ pub(super) fn read(kind: SetupKind, r: &Reader) -> Result<Setup> {
             };
             Setup::Smoothing(Smoothing { estimated: ls, noise, g })
         }
+        SetupKind::Servo => Setup::Servo(Servo {
+            we: r.weight("We", p)?,
+            wx: r.optional_weight("Wx", g.order())?,
+            wu: r.weight("Wu", m)?,
+            g,
+        }),
     })
 }
