@@ -186,3 +186,24 @@ fn the_servo_design_shows_the_classical_preview_gains() {
         assert!(relative(*tap, -gp, largest) < 1e-8, "tap {}: {tap} vs −Gp = {}", i + 1, -gp);
     }
 }
+
+/// The page's preset plays the scenario's walk: its sideways ZMP, CoM and jerk are the
+/// scenario's (the design JSON, the page's synthesis and its playback against
+/// [`ZmpWalking::run`]).
+#[test]
+fn the_page_preset_walks_the_scenario() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../www/presets/zmp_walking.json")).unwrap();
+    let preset: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let design = preview_core::design::Design::from_value(&preset["design"]).unwrap();
+    let mut run = preview_core::view::simulation::Playback::new(&design, &preset["simulation"]).unwrap();
+    let trace = run.advance(run.total()).unwrap();
+    let expected = ZmpWalking::kajita().run().unwrap().trace;
+    assert_eq!(trace.t.as_slice().len(), expected.t.len());
+    let worst =
+        |got: &[f64], want: &[[f64; 2]]| got.iter().zip(want).map(|(g, w)| (g - w[1]).abs()).fold(0.0, f64::max);
+    assert!(worst(trace.z.as_slice(), &expected.zmp) < 1e-9, "ZMP");
+    assert!(worst(trace.extra.as_slice(), &expected.com) < 1e-9, "CoM");
+    assert!(worst(trace.r.as_slice(), &expected.zmp_reference) == 0.0, "reference");
+    assert_eq!(run.labels().extra, "centre of mass (m)");
+}

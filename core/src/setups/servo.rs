@@ -110,18 +110,29 @@ impl ServoGains {
     /// over time gives Gi = −F2g on ε, Gx = −F2g on Δx, Gp(j) = −F2p,j (j < N),
     /// Gp(N) = −F0r; and F2p,0, the gain on Δr_d(k) itself, must be Gi, which is checked.
     pub fn from_full_information(fi: &FullInformation, p: usize) -> Result<Self> {
-        let (m, ng, n) = (fi.f2g.nrows(), fi.f2g.ncols(), fi.preview);
-        let integral = -sub(&fi.f2g, 0, 0, m, p);
-        let state = -sub(&fi.f2g, 0, p, m, ng - p);
-        let current = if n == 0 { fi.f0r.clone() } else { sub(&fi.f2p, 0, 0, m, p) };
-        let mismatch = max_abs(&(&current - &integral));
+        Self::from_gain(&fi.gain(), p, fi.preview)
+    }
+
+    /// As [`ServoGains::from_full_information`], from the gain `[F2g, F2p, F0r]` on
+    /// `[ε; Δx; x_p; η_r]` of preview length `n` (the servo plant has no w and Wr = I).
+    pub fn from_gain(gain: &Matrix, p: usize, n: usize) -> Result<Self> {
+        let (m, cols) = (gain.nrows(), gain.ncols());
+        if cols < (n + 2) * p {
+            return Err(Error::numerical("servo gains", format!("a gain with {cols} columns is not a servo design's")));
+        }
+        let ng = cols - (n + 1) * p;
+        let columns = |c0: usize, w: usize| sub(gain, 0, c0, m, w);
+        let integral = -columns(0, p);
+        let state = -columns(p, ng - p);
+        let tap = |j: usize| columns(ng + j * p, p);
+        let mismatch = max_abs(&(&tap(0) - &integral));
         if !(mismatch <= 1e-8 * (1.0 + max_abs(&integral))) {
             return Err(Error::numerical(
                 "servo gains",
                 format!("the gain on the current reference increment differs from Gi by {mismatch:.3e}"),
             ));
         }
-        let preview = (1..=n).map(|j| if j < n { -sub(&fi.f2p, 0, j * p, m, p) } else { -fi.f0r.clone() }).collect();
+        let preview = (1..=n).map(|j| -tap(j)).collect();
         Ok(ServoGains { integral, state, preview })
     }
 }

@@ -24,6 +24,7 @@ pub mod series;
 pub mod simulation;
 pub mod step;
 pub mod trace;
+pub mod walk;
 
 pub use series::Series;
 

@@ -148,6 +148,7 @@ impl RigRun {
             reference: "demand".into(),
             output: output.into(),
             control: control.into(),
+            extra: String::new(),
         };
         match self.rig {
             Loop::Force(_) => labels("Left track rod: demanded and achieved force", "force (N)", "current (A)"),

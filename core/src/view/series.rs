@@ -11,4 +11,8 @@ impl Series {
     pub fn as_slice(&self) -> &[f64] {
         &self.0
     }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
 }

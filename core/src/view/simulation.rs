@@ -16,6 +16,7 @@ use super::closed_loop::{ClosedLoop, OutputSignal};
 use super::reference::{Reference, SimulationSpec};
 use super::rig::RigRun;
 pub use super::trace::{Trace, TraceLabels};
+use super::walk::WalkRun;
 
 /// A running simulation.
 #[derive(Debug, Clone)]
@@ -90,11 +91,13 @@ impl Run {
 pub enum Playback {
     Reference(Box<Run>),
     Rig(Box<RigRun>),
+    Walk(Box<WalkRun>),
 }
 
 impl Playback {
-    /// `simulation` is `{"reference": {…}, "duration_s": …}` or a rig preset's
-    /// `{"rig": "force" | "preprocessor", "seed": …, "duration_s": …, "ripple": …}`.
+    /// `simulation` is `{"reference": {…}, "duration_s": …}`, a rig preset's
+    /// `{"rig": "force" | "preprocessor", "seed": …, "duration_s": …, "ripple": …}` or the
+    /// ZMP walk's `{"walk": {footstep plan}}` ([`WalkRun`]).
     pub fn new(design: &Design, simulation: &Value) -> Result<Self> {
         let unreadable = |what: &str, fix: &str, e: serde_json::Error| {
             Error::input("simulation", format!("is not {what} ({e})"), fix)
@@ -107,6 +110,13 @@ impl Playback {
             })?;
             return Ok(Playback::Rig(Box::new(RigRun::new(design, &spec)?)));
         }
+        if let Some(walk) = simulation.get("walk") {
+            let plan = serde_json::from_value(walk.clone()).map_err(|e| {
+                let fix = "write {\"walk\": {\"stride_m\", \"width_m\", \"period_s\", \"steps\", \"stand_s\"}}";
+                unreadable("a footstep plan", fix, e)
+            })?;
+            return Ok(Playback::Walk(Box::new(WalkRun::new(design, &plan)?)));
+        }
         let spec: SimulationSpec = serde_json::from_value(simulation.clone())
             .map_err(|e| unreadable("a simulation", "write {\"reference\": {\"kind\": …}, \"duration_s\": …}", e))?;
         Ok(Playback::Reference(Box::new(Run::new(design, &spec)?)))
@@ -117,6 +127,7 @@ impl Playback {
         match self {
             Playback::Reference(run) => Ok(run.advance(steps)),
             Playback::Rig(run) => run.advance(steps),
+            Playback::Walk(run) => Ok(run.advance(steps)),
         }
     }
 
@@ -125,6 +136,7 @@ impl Playback {
         match self {
             Playback::Reference(run) => run.reset(),
             Playback::Rig(run) => run.reset(),
+            Playback::Walk(run) => run.reset(),
         }
     }
 
@@ -133,6 +145,7 @@ impl Playback {
         match self {
             Playback::Reference(run) => run.total(),
             Playback::Rig(run) => run.total(),
+            Playback::Walk(run) => run.total(),
         }
     }
 
@@ -141,6 +154,7 @@ impl Playback {
         match self {
             Playback::Reference(run) => run.done(),
             Playback::Rig(run) => run.done(),
+            Playback::Walk(run) => run.done(),
         }
     }
 
@@ -149,6 +163,7 @@ impl Playback {
         match self {
             Playback::Reference(_) => TraceLabels::default(),
             Playback::Rig(run) => run.labels(),
+            Playback::Walk(run) => run.labels(),
         }
     }
 }

@@ -12,6 +12,9 @@ pub struct Trace {
     pub r: Series,
     pub z: Series,
     pub u: Series,
+    /// A second line in the upper panel (the walk's centre of mass), when not empty.
+    #[serde(default, skip_serializing_if = "Series::is_empty")]
+    pub extra: Series,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub labels: Option<TraceLabels>,
 }
@@ -26,6 +29,9 @@ pub struct TraceLabels {
     pub output: String,
     /// The lower panel's axis.
     pub control: String,
+    /// The name of the upper panel's second line (`Trace::extra`).
+    #[serde(default)]
+    pub extra: String,
 }
 
 impl Default for TraceLabels {
@@ -35,6 +41,7 @@ impl Default for TraceLabels {
             reference: "reference".into(),
             output: "output".into(),
             control: "u".into(),
+            extra: String::new(),
         }
     }
 }

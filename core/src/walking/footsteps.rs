@@ -2,11 +2,12 @@
 //! stands between the feet, then rests on each support foot in turn, and stands again
 //! between the feet at the end.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Steps of `stride_m` forward, alternately `width_m` to the left and right, one every
 /// `period_s`, after and before standing still.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FootstepPlan {
     /// Forward distance between successive support feet (m).
     pub stride_m: f64,
@@ -31,6 +32,30 @@ impl FootstepPlan {
     /// times to settle.
     pub fn duration_s(&self) -> f64 {
         4.0 * self.stand_s + self.steps as f64 * self.period_s
+    }
+
+    /// An error naming the field unless every time is positive and every distance finite.
+    pub fn validate(&self, field: &str) -> crate::Result<()> {
+        let times = [(self.period_s, "period_s"), (self.stand_s, "stand_s")];
+        if let Some((v, key)) = times.into_iter().find(|(v, _)| !(v.is_finite() && *v > 0.0)) {
+            return Err(crate::Error::input(
+                format!("{field}.{key}"),
+                format!("is {v}"),
+                "give a positive time in seconds",
+            ));
+        }
+        let lengths = [(self.stride_m, "stride_m"), (self.width_m, "width_m")];
+        if let Some((v, key)) = lengths.into_iter().find(|(v, _)| !v.is_finite()) {
+            return Err(crate::Error::input(format!("{field}.{key}"), format!("is {v}"), "give a distance in metres"));
+        }
+        if self.steps > 100 {
+            return Err(crate::Error::input(
+                format!("{field}.steps"),
+                format!("is {}", self.steps),
+                "walk at most 100 steps",
+            ));
+        }
+        Ok(())
     }
 
     /// The ZMP reference [forward, sideways] (m) at time `t` (s): the origin while
