@@ -19,6 +19,7 @@ pub mod frequency;
 pub mod pole_zero;
 pub mod preview_gains;
 pub mod reference;
+pub mod requirements;
 pub mod rig;
 pub mod series;
 pub mod simulation;
