@@ -7,7 +7,7 @@
 //! - `compute(design) → View`: synthesis and everything the page shows, in one session
 //!   per module instance that keeps what the next edit does not change
 //!   ([`preview_core::view::Session`]).
-//! - `drawPoleZero`, `drawStepResponse`, `drawBode`, `drawGauge` (canvas, view) and
+//! - `drawPoleZero`, `drawStepResponse`, `drawBode`, `drawGauge`, `drawPreviewGains` (canvas, view) and
 //!   `drawSimulation(canvas, trace)`: the charts ([`charts`]), sharp on HiDPI.
 //! - `new Simulator(design, simulation)`: the closed loop at the design's Ts over a
 //!   preset's reference, or the rig over its test data, advanced in pieces
@@ -16,6 +16,8 @@
 //!   design, for export; `exportController(design, language, name)`: the controller as
 //!   C, Python or Octave/MATLAB files ([`export`]).
 //! - `poleZero(text, sampleTime)`: the poles and zeros of a typed transfer function.
+//! - `drawCompared`, `smallestPreview`: the tuning bench's overlays and requirement
+//!   search ([`tuning`]).
 //!
 //! Arguments are read with serde-wasm-bindgen; results are plain objects (its
 //! JSON-compatible serializer) with long series as `Float64Array`. Every failure reaches
@@ -28,6 +30,7 @@ pub mod bench;
 pub mod canvas;
 pub mod charts;
 pub mod export;
+pub mod tuning;
 
 // The view data the charts draw and the simulator the page plays, from the core.
 pub use preview_core::view::{self, reference, simulation};
@@ -249,6 +252,13 @@ pub fn draw_gauge(canvas: &HtmlCanvasElement, view: JsValue) -> Result<(), JsVal
     draw_into(canvas, |area, style| charts::gauge::draw(area, &v, style))
 }
 
+/// Draws the preview gains (the gain on the reference j samples ahead) of a `compute` result.
+#[wasm_bindgen(js_name = drawPreviewGains)]
+pub fn draw_preview_gains(canvas: &HtmlCanvasElement, view: JsValue) -> Result<(), JsValue> {
+    let v = view_arg(view)?;
+    draw_into(canvas, |area, style| charts::preview_gains::draw(area, &v, style))
+}
+
 /// Draws a simulation trace `{t, r, z, u}` (what `Simulator.advance` returns, or the
 /// page's concatenation of several), with optional `labels` (`Simulator.labels`).
 #[wasm_bindgen(js_name = drawSimulation)]
@@ -281,7 +291,10 @@ impl Simulator {
         let trace = self.run.advance(steps).map_err(|e| js_error(&e, false))?;
         let object = to_js(&trace)?;
         // Each series a Float64Array, empty ones too (past the end of the run).
-        for (key, series) in [("t", &trace.t), ("r", &trace.r), ("z", &trace.z), ("u", &trace.u)] {
+        let extra = (!trace.extra.is_empty()).then_some(("extra", &trace.extra));
+        for (key, series) in
+            [("t", &trace.t), ("r", &trace.r), ("z", &trace.z), ("u", &trace.u)].into_iter().chain(extra)
+        {
             let typed = js_sys::Float64Array::from(series.as_slice());
             js_sys::Reflect::set(&object, &key.into(), &typed)?;
         }

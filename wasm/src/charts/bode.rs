@@ -20,7 +20,7 @@ fn db(v: &[f64]) -> Vec<f64> {
 const MIN_SPAN_DB: f64 = 20.0;
 
 /// The padded range of `y`, widened about its middle to at least [`MIN_SPAN_DB`].
-fn db_range(y: &[f64]) -> Range<f64> {
+pub fn db_range(y: &[f64]) -> Range<f64> {
     let r = range(y.iter().copied(), PADDING);
     let (middle, half) = ((r.start + r.end) / 2.0, (r.end - r.start) / 2.0);
     let half = half.max(MIN_SPAN_DB / 2.0);
@@ -60,6 +60,7 @@ fn panel<'a>(title: &str, x: &'a [f64], y: &'a [f64], colour: RGBColor) -> Panel
         x_scale: XScale::Log10,
         lines: vec![Line { label: String::new(), x, y, colour, faint: false }],
         marks: Vec::new(),
+        bands: Vec::new(),
         y_range: Some(db_range(y)),
     }
 }

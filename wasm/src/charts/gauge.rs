@@ -55,6 +55,17 @@ pub fn draw<DB: DrawingBackend>(
     view: &View,
     style: Style,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    draw_with(area, view, Vec::new(), style)
+}
+
+/// Draws the gauge of `view` with `others` (e.g. pinned designs' curves) on its γ%,imp
+/// curve; the design's own curve is labelled "current" when there are others.
+pub fn draw_with<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    view: &View,
+    others: Vec<Line>,
+    style: Style,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     area.fill(&WHITE)?;
     let (dial, curve) = area.split_vertically(area.dim_in_pixel().1 * 11 / 20);
     let (w, h) = dial.dim_in_pixel();
@@ -97,11 +108,13 @@ pub fn draw<DB: DrawingBackend>(
     marks.extend(
         view.preview_for99.filter(|&n| n != view.preview).map(|n| (n as f64, format!("{GAUGE_TARGET_PERCENT} %"))),
     );
-    let line = Line { label: String::new(), x, y, colour: palette::series(0), faint: false };
+    let label = if others.is_empty() { String::new() } else { "current".into() };
+    let mut lines = vec![Line { label, x, y, colour: palette::series(0), faint: false }];
+    lines.extend(others);
     let panel = Panel {
         marks,
         y_range: Some(0.0..105.0),
-        ..Panel::linear("γ%,imp against N", "preview N (samples)", "%", vec![line])
+        ..Panel::linear("γ%,imp against N", "preview N (samples)", "%", lines)
     };
     draw_panels(&curve, &[panel], style)?;
     area.present()

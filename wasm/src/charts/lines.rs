@@ -31,6 +31,14 @@ pub struct Line<'a> {
     pub faint: bool,
 }
 
+/// A shaded rectangle of a panel in data coordinates (a requirement's forbidden
+/// region); infinite ends reach the panel's edges.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    pub x: Range<f64>,
+    pub y: Range<f64>,
+}
+
 /// How the x axis is labelled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum XScale {
@@ -49,6 +57,8 @@ pub struct Panel<'a> {
     pub x_scale: XScale,
     pub lines: Vec<Line<'a>>,
     pub marks: Vec<(f64, String)>,
+    /// Shaded regions, drawn under the lines.
+    pub bands: Vec<Band>,
     /// A fixed y range instead of the data's.
     pub y_range: Option<Range<f64>>,
 }
@@ -63,6 +73,7 @@ impl<'a> Panel<'a> {
             x_scale: XScale::Linear,
             lines,
             marks: Vec::new(),
+            bands: Vec::new(),
             y_range: None,
         }
     }
@@ -198,6 +209,12 @@ fn draw_panel<DB: DrawingBackend>(
         .x_desc(panel.x_desc.as_str())
         .y_desc(panel.y_desc.as_str())
         .draw()?;
+    let clamp = |v: f64, r: &Range<f64>| v.clamp(r.start, r.end);
+    for band in &panel.bands {
+        let corner = |x: f64, y: f64| (clamp(x, &x_range), clamp(y, &y_range));
+        let (a, b) = (corner(band.x.start, band.y.start), corner(band.x.end, band.y.end));
+        chart.draw_series(std::iter::once(Rectangle::new([a, b], palette::BAND.filled())))?;
+    }
     for (x, label) in &panel.marks {
         let mark = ShapeStyle::from(&palette::BOUNDARY).stroke_width(style.px(1.0));
         let at = vec![(*x, y_range.start), (*x, y_range.end)];

@@ -6,9 +6,11 @@
 
 pub mod bicycle;
 pub mod bode;
+pub mod compare;
 pub mod gauge;
 pub mod lines;
 pub mod pole_zero;
+pub mod preview_gains;
 pub mod simulation;
 pub mod step_response;
 
@@ -71,11 +73,23 @@ pub mod palette {
         RGBColor(230, 159, 0),
         RGBColor(86, 180, 233),
     ];
+    /// A requirement's forbidden region (a light vermilion).
+    pub const BAND: RGBColor = RGBColor(250, 218, 200);
     /// The reference a response follows.
     pub const REFERENCE: RGBColor = RGBColor(120, 120, 120);
 
     /// The colour of line `i`.
     pub fn series(i: usize) -> RGBColor {
         SERIES[i % SERIES.len()]
+    }
+
+    /// Pinned designs in turn, apart from [`SERIES`] (the page's swatches, www/compare.js,
+    /// repeat them).
+    pub const PINS: [RGBColor; 4] =
+        [RGBColor(170, 20, 60), RGBColor(117, 112, 179), RGBColor(140, 81, 10), RGBColor(102, 102, 0)];
+
+    /// The colour of pinned design `i`.
+    pub fn pin(i: usize) -> RGBColor {
+        PINS[i % PINS.len()]
     }
 }
