@@ -16,6 +16,10 @@ import {
 import { Simulation } from './simulation.js';
 import { bicyclePlayback } from './bicycle.js';
 import { setUpExport } from './export.js';
+import { drawPreviewGains } from './pkg/preview_wasm.js';
+import { Requirements, showSpecs } from './bench.js';
+import { Compare } from './compare.js';
+import { setUpHistory } from './history.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -46,12 +50,28 @@ const ui = {
 };
 
 // Each chart with the parts of a view it draws: an edit redraws only the charts whose
-// data changed (e.g. the step list changes the step chart alone).
+// data changed (e.g. the step list changes the step chart alone). The bench's pinned
+// designs and step requirements (the tuning bench below) are drawn over four of them.
+const overlaid = (chart, plain) => (canvas, view) => compare.draw(chart, plain, canvas, view, requirements.value);
+const bench = () => [compare.revision, requirements.value];
 const charts = [
   { canvas: $('pole-zero'), draw: drawPoleZero, data: (v) => [v.poles, v.zeros, v.sampleTime, v.zerosComputed] },
-  { canvas: $('step-response'), draw: drawStepResponse, data: (v) => [v.steps, v.outputLabel, v.sampleTime] },
-  { canvas: $('bode'), draw: drawBode, data: (v) => [v.bode] },
-  { canvas: $('gauge'), draw: drawGauge, data: (v) => [v.gammaImpCurve, v.preview, v.previewFor99, v.gammaImpPercent] },
+  {
+    canvas: $('step-response'),
+    draw: overlaid('step', drawStepResponse),
+    data: (v) => [v.steps, v.outputLabel, v.sampleTime, bench()],
+  },
+  { canvas: $('bode'), draw: overlaid('bode', drawBode), data: (v) => [v.bode, bench()] },
+  {
+    canvas: $('gauge'),
+    draw: overlaid('gauge', drawGauge),
+    data: (v) => [v.gammaImpCurve, v.preview, v.previewFor99, v.gammaImpPercent, bench()],
+  },
+  {
+    canvas: $('preview-gains'),
+    draw: overlaid('previewGains', drawPreviewGains),
+    data: (v) => [v.previewGains, v.preview, bench()],
+  },
 ];
 
 /** Whether two pieces of view data are equal (numbers, strings, arrays, plain objects). */
@@ -248,22 +268,24 @@ function showError(error) {
 // Drawing a view.
 
 /**
- * Draws the charts of `view` whose data differ from `previous` (every chart when there is
- * none); returns the milliseconds each drawn one took, by canvas id.
+ * Draws the charts of `view`: those whose data differ from what they last drew when
+ * `onlyChanged`, else all; returns the milliseconds each drawn one took, by canvas id.
  */
-function drawCharts(view, previous = null) {
+function drawCharts(view, onlyChanged = false) {
   const times = {};
-  for (const { canvas, draw, data } of charts) {
-    if (previous && same(data(view), data(previous))) continue;
+  for (const chart of charts) {
+    const data = chart.data(view);
+    if (onlyChanged && same(data, chart.drawn)) continue;
     const started = performance.now();
-    draw(canvas, view);
-    times[canvas.id] = performance.now() - started;
+    chart.draw(chart.canvas, view);
+    chart.drawn = data;
+    times[chart.canvas.id] = performance.now() - started;
   }
   return times;
 }
 
 function showView(view, d) {
-  const times = drawCharts(view, good?.view);
+  const times = drawCharts(view, Boolean(good));
   $('closed-loop-norm').textContent = fmt(view.closedLoopNorm);
   $('gamma-imp').textContent = percent(view.gammaImpPercent);
   $('preview-99').textContent = view.previewFor99 === null || view.previewFor99 === undefined
@@ -280,6 +302,9 @@ function showView(view, d) {
   }));
   $('pole-zero-caption').textContent = `Controller poles and zeros (${d.norm === 'hinf' ? 'H∞' : 'H₂'}, N = ${d.preview})`;
   showGammaMarks(view, d);
+  showSpecs($('specs'), view, requirements.value);
+  compare.showTable(view);
+  requirements.search(d);
   return times;
 }
 
@@ -559,6 +584,44 @@ function choosePreset(id) {
 ui.preset.addEventListener('change', () => choosePreset(ui.preset.value));
 
 // ---------------------------------------------------------------------------------------
+// The tuning bench: pinned designs (www/compare.js) and step requirements (www/bench.js),
+// both computed by a second worker, whose session the page's edits do not disturb.
+
+const benchWorker = new WorkerClient(new URL('./worker.js', import.meta.url));
+const redrawBench = () => {
+  if (!good) return;
+  drawCharts(good.view, true);
+  showSpecs($('specs'), good.view, requirements.value);
+};
+const compare = new Compare({
+  pinButton: $('compare-pin'),
+  list: $('compare-list'),
+  table: $('compare-table'),
+  worker: benchWorker,
+  current: () => ({
+    design: good?.design,
+    view: good?.view,
+    name: good ? `${good.design.norm === 'hinf' ? 'H∞' : 'H₂'} N = ${good.design.preview}` : '',
+  }),
+  onChange: redrawBench,
+  status,
+  storage: browserStorage(),
+  location,
+  history,
+});
+const requirements = new Requirements({
+  inputs: { overshootPercent: $('requirement-overshoot'), settlingTime: $('requirement-settling'), peakControl: $('requirement-control') },
+  result: $('requirements-result'),
+  worker: benchWorker,
+  onChange: redrawBench,
+  usePreview: (n) => {
+    ui.previewNumber.value = String(n);
+    for (const type of ['input', 'change']) ui.previewNumber.dispatchEvent(new Event(type, { bubbles: true }));
+  },
+  storage: browserStorage(),
+});
+
+// ---------------------------------------------------------------------------------------
 // Start: the wasm for drawing, the presets, then the link's or the stored design.
 
 try {
@@ -588,3 +651,22 @@ if (saved) {
 }
 if (!saved) choosePreset(presets.find((p) => p.preset)?.id);
 if (problems.length) status(`${problems.join('; ')}: opened ${saved ? 'the stored design' : 'a preset'} instead`);
+const pinProblems = [];
+compare.load(pinProblems);
+if (pinProblems.length) status([ui.actionStatus.textContent, `${pinProblems.join('; ')}: no designs pinned`].filter(Boolean).join('; '));
+
+// Undo and redo of committed edits (www/history.js).
+setUpHistory({
+  undoButton: $('undo'),
+  redoButton: $('redo'),
+  sources: [ui.form, ui.preset],
+  storage: browserStorage(),
+  current: () => ({ preset: presetId, edited, design }),
+  apply: (state) => {
+    presetId = presets.some((p) => p.id === state.preset) ? state.preset : null;
+    describePreset();
+    markEdited(Boolean(state.edited));
+    writeControls(state.design);
+    submit(state.design);
+  },
+});

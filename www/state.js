@@ -139,9 +139,15 @@ export function loadSaved(location, storage, problems = [], check = (value) => v
   return null;
 }
 
-/** Writes the design into the URL (without a new history entry) and local storage. */
+/**
+ * Writes the design into the URL (without a new history entry; the hash's other
+ * parameters, e.g. the pinned designs, stay) and local storage.
+ */
 export function save(design, { history, location, storage }) {
-  const url = `${location.pathname}${location.search}#${designToHash(design)}`;
+  const others = new URLSearchParams(String(location.hash ?? '').replace(/^#/, ''));
+  others.delete(HASH_KEY);
+  const rest = others.toString();
+  const url = `${location.pathname}${location.search}#${designToHash(design)}${rest ? `&${rest}` : ''}`;
   history.replaceState(null, '', url);
   try {
     storage?.setItem(STORAGE_KEY, JSON.stringify(design));

@@ -3,7 +3,9 @@
 // keeps answering while a design at N = 1000 is synthesised. The page draws the results.
 //
 // Messages in: { id, type, args }; out: { id, value } or { id, error: { message, field } }.
-import init, { compute, controllerJson, designJson, exportController, Simulator } from './pkg/preview_wasm.js';
+import init, {
+  compute, controllerJson, designJson, exportController, smallestPreview, Simulator,
+} from './pkg/preview_wasm.js';
 
 const ready = init();
 /** The closed-loop simulator of the last 'simulate' request. */
@@ -24,6 +26,7 @@ const handlers = {
   controllerJson: ({ design }) => controllerJson(design),
   designJson: ({ design }) => designJson(design),
   exportController: ({ design, language, name }) => exportController(design, language, name),
+  smallestPreview: ({ design, requirements, limit }) => smallestPreview(design, requirements, limit),
   simulate: ({ design, simulation }) => {
     simulator?.free();
     simulator = null;

@@ -11,10 +11,7 @@
 // edit → redraw time per cell, then the median breakdown at each N (worker, of which
 // synthesis, the rest of the view, and drawing). The numbers are the page's own:
 // #latency's data-last-ms, data-worker-ms, data-draw-ms and the view's synthesis time.
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { chromium } from 'playwright-core';
+import { launch } from './chromium.mjs';
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
@@ -31,17 +28,7 @@ const sizes = option('sizes', '10,100,300,1000').split(',').map(Number);
 const only = option('only', '').split(',').filter(Boolean);
 const TIMEOUT = 600_000;
 
-const profile = mkdtempSync(join(tmpdir(), 'preview-lab-bench-'));
-const browser = await chromium.launchPersistentContext(profile, {
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-  args: [
-    '--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-    '--disable-component-update', '--disable-sync', '--disable-quic', '--no-first-run',
-  ],
-  viewport: { width: 1280, height: 800 },
-  deviceScaleFactor: 2,
-});
-const page = browser.pages()[0] ?? await browser.newPage();
+const { page, close } = await launch('bench-page');
 page.on('pageerror', (err) => console.error(`page error: ${err.message}`));
 await page.goto(url);
 
@@ -129,8 +116,7 @@ for (const preset of presets) {
   }
   rows.push({ preset, design, cells });
 }
-await browser.close();
-rmSync(profile, { recursive: true, force: true });
+await close();
 
 const norm = (d) => `${d.norm === 'hinf' ? 'H∞' : 'H2'}, ${d.information}`;
 console.log(`Edit → redraw (ms), median / 95th percentile of ${edits} edits of N per cell`
