@@ -8,6 +8,7 @@
 mod analysis;
 mod connect;
 mod discretise;
+mod factored;
 mod minimal;
 mod norms;
 mod parse;
@@ -22,6 +23,7 @@ mod zpk;
 pub use analysis::{Bode, BodeChannel, STABILITY_MARGIN, log_frequency_grid};
 pub use connect::{FeedbackSign, append, feedback, lft, parallel, series, stack_inputs, stack_outputs};
 pub use discretise::DiscretisationMethod;
+pub use factored::{GainLock, round_significant};
 pub use norms::HinfNorm;
 pub use simulate::Simulation;
 pub use tf::TransferFunction;

@@ -97,7 +97,7 @@ pub(crate) fn check_sample_time(ts: f64) -> Result<()> {
 
 /// A coefficient in the shortest form that reads back exactly: plain decimals for
 /// moderate magnitudes, exponent notation (`1e-8`) otherwise.
-fn number(c: f64) -> String {
+pub(super) fn number(c: f64) -> String {
     let a = c.abs();
     if a == 0.0 || (1e-4..1e6).contains(&a) { format!("{c}") } else { format!("{c:e}") }
 }
@@ -131,7 +131,7 @@ fn polynomial(p: &[f64], x: char) -> String {
 }
 
 /// Parenthesised when it has more than one term.
-fn factor(p: &[f64], x: char) -> String {
+pub(super) fn factor(p: &[f64], x: char) -> String {
     let text = polynomial(p, x);
     if p.iter().filter(|c| **c != 0.0).count() > 1 { format!("({text})") } else { text }
 }

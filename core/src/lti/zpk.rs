@@ -7,7 +7,7 @@ use crate::linalg::c64;
 
 /// How close (relative to `max(1, |λ|)`) two roots must be to count as a conjugate pair,
 /// and how small an imaginary part must be for a root to count as real.
-const CONJUGATE_TOL: f64 = 1e-9;
+pub(super) const CONJUGATE_TOL: f64 = 1e-9;
 
 /// `G(x) = gain·Π(x − zeros[i]) / Π(x − poles[j])` with `x = s` or `z`. Complex zeros
 /// and poles come in conjugate pairs, so the transfer function has real coefficients.
@@ -54,13 +54,21 @@ impl TransferFunction {
 /// `Π(x − λᵢ)` with real coefficients, or an error naming a complex root without its
 /// conjugate partner among `roots` (`what` is "zeros" or "poles").
 fn real_polynomial(roots: &[c64], what: &str) -> Result<Vec<f64>> {
+    Ok(real_factors(roots, what)?.iter().fold(vec![1.0], |p, f| poly::mul(&p, f)))
+}
+
+/// The real factors of `Π(x − λᵢ)` in the order of `roots`: `[1, −r]` for a real root
+/// `r`, `[1, −2Re(λ), |λ|²]` for a conjugate pair `λ, λ̄` (the mean of the two as given,
+/// so that a pair that is conjugate to rounding gives real coefficients). An error names
+/// a complex root without its partner (`what` is "zeros" or "poles").
+pub(super) fn real_factors(roots: &[c64], what: &str) -> Result<Vec<Vec<f64>>> {
     let field = format!("zero-pole-gain {what}");
     if roots.iter().any(|r| !(r.re.is_finite() && r.im.is_finite())) {
         return Err(Error::NonFinite { what: field });
     }
     let close = |a: c64, b: c64| (a - b).norm() <= CONJUGATE_TOL * a.norm().max(1.0);
     let mut used = vec![false; roots.len()];
-    let mut p = vec![1.0];
+    let mut factors = Vec::new();
     for i in 0..roots.len() {
         if used[i] {
             continue;
@@ -68,7 +76,7 @@ fn real_polynomial(roots: &[c64], what: &str) -> Result<Vec<f64>> {
         used[i] = true;
         let r = roots[i];
         if r.im.abs() <= CONJUGATE_TOL * r.norm().max(1.0) {
-            p = poly::mul(&p, &[1.0, -r.re]);
+            factors.push(vec![1.0, -r.re]);
             continue;
         }
         let Some(j) = (i + 1..roots.len()).find(|&j| !used[j] && close(roots[j], r.conj())) else {
@@ -80,9 +88,9 @@ fn real_polynomial(roots: &[c64], what: &str) -> Result<Vec<f64>> {
         };
         used[j] = true;
         let mean = (r + roots[j].conj()) * 0.5;
-        p = poly::mul(&p, &[1.0, -2.0 * mean.re, mean.norm_sqr()]);
+        factors.push(vec![1.0, -2.0 * mean.re, mean.norm_sqr()]);
     }
-    Ok(p)
+    Ok(factors)
 }
 
 #[cfg(test)]
