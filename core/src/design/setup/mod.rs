@@ -33,6 +33,7 @@ use crate::preview::check_outer;
 use crate::setups::{Setup, SetupKind, scalar_gain};
 
 mod kinds;
+pub mod plant_roots;
 use serde_json::Value;
 
 const G_FORMS: [&str; 6] = ["tf", "zpk", "A", "B", "C", "D"];
@@ -73,6 +74,16 @@ struct Context {
 }
 
 impl Context {
+    /// The context of the setup object `o` at sample time `ts`: its `domain` and
+    /// `discretise` keys.
+    fn of(o: &Object, ts: f64) -> Result<Context> {
+        let continuous = match o.optional("domain") {
+            None => false,
+            Some(d) => choice(d, "setup.domain", &["continuous", "discrete"])? == "continuous",
+        };
+        Ok(Context { ts, continuous, method: method(o)? })
+    }
+
     /// `sys` in the discrete domain: discretised when continuous.
     fn discrete(&self, sys: StateSpace, path: &str) -> Result<StateSpace> {
         match sys.domain {
@@ -154,23 +165,33 @@ impl Context {
         if let Some(tf) = o.optional("tf") {
             return self.tf_system(tf, &o.path("tf"), true);
         }
-        let continuous = if self.continuous { TimeDomain::Continuous } else { self.domain() };
         if let Some(z) = o.optional("zpk") {
             let zpath = o.path("zpk");
-            let zo = Object::new(z, &zpath, &["zeros", "poles", "gain"])?;
-            let roots = |key: &str| match zo.optional(key) {
-                None => Ok(Vec::new()),
-                Some(v) => roots(v, &zo.path(key)),
-            };
-            let gain = number(zo.required("gain", "the gain k of k·Π(x − zᵢ)/Π(x − pⱼ)")?, &zo.path("gain"))?;
-            let sys = ZeroPoleGain::new(roots("zeros")?, roots("poles")?, gain, continuous)
-                .and_then(|g| g.to_transfer_function())
+            let sys = self
+                .zpk(z, &zpath)?
+                .to_transfer_function()
                 .and_then(|t| t.to_state_space())
                 .map_err(|e| at(&zpath, e))?;
             return self.discrete(sys, &zpath);
         }
-        let sys = state_space(&o, path, continuous)?;
+        let sys = state_space(&o, path, self.declared())?;
         self.discrete(sys, path)
+    }
+
+    /// The domain G is declared in: continuous, or discrete at the sample time.
+    fn declared(&self) -> TimeDomain {
+        if self.continuous { TimeDomain::Continuous } else { self.domain() }
+    }
+
+    /// G's `{"zeros", "poles", "gain"}` at `path`, in the declared domain.
+    fn zpk(&self, z: &Value, path: &str) -> Result<ZeroPoleGain> {
+        let zo = Object::new(z, path, &["zeros", "poles", "gain"])?;
+        let roots = |key: &str| match zo.optional(key) {
+            None => Ok(Vec::new()),
+            Some(v) => roots(v, &zo.path(key)),
+        };
+        let gain = number(zo.required("gain", "the gain k of k·Π(x − zᵢ)/Π(x − pⱼ)")?, &zo.path("gain"))?;
+        ZeroPoleGain::new(roots("zeros")?, roots("poles")?, gain, self.declared()).map_err(|e| at(path, e))
     }
 
     /// A weight on `dim` channels (module documentation), `1` when absent.
@@ -261,11 +282,7 @@ pub fn read_setup(v: &Value, ts: f64) -> Result<Setup> {
     )?;
     let kind = SetupKind::from_name(name).unwrap_or(SetupKind::Tracking);
     let o = Object::new(v, "setup", &kinds::keys(kind))?;
-    let continuous = match o.optional("domain") {
-        None => false,
-        Some(d) => choice(d, "setup.domain", &["continuous", "discrete"])? == "continuous",
-    };
-    let cx = Context { ts, continuous, method: method(&o)? };
+    let cx = Context::of(&o, ts)?;
     let g = cx.plant(o.required("G", "the plant, e.g. {\"tf\": \"1/(s+1)\"}")?, "setup.G")?;
     let setup = kinds::read(kind, &kinds::Reader { o, cx, g })?;
     setup.generalised("setup")?;
