@@ -16,6 +16,8 @@
 //!   design, for export; `exportController(design, language, name)`: the controller as
 //!   C, Python or Octave/MATLAB files ([`export`]).
 //! - `poleZero(text, sampleTime)`: the poles and zeros of a typed transfer function.
+//! - `plantRoots(setup, Ts, channel)`, `plantWithRoots(setup, Ts, channel, moved)`: the
+//!   plant map's roots of one channel of G, and G rebuilt from moved roots ([`plant_roots`]).
 //!
 //! Arguments are read with serde-wasm-bindgen; results are plain objects (its
 //! JSON-compatible serializer) with long series as `Float64Array`. Every failure reaches
@@ -28,6 +30,7 @@ pub mod bench;
 pub mod canvas;
 pub mod charts;
 pub mod export;
+pub mod plant_roots;
 
 // The view data the charts draw and the simulator the page plays, from the core.
 pub use preview_core::view::{self, reference, simulation};
