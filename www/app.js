@@ -16,6 +16,7 @@ import {
 import { Simulation } from './simulation.js';
 import { bicyclePlayback } from './bicycle.js';
 import { setUpExport } from './export.js';
+import { PlantMap } from './plant-map.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -99,6 +100,9 @@ plant.format.addEventListener('input', () => {
   showPlantForm(format);
 });
 plant.text.addEventListener('input', () => { drafts[plant.format.value] = plant.text.value; });
+
+// The plant's pole-zero map: it reads G from each submitted design and writes moved roots back into plant.text.
+const plantMap = new PlantMap($('plant-map'), { editor: plant.text });
 
 // ---------------------------------------------------------------------------------------
 // State.
@@ -326,6 +330,7 @@ const synthesis = new LatestOnly(
   (job) => worker.call('compute', { design: forCompute(job.design) }),
   (job, { value, error }) => {
     queueMicrotask(showBusy); // after the next job (if any) has started
+    plantMap.result(job.design, error);
     if (error) {
       showError(error);
       return;
@@ -374,6 +379,7 @@ function recordLatency(job, ms, workerMs, drawMs) {
 /** Re-synthesises `d`; `started` is when the edit happened (performance.now() time base). */
 function submit(d, source = null, started = performance.now()) {
   design = d;
+  plantMap.show(d);
   showDerived(d);
   scheduleSave();
   editSeq += 1;
