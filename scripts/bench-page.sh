@@ -5,6 +5,7 @@
 # table per preset and N. Arguments go to the driver:
 #
 #   scripts/bench-page.sh [--edits 15] [--sizes 10,100,300,1000] [--only siso_h2,rig-force]
+#       [--drag siso_h2,toolbox_demo | none] [--drag-moves 120]   (dragging a plant root)
 #
 # Needs scripts/setup.sh to have run once (wasm-pack, Chromium, tests/browser/node_modules).
 set -euo pipefail

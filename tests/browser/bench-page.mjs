@@ -2,6 +2,7 @@
 // #latency counter, for every preset at several preview lengths N.
 //
 //   PREVIEW_URL=http://127.0.0.1:PORT/ node tests/browser/bench-page.mjs [--edits 15] [--sizes 10,100,300,1000] [--only id,id]
+//       [--drag siso_h2,ch8_we1000,toolbox_demo | none] [--drag-moves 120]
 //
 // scripts/bench-page.sh builds the release page, serves it and runs this. For each preset
 // and N the page is first moved to N (not counted), then N is edited `--edits` times,
@@ -11,6 +12,7 @@
 // edit → redraw time per cell, then the median breakdown at each N (worker, of which
 // synthesis, the rest of the view, and drawing). The numbers are the page's own:
 // #latency's data-last-ms, data-worker-ms, data-draw-ms and the view's synthesis time.
+// Then a root of the plant pole-zero map is dragged (see below) and its frame rate printed.
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -129,22 +131,93 @@ for (const preset of presets) {
   }
   rows.push({ preset, design, cells });
 }
+
+// ---------------------------------------------------------------------------------------
+// Dragging a root of the plant map (www/plant-map.js): one pointer move per animation
+// frame across the map, as a user's drag delivers them. Measured in the page: the frame
+// intervals while dragging (requestAnimationFrame timestamps), the map's own work per
+// move (G rebuilt in wasm, the editor text, the markers; its data-update-ms), and how
+// many syntheses the coalescing let finish during the drag.
+const dragIds = option('drag', 'siso_h2,ch8_we1000,toolbox_demo').split(',').filter((id) => id && id !== 'none');
+const dragMoves = Number(option('drag-moves', '120'));
+const dragRows = [];
+for (const id of dragIds) {
+  if (!presets.some((p) => p.id === id)) continue;
+  const before = await count();
+  await page.selectOption('#preset', id);
+  await waitDrawn(before);
+  // A design given as matrices has no plant editor, and so no plant map.
+  const box = await page.locator('#plant-root-0').boundingBox();
+  if (!box) continue;
+  const from = { x: box.x + box.width / 2, y: box.y + box.height / 2 };
+  const syntheses = await count();
+  await page.evaluate(() => {
+    window.dragFrames = [];
+    window.dragUpdates = [];
+    const svg = document.getElementById('plant-pole-zero');
+    window.dragObserver?.disconnect();
+    window.dragObserver = new MutationObserver(() => window.dragUpdates.push(Number(svg.dataset.updateMs)));
+    window.dragObserver.observe(svg, { attributes: true, attributeFilter: ['data-update-ms'] });
+    const tick = (t) => { window.dragFrames.push(t); if (!window.dragStop) requestAnimationFrame(tick); };
+    window.dragStop = false;
+    requestAnimationFrame(tick);
+  });
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (let k = 1; k <= dragMoves; k += 1) {
+    // Back and forth along a 60-pixel diagonal.
+    const f = Math.sin((Math.PI * k) / 40);
+    await page.mouse.move(from.x - 60 * Math.abs(f), from.y - 30 * f);
+    await page.evaluate(() => new Promise(requestAnimationFrame));
+  }
+  await page.mouse.up();
+  const sample = await page.evaluate(() => {
+    window.dragStop = true;
+    const t = window.dragFrames;
+    return { intervals: t.slice(1).map((x, i) => x - t[i]), span: t.at(-1) - t[0], frames: t.length, updates: window.dragUpdates };
+  });
+  await waitDrawn(syntheses);
+  const done = await count();
+  dragRows.push({
+    id,
+    fps: (1000 * (sample.frames - 1)) / sample.span,
+    median: quantile(sample.intervals, 0.5),
+    p95: quantile(sample.intervals, 0.95),
+    update: quantile(sample.updates, 0.5),
+    updateP95: quantile(sample.updates, 0.95),
+    moves: sample.updates.length,
+    syntheses: done - syntheses,
+  });
+  console.error(`drag ${id}: ${dragRows.at(-1).fps.toFixed(1)} frames/s`);
+}
 await browser.close();
 rmSync(profile, { recursive: true, force: true });
 
 const norm = (d) => `${d.norm === 'hinf' ? 'H∞' : 'H2'}, ${d.information}`;
-console.log(`Edit → redraw (ms), median / 95th percentile of ${edits} edits of N per cell`
-  + ' (the page\'s #latency, release build, headless Chromium):\n');
-console.log(`| preset | norm, information | ${sizes.map((n) => `N = ${n}`).join(' | ')} |`);
-console.log(`|---|---|${sizes.map(() => '---:').join('|')}|`);
-for (const { preset, design, cells } of rows) {
-  const cell = (c) => (c.count === 0 ? `failed: ${c.failure}` : `${ms(c.median)} / ${ms(c.p95)}`);
-  console.log(`| ${preset.label} | ${norm(design)} | ${cells.map(cell).join(' | ')} |`);
+if (rows.length) {
+  console.log(`Edit → redraw (ms), median / 95th percentile of ${edits} edits of N per cell`
+    + ' (the page\'s #latency, release build, headless Chromium):\n');
+  console.log(`| preset | norm, information | ${sizes.map((n) => `N = ${n}`).join(' | ')} |`);
+  console.log(`|---|---|${sizes.map(() => '---:').join('|')}|`);
+  for (const { preset, design, cells } of rows) {
+    const cell = (c) => (c.count === 0 ? `failed: ${c.failure}` : `${ms(c.median)} / ${ms(c.p95)}`);
+    console.log(`| ${preset.label} | ${norm(design)} | ${cells.map(cell).join(' | ')} |`);
+  }
+  console.log('\nMedian breakdown (ms): worker (synthesis + rest of the view) + drawing on the page:\n');
+  console.log(`| preset | ${sizes.map((n) => `N = ${n}`).join(' | ')} |`);
+  console.log(`|---|${sizes.map(() => '---').join('|')}|`);
+  for (const { preset, cells } of rows) {
+    const cell = (c) => `${ms(c.worker)} (${ms(c.synthesis)} + ${ms(c.view)}) + ${ms(c.draw)}`;
+    console.log(`| ${preset.label} | ${cells.map(cell).join(' | ')} |`);
+  }
 }
-console.log('\nMedian breakdown (ms): worker (synthesis + rest of the view) + drawing on the page:\n');
-console.log(`| preset | ${sizes.map((n) => `N = ${n}`).join(' | ')} |`);
-console.log(`|---|${sizes.map(() => '---').join('|')}|`);
-for (const { preset, cells } of rows) {
-  const cell = (c) => `${ms(c.worker)} (${ms(c.synthesis)} + ${ms(c.view)}) + ${ms(c.draw)}`;
-  console.log(`| ${preset.label} | ${cells.map(cell).join(' | ')} |`);
+
+if (dragRows.length) {
+  console.log(`\nDragging a plant root: ${dragMoves} pointer moves, one per animation frame (frame intervals from`
+    + ' requestAnimationFrame; the map\'s work per move; syntheses finished while dragging):\n');
+  console.log('| preset | frames/s | frame interval median / p95 (ms) | map update per move median / p95 (ms) | moves written | syntheses |');
+  console.log('|---|---:|---:|---:|---:|---:|');
+  for (const r of dragRows) {
+    console.log(`| ${r.id} | ${r.fps.toFixed(1)} | ${ms(r.median)} / ${ms(r.p95)} | ${ms(r.update)} / ${ms(r.updateP95)} | ${r.moves} | ${r.syntheses} |`);
+  }
 }
