@@ -138,7 +138,7 @@ impl<'a> Plant<'a> {
         let out_of = |what: &str, index: usize, count: usize| {
             Error::input(
                 "channel",
-                format!("G has {count} {what}s, so it has no {what} {}", index + 1),
+                format!("G has {count} {what}{}, so it has no {what} {}", if count == 1 { "" } else { "s" }, index + 1),
                 format!("pick an {what} from 1 to {count}"),
             )
         };
