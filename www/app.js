@@ -20,6 +20,7 @@ import { drawPreviewGains } from './pkg/preview_wasm.js';
 import { Requirements, showSpecs } from './bench.js';
 import { Compare } from './compare.js';
 import { setUpHistory } from './history.js';
+import { PlantMap } from './plant-map.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -119,6 +120,9 @@ plant.format.addEventListener('input', () => {
   showPlantForm(format);
 });
 plant.text.addEventListener('input', () => { drafts[plant.format.value] = plant.text.value; });
+
+// The plant's pole-zero map: it reads G from each submitted design and writes moved roots back into plant.text.
+const plantMap = new PlantMap($('plant-map'), { editor: plant.text });
 
 // ---------------------------------------------------------------------------------------
 // State.
@@ -351,6 +355,7 @@ const synthesis = new LatestOnly(
   (job) => worker.call('compute', { design: forCompute(job.design) }),
   (job, { value, error }) => {
     queueMicrotask(showBusy); // after the next job (if any) has started
+    plantMap.result(job.design, error);
     if (error) {
       showError(error);
       return;
@@ -399,6 +404,7 @@ function recordLatency(job, ms, workerMs, drawMs) {
 /** Re-synthesises `d`; `started` is when the edit happened (performance.now() time base). */
 function submit(d, source = null, started = performance.now()) {
   design = d;
+  plantMap.show(d);
   showDerived(d);
   scheduleSave();
   editSeq += 1;
