@@ -191,31 +191,22 @@ fn check_brute_force_output_feedback(case: usize, p: &PickProblem) {
     assert_achieves(&what, achieved, opt.gamma, exact);
 }
 
-/// The first problem, which the brute force solves: a biased coupling test (or any
-/// conservative existence test) moves its γ off the Pick value.
+/// Every problem. Their X is singular (T3's state is unobservable from z), and the DARE's
+/// state balancing scales that state by up to 2²⁶: the balanced pencil's U₁ came out
+/// singular at feasible levels and the searches returned levels 20 % to 10× above the
+/// Pick value, until the solver learnt to retry on unbalanced data (scipy's DARE passes
+/// the same existence test at 1.01·γ_opt and fails it at 0.99·γ_opt on every one of them:
+/// scripts/reference/pick_existence.py).
 #[test]
-fn brute_force_output_feedback_reaches_the_pick_value() {
-    check_brute_force_output_feedback(0, &pick_problems()[0]);
-}
-
-/// Every problem. Fails today: the control DARE solver reports "dichotomic but not
-/// disconjugate" at feasible levels of these plants (their X is singular: T3's state is
-/// unobservable from z; case 0 has that too and passes, so that alone is not the cause),
-/// so the searches return levels from 20 % to 10× above the Pick value (scipy's DARE
-/// passes the same existence test at 1.01·γ_opt and fails it at 0.99·γ_opt on every one of
-/// them: scripts/reference/pick_existence.py).
-#[test]
-#[ignore = "the DARE solver rejects feasible levels of these plants; run with --ignored"]
 fn brute_force_output_feedback_reaches_the_pick_value_on_every_problem() {
     for (case, p) in pick_problems().iter().enumerate() {
         check_brute_force_output_feedback(case, p);
     }
 }
 
-/// Fails today on cases 1–3 for the reason given above (case 1 has the same
-/// full-information data as case 0 but a different search path).
+/// Every problem's full-information level (case 1 has the same full-information data as
+/// case 0 but a different search path, which met the failure described above).
 #[test]
-#[ignore = "the DARE solver rejects feasible levels of these plants; run with --ignored"]
 fn brute_force_full_information_reaches_the_one_point_value() {
     for (case, p) in pick_problems().iter().enumerate() {
         let exact = p.full_information_gamma();
@@ -237,20 +228,9 @@ fn check_efficient_output_feedback(what: &str, problem: &PreviewProblem, exact: 
     assert_achieves(what, achieved, opt.design.gamma, exact);
 }
 
-/// The problems the efficient search solves today (the first two, N = 3, r idle): a
-/// biased coupling test in the efficient code moves their γ off the Pick value.
+/// Every problem, N = 0 and 3, r idle or cancelled by u (the efficient search's reduced
+/// DAREs met the balancing failure described above: levels 3 % to 80 % above γ_opt).
 #[test]
-fn efficient_output_feedback_reaches_the_pick_value() {
-    for (case, p) in pick_problems().iter().enumerate().take(2) {
-        check_efficient_output_feedback(&format!("case {case}"), &p.idle_preview_problem(3), p.pick_gamma());
-    }
-}
-
-/// Every problem, N = 0 and 3, r idle or cancelled by u. Fails today: the efficient
-/// search returns levels from 3 % to 80 % above γ_opt on most of them (the reduced
-/// DARE rejects feasible levels, as the brute force's does on the plain plants).
-#[test]
-#[ignore = "the efficient existence test rejects feasible levels of these problems; run with --ignored"]
 fn efficient_output_feedback_reaches_the_pick_value_on_every_problem() {
     for (case, p) in pick_problems().iter().enumerate() {
         for n in [0, 3] {
@@ -265,10 +245,8 @@ fn efficient_output_feedback_reaches_the_pick_value_on_every_problem() {
     }
 }
 
-/// Fails today: on these preview problems the efficient search returns levels from 3 %
-/// to 80 % above γ_opt (the same failure of the reduced DARE at feasible levels).
+/// Every problem's full-information level through the efficient search, N = 0 and 3.
 #[test]
-#[ignore = "the efficient existence test rejects feasible levels of these problems; run with --ignored"]
 fn efficient_full_information_reaches_the_one_point_value() {
     for (case, p) in pick_problems().iter().enumerate() {
         let exact = p.full_information_gamma();
@@ -425,11 +403,10 @@ fn static_problems_reach_parrotts_value() {
     );
 }
 
-/// The brute force on the static problems with a square D12 or D21w. Fails today: its
-/// DARE reports "not disconjugate" or the search returns levels 2× to 150× above
-/// Parrott's value, which the efficient routes reach.
+/// The brute force on the static problems with a square D12 or D21w (its DARE reported
+/// "not disconjugate" on them, and the search returned levels 2× to 150× above Parrott's
+/// value, until solver failures stopped counting as verdicts).
 #[test]
-#[ignore = "the brute-force DARE fails with a square D12 or D21; run with --ignored"]
 fn brute_force_static_problems_with_square_blocks() {
     let mut rng = SplitMix64::new(0x5eed_2008);
     for case in 0..12 {

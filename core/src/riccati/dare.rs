@@ -213,34 +213,58 @@ impl<'a> Dare<'a> {
     ///    its infinite eigenvalues deflated (`pencil::schur_solution`). Unit-circle
     ///    eigenvalues give [`RiccatiFailure::UnitCircleEigenvalues`], a wrong count of
     ///    stable eigenvalues or a singular U₁ (not disconjugate)
-    ///    [`RiccatiFailure::Breakdown`] with the numbers. A QZ iteration that does not
-    ///    converge is retried on the unbalanced data, then reported as
-    ///    [`RiccatiFailure::SolverFailed`] (no verdict on the equation).
+    ///    [`RiccatiFailure::Breakdown`] with the numbers, a QZ iteration that does not
+    ///    converge [`RiccatiFailure::SolverFailed`] (no verdict on the equation).
     /// 4. Newton refinement (each step a Stein equation in the closed loop, kept while the
     ///    residual falls), then the checks in the caller's coordinates: closed-loop
     ///    spectral radius below 1 − 1e-10 ([`RiccatiFailure::NotStabilising`]) and relative
     ///    residuals below 1e-8 ([`RiccatiFailure::Inaccurate`]).
+    /// 5. If steps 2–4 fail on balanced data for any reason but unit-circle eigenvalues
+    ///    (the one verdict on the equation itself), they are run again on the caller's
+    ///    unscaled data: balancing can also hurt, e.g. a state that Q does not see may be
+    ///    scaled by 2²⁶ and the balanced pencil's U₁ come out singular at a solvable γ. The
+    ///    balanced run's failure is reported if both fail.
     ///
     /// Data whose products leave the double-precision range give
     /// [`RiccatiFailure::BadScaling`]. `equation` names the equation in errors, e.g.
     /// `"H2 control DARE"`.
     pub fn solve(&self, equation: &str) -> Result<DareSolution> {
-        self.solve_balanced(equation, true)
-    }
-
-    /// [`Dare::solve`], with the balancing step switched by `balance` (tests show what
-    /// it is worth).
-    pub(super) fn solve_balanced(&self, equation: &str, balance: bool) -> Result<DareSolution> {
         self.validate(equation)?;
         let fail = |failure| Error::riccati(equation, failure);
         let reduced = self.doubling_data().map_err(fail)?;
+        let identity = StateScaling::identity(self.a.nrows());
         let scaling = match &reduced {
-            Some((a_hat, g, h)) if balance => StateScaling::balance(a_hat, g, h),
-            _ => StateScaling::identity(self.a.nrows()),
+            Some((a_hat, g, h)) => StateScaling::balance(a_hat, g, h),
+            None => identity.clone(),
         };
+        let doubling = reduced.is_some();
+        if scaling.range() == 1.0 {
+            return self.solve_scaled(doubling, identity).map_err(fail);
+        }
+        match self.solve_scaled(doubling, scaling) {
+            Err(failure) if !matches!(failure, RiccatiFailure::UnitCircleEigenvalues { .. }) => {
+                self.solve_scaled(doubling, identity).map_err(|_| fail(failure))
+            }
+            result => result.map_err(fail),
+        }
+    }
+
+    /// Steps 2–4 of [`Dare::solve`] on the caller's data, unbalanced (tests show what
+    /// balancing is worth).
+    #[cfg(test)]
+    pub(super) fn solve_unbalanced(&self, equation: &str) -> Result<DareSolution> {
+        self.validate(equation)?;
+        let fail = |failure| Error::riccati(equation, failure);
+        let doubling = self.doubling_data().map_err(fail)?.is_some();
+        self.solve_scaled(doubling, StateScaling::identity(self.a.nrows())).map_err(fail)
+    }
+
+    /// Steps 2–4 of [`Dare::solve`] in the coordinates `scaling` (doubling first when R is
+    /// invertible, `doubling`), the failure that tells most when every method fails.
+    fn solve_scaled(&self, doubling: bool, scaling: StateScaling) -> Result<DareSolution, RiccatiFailure> {
         let balanced = Balanced::new(*self, scaling);
         let mut failures = Vec::new();
-        if reduced.is_some() {
+        if doubling {
             for shift in std::iter::once(0.0).chain(REGULARISATION_SHIFTS) {
                 // Shifted starts only repair a doubling that converged to a
                 // non-stabilising solution (see `Balanced::doubling`).
@@ -257,22 +281,20 @@ impl<'a> Dare<'a> {
             }
         }
         if self.a.nrows() > SCHUR_MAX_ORDER {
-            return Err(fail(most_telling(failures)));
+            return Err(most_telling(failures));
         }
-        let mut schur = balanced.schur_and_check();
-        if balance && matches!(schur, Err(RiccatiFailure::SolverFailed { .. })) {
-            // Whether QZ converges depends on the data's scaling: try the caller's own.
-            schur = Balanced::new(*self, StateScaling::identity(self.a.nrows())).schur_and_check();
+        match balanced.schur_and_check() {
+            Ok(solution) => Ok(solution),
+            // The pencil's spectrum decides (no stabilising solution exists), or QZ failed
+            // after doubling did: nothing better is known.
+            Err(failure @ (RiccatiFailure::UnitCircleEigenvalues { .. } | RiccatiFailure::SolverFailed { .. })) => {
+                Err(failure)
+            }
+            Err(failure) => {
+                failures.push(failure);
+                Err(most_telling(failures))
+            }
         }
-        match schur {
-            Ok(solution) => return Ok(solution),
-            // The pencil's spectrum decides: no stabilising solution exists.
-            Err(failure @ RiccatiFailure::UnitCircleEigenvalues { .. }) => return Err(fail(failure)),
-            // Doubling failed and so did QZ: nothing is known about the equation.
-            Err(failure @ RiccatiFailure::SolverFailed { .. }) => return Err(fail(failure)),
-            Err(failure) => failures.push(failure),
-        }
-        Err(fail(most_telling(failures)))
     }
 
     /// The doubling data `(A − BR⁻¹L, BR⁻¹B', Q − L'R⁻¹L)`, `None` when R is singular

@@ -203,7 +203,7 @@ fn balancing_recovers_badly_scaled_states() {
         let (mut t, mut t_inv) = (eye(8), eye(8));
         (t[(0, 0)], t[(2, 2)], t_inv[(0, 0)], t_inv[(2, 2)]) = (1.0 / k, k, k, 1.0 / k);
         let data = hinf_data(&(&t_inv * &a * &t), &(&t_inv * &b1), &(&t_inv * &b2), &(&c1 * &t), &d12, 1100.0);
-        assert!(data.dare().solve_balanced("unbalanced", false).is_err(), "k {k:e}: unbalanced solve succeeded");
+        assert!(data.dare().solve_unbalanced("unbalanced").is_err(), "k {k:e}: unbalanced solve succeeded");
         let sol = data.solve();
         let expected = t.transpose() * &reference.x * &t;
         let worst = (0..8)
