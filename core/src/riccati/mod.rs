@@ -20,6 +20,7 @@
 //!   deflating subspace.
 //! - `stein`, `lyapunov`: `X = A'XA + Q` and `AX + XA' + Q = 0`.
 
+mod condition;
 mod dare;
 mod filtering;
 mod lyapunov;

@@ -5,6 +5,7 @@
 
 mod chapter8;
 mod closed_forms;
+mod condition;
 mod failures;
 mod random;
 
