@@ -213,8 +213,14 @@ pub fn inverse(a: &Matrix, what: &str) -> Result<Matrix> {
 /// entries span many orders of magnitude (e.g. XY with X, Y in badly scaled state
 /// coordinates) otherwise loses its small eigenvalues' digits to rounding of the large
 /// entries.
+///
+/// The Schur form is nalgebra's Francis QR with an iteration cap (LAPACK's `dlahqr`
+/// allows 30·max(10, n) iterations; this allows 100·max(10, n)), so it always returns:
+/// faer's eigenvalue routine did not return on a balanced closed loop of order 102 from
+/// the randomised cross-check, which nalgebra solves in 14 ms.
 pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
-    if a.nrows() == 0 {
+    let n = a.nrows();
+    if n == 0 {
         return Ok(Vec::new());
     }
     if !is_finite(a) {
@@ -222,7 +228,7 @@ pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
     }
     let d = balance::osborne(a, &[], &[]);
     let a = balance::scale_rows(&balance::scale_columns(a, &d), &d);
-    // faer's QR iteration squares entries: a matrix near the overflow threshold is first
+    // The QR iteration squares entries: a matrix near the overflow threshold is first
     // scaled by a power of two (exactly), and its eigenvalues scaled back.
     let top = max_abs(&a);
     let scale = if top > 2f64.powi(100) || (top > 0.0 && top < 2f64.powi(-100)) {
@@ -230,9 +236,11 @@ pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
     } else {
         1.0
     };
-    let ev = if scale == 1.0 { a.eigenvalues() } else { (faer::Scale(scale) * &a).eigenvalues() };
-    let ev = ev.map_err(|e| Error::numerical("eigenvalues", format!("the QR iteration did not converge ({e:?})")))?;
-    Ok(if scale == 1.0 { ev } else { ev.into_iter().map(|l| l / scale).collect() })
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| scale * a[(i, j)]);
+    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 100 * n.max(10)).ok_or_else(|| {
+        Error::numerical("eigenvalues", format!("the QR iteration did not converge in {} steps", 100 * n.max(10)))
+    })?;
+    Ok(schur.complex_eigenvalues().iter().map(|l| c64::new(l.re / scale, l.im / scale)).collect())
 }
 
 /// The spectral radius max |λᵢ(a)| (0 for an empty matrix).
