@@ -16,9 +16,11 @@
 //! - The same design in other state coordinates of G (in turn: a random diagonal scaling
 //!   over 10⁻⁴ … 10⁴, x = s·x′ with s = 10⁻⁴ and 10⁴, a random orthogonal transform): the
 //!   same H2 norm and H∞ optimum.
+//! - The first 100 designs with u and y in other units (`io_scaled`): the same efficient
+//!   H2 norm and H∞ optima.
 //!
 //! `PREVIEW_CROSS_CHECK=long` runs 4000 designs instead of 500, `PREVIEW_CROSS_CHECK=K`
-//! the first K (docs/numerics.md).
+//! the first K, `PREVIEW_CROSS_CHECK_ONLY=K` design K alone, printed (docs/numerics.md).
 
 use preview_core::design::{Controller, Design, SynthesisResult, synthesize};
 use preview_core::linalg::{Matrix, eye, from_rows, hstack, inverse, spectral_radius, vstack, zeros};
@@ -27,6 +29,8 @@ use preview_core::random::SplitMix64;
 use preview_core::regulator::GAMMA_RELATIVE_TOLERANCE;
 use preview_core::riccati::solve_stein;
 use serde_json::{Value, json};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
 
 /// Relative distance from the efficient γ_opt at which the brute force is probed: three
 /// times the search tolerance, so both searches' brackets fit inside.
@@ -139,6 +143,26 @@ fn transformed(v: &Value, t: &Matrix) -> Value {
     v
 }
 
+/// The design with u = S_u·u′ and y′ = S_y·y for diagonal S_u, S_y whose entries are
+/// 10^±3 at random (a change of the units of the controls and measurements): B's u
+/// columns and D's u columns times S_u, C's and D's y rows times S_y. Every closed loop,
+/// and so every optimum, is unchanged.
+fn io_scaled(v: &Value, rng: &mut Rng) -> Value {
+    let mut v = v.clone();
+    let size = |key: &str, which: &str| v["plant"][key][which].as_u64().unwrap() as usize;
+    let (u0, m) = (size("inputs", "r") + size("inputs", "w"), size("inputs", "u"));
+    let (y0, q) = (size("outputs", "z"), size("outputs", "y"));
+    let su: Vec<f64> = (0..m).map(|_| 10f64.powf(rng.uniform(-3.0, 3.0))).collect();
+    let sy: Vec<f64> = (0..q).map(|_| 10f64.powf(rng.uniform(-3.0, 3.0))).collect();
+    let (b, c, d) = (matrix(&v["plant"]["B"]), matrix(&v["plant"]["C"]), matrix(&v["plant"]["D"]));
+    let column = |j: usize| if j >= u0 { su[j - u0] } else { 1.0 };
+    let row = |i: usize| if i >= y0 { sy[i - y0] } else { 1.0 };
+    v["plant"]["B"] = rows(&Matrix::from_fn(b.nrows(), b.ncols(), |i, j| b[(i, j)] * column(j)));
+    v["plant"]["C"] = rows(&Matrix::from_fn(c.nrows(), c.ncols(), |i, j| c[(i, j)] * row(i)));
+    v["plant"]["D"] = rows(&Matrix::from_fn(d.nrows(), d.ncols(), |i, j| d[(i, j)] * row(i) * column(j)));
+    v
+}
+
 /// The k-th kind of coordinate change for a plant of order n.
 fn coordinates(rng: &mut Rng, n: usize, k: usize) -> (&'static str, Matrix) {
     match k % 4 {
@@ -219,12 +243,23 @@ fn h2_norm(g: &StateSpace) -> f64 {
 }
 
 /// The worst disagreements seen, for the summary line.
-#[derive(Default)]
+#[derive(Default, Clone, Copy)]
 struct Worst {
     h2: f64,
     h2_coordinates: f64,
     hinf_coordinates: f64,
     hinf_search: f64,
+}
+
+impl Worst {
+    fn max(self, other: Worst) -> Worst {
+        Worst {
+            h2: self.h2.max(other.h2),
+            h2_coordinates: self.h2_coordinates.max(other.h2_coordinates),
+            hinf_coordinates: self.hinf_coordinates.max(other.hinf_coordinates),
+            hinf_search: self.hinf_search.max(other.hinf_search),
+        }
+    }
 }
 
 fn relative(a: f64, b: f64) -> f64 {
@@ -293,56 +328,143 @@ fn check_hinf(v: &Value, information: &str, tag: &str, small: bool, worst: &mut 
     gamma
 }
 
-fn run(designs: usize) {
+/// One random design and the state coordinates it is also solved in.
+struct Case {
+    k: usize,
+    design: Value,
+    coordinates: &'static str,
+    transform: Matrix,
+}
+
+/// The first `designs` cases of the committed seed (generated in order, so case k is the
+/// same whatever is run), or case `only` alone.
+fn cases(designs: usize, only: Option<usize>) -> Vec<Case> {
     let mut rng = Rng(SplitMix64::new(20_261_217));
-    let mut worst = Worst::default();
+    let mut cases = Vec::new();
     for k in 0..designs {
-        let v = random_design(&mut rng);
-        let ng = v["plant"]["A"].as_array().unwrap().len();
-        let preview = v["preview"].as_u64().unwrap();
-        let tag = format!("design {k} (ng {ng}, N {preview})");
-        let small = preview <= 4 && ng <= 4;
-        let h2 = check_h2(&v, "output", &tag, &mut worst);
-        check_h2(&v, "full", &tag, &mut worst);
-        let hinf_of = check_hinf(&v, "output", &tag, small, &mut worst);
-        let hinf_fi = check_hinf(&v, "full", &tag, small, &mut worst);
-        let (name, t) = coordinates(&mut rng, ng, k);
-        let w = transformed(&v, &t);
-        let tag = format!("{tag} in coordinates {name}");
-        let (_, h2_t) = synth(&w, "h2", "output", "efficient", None).unwrap_or_else(|e| panic!("{tag}: H2: {e}"));
-        let err = relative_h2(h2_t.closed_loop_norm, h2);
-        assert!(err < 1e-8, "{tag}: H2 {} vs {h2}", h2_t.closed_loop_norm);
-        worst.h2_coordinates = worst.h2_coordinates.max(err);
-        for (information, gamma) in [("output", hinf_of), ("full", hinf_fi)] {
-            let (_, r) = synth(&w, "hinf", information, "efficient", None)
-                .unwrap_or_else(|e| panic!("{tag}: H∞ {information}: {e}"));
-            let err = relative(r.closed_loop_norm, gamma);
-            assert!(
-                err < 2.0 * GAMMA_RELATIVE_TOLERANCE,
-                "{tag}: H∞ {information} γ {} vs {gamma}",
-                r.closed_loop_norm
-            );
-            worst.hinf_coordinates = worst.hinf_coordinates.max(err);
+        let design = random_design(&mut rng);
+        let ng = design["plant"]["A"].as_array().unwrap().len();
+        let (coordinates, transform) = coordinates(&mut rng, ng, k);
+        if only.is_none_or(|o| o == k) {
+            cases.push(Case { k, design, coordinates, transform });
         }
     }
+    cases
+}
+
+/// Every check of one case, its disagreements folded into `worst`.
+fn check(case: &Case, worst: &mut Worst) {
+    let v = &case.design;
+    let ng = v["plant"]["A"].as_array().unwrap().len();
+    let preview = v["preview"].as_u64().unwrap();
+    let tag = format!("design {} (ng {ng}, N {preview})", case.k);
+    let small = preview <= 4 && ng <= 4;
+    let h2 = check_h2(v, "output", &tag, worst);
+    check_h2(v, "full", &tag, worst);
+    let hinf_of = check_hinf(v, "output", &tag, small, worst);
+    let hinf_fi = check_hinf(v, "full", &tag, small, worst);
+    let w = transformed(v, &case.transform);
+    let tag = format!("{tag} in coordinates {}", case.coordinates);
+    let (_, h2_t) = synth(&w, "h2", "output", "efficient", None).unwrap_or_else(|e| panic!("{tag}: H2: {e}"));
+    let err = relative_h2(h2_t.closed_loop_norm, h2);
+    assert!(err < 1e-8, "{tag}: H2 {} vs {h2}", h2_t.closed_loop_norm);
+    worst.h2_coordinates = worst.h2_coordinates.max(err);
+    for (information, gamma) in [("output", hinf_of), ("full", hinf_fi)] {
+        let (_, r) = synth(&w, "hinf", information, "efficient", None)
+            .unwrap_or_else(|e| panic!("{tag}: H∞ {information}: {e}"));
+        let err = relative(r.closed_loop_norm, gamma);
+        assert!(err < 2.0 * GAMMA_RELATIVE_TOLERANCE, "{tag}: H∞ {information} γ {} vs {gamma}", r.closed_loop_norm);
+        worst.hinf_coordinates = worst.hinf_coordinates.max(err);
+    }
+}
+
+/// Checks the cases on every available core (cases taken in order from a shared counter;
+/// a failing case panics its worker, which fails the test with the case's message).
+fn run(cases: &[Case]) {
+    let next = AtomicUsize::new(0);
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get()).min(cases.len().max(1));
+    let worst = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut worst = Worst::default();
+                    while let Some(case) = cases.get(next.fetch_add(1, Ordering::Relaxed)) {
+                        let start = Instant::now();
+                        check(case, &mut worst);
+                        let seconds = start.elapsed().as_secs_f64();
+                        if seconds > 5.0 {
+                            eprintln!("design {} took {seconds:.1} s", case.k);
+                        }
+                    }
+                    worst
+                })
+            })
+            .collect();
+        let all: Vec<Worst> =
+            handles.into_iter().map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect();
+        all.into_iter().fold(Worst::default(), Worst::max)
+    });
     eprintln!(
-        "{designs} designs: worst relative disagreement H2 {:.2e}, H2 across coordinates {:.2e}, H∞ optimum across coordinates {:.2e}, brute-force H∞ search {:.2e}",
-        worst.h2, worst.h2_coordinates, worst.hinf_coordinates, worst.hinf_search
+        "{} designs: worst relative disagreement H2 {:.2e}, H2 across coordinates {:.2e}, H∞ optimum across coordinates {:.2e}, brute-force H∞ search {:.2e}",
+        cases.len(),
+        worst.h2,
+        worst.h2_coordinates,
+        worst.hinf_coordinates,
+        worst.hinf_search
     );
 }
 
-/// Two seeds fail today, both in this file's default run: design 137 (the brute-force
-/// output-feedback search ends at γ = 651.41 although its own existence test accepts
-/// every level from 576.26 up, and the efficient optimum is 576.09) and design 244 (the
-/// efficient output-feedback optimum moves from 420.307 to 420.425, 2.8e-4, under a
-/// diagonal change of G's state units). Run it with `-- --ignored` (docs/numerics.md).
+/// The default run, 500 designs, is part of the test command; see the module comment for
+/// longer runs and for running one design alone (docs/numerics.md).
 #[test]
-#[ignore = "seeds 137 and 244 fail (see the doc comment); run with -- --ignored"]
 fn efficient_and_brute_force_agree_on_random_designs() {
     let designs = match std::env::var("PREVIEW_CROSS_CHECK").as_deref() {
         Ok("long") => 4000,
         Ok(count) => count.parse().expect("PREVIEW_CROSS_CHECK is \"long\" or a number of designs"),
         Err(_) => 500,
     };
-    run(designs);
+    let only = std::env::var("PREVIEW_CROSS_CHECK_ONLY")
+        .ok()
+        .map(|k| k.parse().expect("PREVIEW_CROSS_CHECK_ONLY is the number of one design"));
+    let cases = cases(only.map_or(designs, |k: usize| designs.max(k + 1)), only);
+    if only.is_some() {
+        for case in &cases {
+            eprintln!(
+                "design {}: {}\nin coordinates {}: {}",
+                case.k,
+                case.design,
+                case.coordinates,
+                transformed(&case.design, &case.transform)
+            );
+        }
+    }
+    run(&cases);
+}
+
+/// The efficient optima do not depend on the units of u and y (`io_scaled`), on the first
+/// 100 designs of the committed seed: H2 to 1e-8, the H∞ optima to twice the search
+/// tolerance.
+#[test]
+fn optima_do_not_depend_on_the_units_of_u_and_y() {
+    let mut rng = Rng(SplitMix64::new(20_261_218));
+    for case in cases(100, None) {
+        let v = &case.design;
+        let w = io_scaled(v, &mut rng);
+        let tag = format!("design {} with u and y in other units", case.k);
+        let norm = |d: &Value, norm: &str, information: &str| {
+            synth(d, norm, information, "efficient", None)
+                .unwrap_or_else(|e| panic!("{tag}: {norm} {information}: {e}"))
+                .1
+                .closed_loop_norm
+        };
+        let (h2, h2_scaled) = (norm(v, "h2", "output"), norm(&w, "h2", "output"));
+        assert!(relative_h2(h2_scaled, h2) < 1e-8, "{tag}: H2 {h2_scaled} vs {h2}");
+        for information in ["output", "full"] {
+            let (gamma, scaled) = (norm(v, "hinf", information), norm(&w, "hinf", information));
+            assert!(
+                relative(scaled, gamma) < 2.0 * GAMMA_RELATIVE_TOLERANCE,
+                "{tag}: H∞ {information} γ {scaled} vs {gamma}"
+            );
+        }
+    }
 }

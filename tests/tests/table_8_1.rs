@@ -236,21 +236,29 @@ fn scaled(g: &StateSpace, s: f64) -> StateSpace {
     StateSpace::new(g.a.clone(), faer::Scale(1.0 / s) * &g.b, &g.c * &t, g.d.clone(), g.domain).unwrap()
 }
 
-/// The H∞ column does not depend on G's state coordinates: the project's realisation, the
-/// companion form (B ~ 1, C ~ 1e-8), and the companion form in x = 10⁻⁴·x′ and x = 10⁴·x′
-/// give 1000.0 (We = 1000, N = 30), 1536.25 (We = 100/(1 − Z), N = 30; the bracket
-/// [1536.23, 1536.33] of the project's realisation) and 1331.742 (N = 50, the
-/// frequency-wise bound of `hinf_column`) to 2e-4.
-#[test]
-fn hinf_column_in_other_realisations() {
+/// The project's realisation of G, the companion form and the companion form in
+/// x = 10⁻⁴·x′ and x = 10⁴·x′.
+fn realisations() -> [(&'static str, StateSpace); 4] {
     let companion = companion_form();
     assert!(companion.c.norm_l2() < 1e-6, "the companion form's C is tiny: {:?}", companion.c);
-    let realisations = [
+    [
         ("project", tustin(&chapter8_continuous(), 0.001)),
         ("companion", companion.clone()),
         ("companion, x = 1e-4·x′", scaled(&companion, 1e-4)),
         ("companion, x = 1e4·x′", scaled(&companion, 1e4)),
-    ];
+    ]
+}
+
+/// The H∞ column does not depend on G's state coordinates: the project's realisation, the
+/// companion form (B ~ 1, C ~ 1e-8), and the companion form in x = 10⁻⁴·x′ and x = 10⁴·x′
+/// give 1000.0 (We = 1000, N = 30), 1536.25 (We = 100/(1 − Z), N = 30; the bracket
+/// [1536.23, 1536.33] of the project's realisation) and 1331.742 (N = 50, the
+/// frequency-wise bound of `hinf_column`) to 2e-4, by the efficient search and, for
+/// N = 30 in the project's realisation and the companion form, by the brute force on the
+/// augmented plant (for the scaled ones see `brute_force_in_scaled_realisations`).
+#[test]
+fn hinf_column_in_other_realisations() {
+    let realisations = realisations();
     let cases = [
         (ErrorWeight::Static1000, 30, 1000.0),
         (ErrorWeight::Integrator100, 30, 1536.25),
@@ -260,7 +268,31 @@ fn hinf_column_in_other_realisations() {
         for (we, n, expected) in cases {
             let pr = table81_design_with(g, we, n).to_problem().unwrap();
             let gamma = efficient_hinf(&pr).unwrap().design.gamma;
+            eprintln!("{name}, {we:?}, N = {n}: efficient γ_opt = {gamma:.6}");
             assert!(relative(gamma, expected) < 2e-4, "{name}, {we:?}, N = {n}: γ_opt = {gamma}, expected {expected}");
+            if n == 30 && !name.contains("x′") {
+                let gp = pr.augmented().unwrap().generalized_plant().unwrap();
+                let brute = optimal_hinf_full_information(&gp).unwrap().gamma;
+                eprintln!("{name}, {we:?}, N = {n}: brute-force γ_opt = {brute:.6}");
+                assert!(
+                    relative(brute, expected) < 2e-4,
+                    "{name}, {we:?}, N = {n}: brute force {brute}, expected {expected}"
+                );
+            }
         }
+    }
+}
+
+/// The brute force in the scaled companion forms, which fails today: its (A3) test reads
+/// the augmented plant of x = 10⁻⁴·x′ as having a pencil zero at z = 1 (PBH rank 33 < 34)
+/// although the transfer function, and the efficient route's test, have none.
+#[test]
+#[ignore = "the brute force's (A3) test misreads the scaled companion form; run with --ignored"]
+fn brute_force_in_scaled_realisations() {
+    for (name, g) in realisations().iter().filter(|(name, _)| name.contains("x′")) {
+        let pr = table81_design_with(g, ErrorWeight::Integrator100, 30).to_problem().unwrap();
+        let gp = pr.augmented().unwrap().generalized_plant().unwrap();
+        let brute = optimal_hinf_full_information(&gp).unwrap_or_else(|e| panic!("{name}: {e}")).gamma;
+        assert!(relative(brute, 1536.25) < 2e-4, "{name}: brute force {brute}, expected 1536.25");
     }
 }
