@@ -72,7 +72,7 @@ fn estimate_bounds_the_measured_sensitivity() {
         let data = Data {
             a: rng.matrix(n, n) * 1.2,
             q: c.transpose() * &c,
-            r: Matrix::identity(m, m) + &b.transpose() * &b,
+            r: Matrix::identity(m, m) + b.transpose() * &b,
             l: rng.matrix(m, n) * 0.1,
             b,
         };
