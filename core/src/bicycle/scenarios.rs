@@ -170,8 +170,16 @@ fn title(name: &str) -> String {
 /// The previews N of the preset's step-response chart: none, 2 s and the design's 6 s.
 pub const PRESET_STEPS: [usize; 3] = [0, 100, 300];
 
+/// The page's walkthrough of the chicane preset: what to try and what to look for.
+const WALKTHROUGH: [&str; 4] = [
+    "Fig. 9.9: a straight, two semicircular bends of radius 10 m in opposite directions, and a straight, tracked by the gain-scheduled full-information H2 preview controller (N = 300 samples, 6 s at Ts = 0.02 s).",
+    "Press Play: the recorded run of the nonlinear multibody bicycle with relaxed tyres, seen from above, with its roll and steer angles.",
+    "Watch the steer ahead of each bend: with 6 s of preview the controller starts the manoeuvre before the bend arrives.",
+    "`preview scenario bicycle-chicane` prints the same run's numbers (docs/bicycle.md).",
+];
+
 /// The page preset of a run (`www/presets/<name>.json`): `{name, description, design,
-/// steps, recording}`. `design` is the `preview synth` design (docs/cli.md) for Σt at the design
+/// steps, recording, walkthrough}` (the walkthrough: [`WALKTHROUGH`]). `design` is the `preview synth` design (docs/cli.md) for Σt at the design
 /// point nearest 6 m/s (full information, N = 300); `steps` lists the previews of the
 /// page's step-response chart ([`PRESET_STEPS`]); `recording` (`"kind": "bicycle"`)
 /// holds the planned path (every 0.5 m, with its planned speed) and the closed-loop run
@@ -228,5 +236,6 @@ pub fn preset(run: &Run, schedule: &GainSchedule) -> Result<serde_json::Value> {
         "design": design,
         "steps": PRESET_STEPS,
         "recording": recording,
+        "walkthrough": WALKTHROUGH,
     }))
 }
