@@ -215,9 +215,9 @@ pub fn inverse(a: &Matrix, what: &str) -> Result<Matrix> {
 /// entries.
 ///
 /// The Schur form is nalgebra's Francis QR with an iteration cap (LAPACK's `dlahqr`
-/// allows 30·max(10, n) iterations; this allows 100·max(10, n)), so it always returns:
-/// faer's eigenvalue routine did not return on a balanced closed loop of order 102 from
-/// the randomised cross-check, which nalgebra solves in 14 ms.
+/// allows 30·max(10, n) iterations; this allows 100·max(10, n)), then, if that stalls,
+/// faer's: faer's routine did not return on a balanced closed loop of order 102 from the
+/// randomised cross-check, which nalgebra solves in 14 ms.
 pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
     let n = a.nrows();
     if n == 0 {
@@ -237,10 +237,14 @@ pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
         1.0
     };
     let m = nalgebra::DMatrix::from_fn(n, n, |i, j| scale * a[(i, j)]);
-    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 100 * n.max(10)).ok_or_else(|| {
-        Error::numerical("eigenvalues", format!("the QR iteration did not converge in {} steps", 100 * n.max(10)))
-    })?;
-    Ok(schur.complex_eigenvalues().iter().map(|l| c64::new(l.re / scale, l.im / scale)).collect())
+    if let Some(schur) = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 100 * n.max(10)) {
+        return Ok(schur.complex_eigenvalues().iter().map(|l| c64::new(l.re / scale, l.im / scale)).collect());
+    }
+    // nalgebra's shifts stall on some matrices (e.g. long nilpotent chains) where faer's
+    // multishift iteration converges.
+    let ev = (faer::Scale(scale) * &a).eigenvalues();
+    let ev = ev.map_err(|e| Error::numerical("eigenvalues", format!("the QR iteration did not converge ({e:?})")))?;
+    Ok(ev.into_iter().map(|l| l / scale).collect())
 }
 
 /// The spectral radius max |λᵢ(a)| (0 for an empty matrix).
