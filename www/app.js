@@ -451,15 +451,26 @@ new ResizeObserver(() => {
 // Keeping the work: URL hash and local storage (written at most every 300 ms), files.
 
 let saveTimer = 0;
+/** Set while the tab reloads to open a pasted link, so the way out saves nothing. */
+let openingNewLink = false;
 function scheduleSave() {
   clearTimeout(saveTimer);
   saveTimer = setTimeout(saveNow, 300);
 }
 function saveNow() {
   clearTimeout(saveTimer);
-  if (design) save({ preset: presetId, edited, design }, { history, location, storage: browserStorage() });
+  if (design && !openingNewLink) save({ preset: presetId, edited, design }, { history, location, storage: browserStorage() });
 }
 addEventListener('pagehide', saveNow);
+
+// A link pasted into this tab's address bar changes only the hash, which loads nothing:
+// open it as a fresh load would, without first writing the current design over it.
+// (The page's own replaceState writes fire no hashchange.)
+addEventListener('hashchange', () => {
+  openingNewLink = true;
+  clearTimeout(saveTimer);
+  location.reload();
+});
 
 function status(text) {
   ui.actionStatus.textContent = text;

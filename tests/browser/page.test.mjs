@@ -319,9 +319,11 @@ test('the design survives a reload, through the link and through local storage',
   await other.waitForFunction(() => Number(document.getElementById('latency').dataset.count) > 0,
     null, { timeout: SYNTHESIS_TIMEOUT });
   await restored(other, 'storage');
-  // A damaged link: said so, and the stored design opens instead.
-  await other.goto(`${url}#design=not$base64`);
-  await other.reload();
+  // A damaged link pasted into the address bar (only the hash changes, so the page itself
+  // reloads): said so, and the stored design opens instead.
+  const reloaded = other.waitForEvent('load');
+  await other.evaluate(() => { location.hash = 'design=not$base64'; });
+  await reloaded;
   await other.waitForFunction(() => Number(document.getElementById('latency').dataset.count) > 0,
     null, { timeout: SYNTHESIS_TIMEOUT });
   assert.match(await other.locator('#action-status').textContent(), /damaged.*opened the stored design instead/);
