@@ -3,7 +3,7 @@
 
 mod hinf_common;
 
-use hinf_common::{Rng, Shape, brute_plant, random_problem, response};
+use hinf_common::{Rng, Shape, brute_plant, random_problem, response, with_delay_line};
 use preview_core::hinf::{
     PreviewData, Recursion, check_output_feedback_assumptions, low_order_controller, output_feedback_existence,
 };
@@ -127,41 +127,20 @@ fn feedforward_matches_brute_force() {
     assert!(done >= 3, "too few stable random plants ({done})");
 }
 
-/// K̄ behind a shift register that turns r(k) into [r(k−N); …; r(k)]: a controller on the
-/// brute-force plant's measurement [y; r(k)].
-fn with_shift_register(
-    k: &preview_core::lti::StateSpace,
-    q: usize,
-    lr: usize,
-    n: usize,
-) -> preview_core::lti::StateSpace {
-    use preview_core::linalg::{block, sub, zeros};
-    let (nk, m, np) = (k.order(), k.outputs(), n * lr);
-    let ap = preview_core::linalg::Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
-    let bp = preview_core::linalg::Matrix::from_fn(np, lr, |i, j| if i + lr == np + j { 1.0 } else { 0.0 });
-    let (bky, bkp, bkr) = (sub(&k.b, 0, 0, nk, q), sub(&k.b, 0, q, nk, np), sub(&k.b, 0, q + np, nk, lr));
-    let (dky, dkp, dkr) = (sub(&k.d, 0, 0, m, q), sub(&k.d, 0, q, m, np), sub(&k.d, 0, q + np, m, lr));
-    let a = block(&[&[&k.a, &bkp], &[&zeros(np, nk), &ap]]);
-    let b = block(&[&[&bky, &bkr], &[&zeros(np, q), &bp]]);
-    let c = block(&[&[&k.c, &dkp]]);
-    let d = block(&[&[&dky, &dkr]]);
-    preview_core::lti::StateSpace::new(a, b, c, d, k.domain).unwrap()
-}
-
-/// The returned optimal low-order controller of random case `case` (of 4, N = 0, 3, 8,
-/// 15, seed 53), connected to the augmented plant, gives a stable closed loop whose H∞
-/// norm (lti::hinf_norm) is below the returned γ and not below the search's lower end.
-fn check_optimal_controller(case: usize) {
+/// The returned optimal low-order controller of each random case (N = 0, 3, 8, 15, seed
+/// 53), connected to the augmented plant, gives a stable closed loop whose H∞ norm
+/// (lti::hinf_norm) is below the returned γ and not below the search's lower end. (Case
+/// 2 sits at γ_low, its peak at θ = 2.625: a QZ that lost the symplectic pencil's
+/// unit-circle eigenvalues put the norm below the lower end.)
+#[test]
+fn optimal_controller_closed_loop_is_below_gamma() {
     let mut rng = Rng::new(53);
-    for (k, &n) in [0usize, 3, 8, 15].iter().enumerate() {
+    for (case, &n) in [0usize, 3, 8, 15].iter().enumerate() {
         let shape = Shape::random(&mut rng, true);
         let problem = random_problem(&mut rng, shape, n);
-        if k != case {
-            continue;
-        }
         let gp = brute_plant(&problem);
         let opt = preview_core::hinf::optimal_hinf_output_feedback(&problem).unwrap();
-        let k = with_shift_register(&opt.design.controller, shape.q, shape.lr, n);
+        let k = with_delay_line(&opt.design.controller, shape.q, shape.lr, n);
         let cl = preview_core::regulator::closed_loop(&gp, &k).unwrap();
         let rho = preview_core::linalg::spectral_radius(&cl.a).unwrap();
         assert!(rho < 1.0, "case {case}: closed loop unstable (ρ = {rho})");
@@ -169,20 +148,4 @@ fn check_optimal_controller(case: usize) {
         assert!(norm < opt.design.gamma, "case {case} N={n}: ‖T‖∞ = {norm} ≥ γ = {}", opt.design.gamma);
         assert!(norm > opt.lower * (1.0 - 1e-3), "case {case}: ‖T‖∞ = {norm} below the infeasible level {}", opt.lower);
     }
-}
-
-#[test]
-fn optimal_controller_closed_loop_is_below_gamma() {
-    for case in [0, 1, 3] {
-        check_optimal_controller(case);
-    }
-}
-
-/// Case 2 fails today: the efficient search's lower end, 0.850401, lies above the
-/// closed-loop norm its own controller achieves, 0.844083 (a wrong "infeasible" verdict).
-/// Open bug, introduced with the balancing and solver-failure changes of the γ search.
-#[test]
-#[ignore = "case 2: a wrong infeasible verdict puts the lower end above an achieved norm; run with --ignored"]
-fn optimal_controller_closed_loop_is_below_gamma_case_2() {
-    check_optimal_controller(2);
 }

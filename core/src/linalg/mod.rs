@@ -7,6 +7,7 @@
 pub mod balance;
 pub mod convert;
 pub mod householder;
+pub mod pencil;
 pub mod qz;
 
 use crate::error::{Error, Result};
@@ -14,6 +15,7 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 
 pub use faer::c64;
+pub use pencil::{PencilEigenvalue, generalized_eigenvalues};
 
 /// The crate's dense real matrix.
 pub type Matrix = Mat<f64>;
@@ -266,80 +268,6 @@ pub fn symmetric_eigenvalues(a: &Matrix) -> Result<Vec<f64>> {
     Ok(ev)
 }
 
-/// A generalised eigenvalue α/β of a pencil, kept as the pair so that infinite
-/// eigenvalues (β = 0) are representable.
-#[derive(Debug, Clone, Copy)]
-pub struct PencilEigenvalue {
-    pub alpha: c64,
-    pub beta: c64,
-}
-
-impl PencilEigenvalue {
-    /// α/β when finite relative to `tol` (|β| > tol·|α|), else `None` (infinite).
-    pub fn finite(&self, tol: f64) -> Option<c64> {
-        (self.beta.norm() > tol * self.alpha.norm()).then(|| self.alpha / self.beta)
-    }
-}
-
-/// The generalised eigenvalues of the pencil `a − λ b` (QZ algorithm).
-///
-/// QZ parameters that keep faer on its unblocked small-bulge sweep. faer 0.24.4's
-/// blocked sweep with aggressive early deflation can run for many minutes on pencils
-/// with many infinite eigenvalues — the extended symplectic pencils (6.6) of long delay
-/// lines — whereas the unblocked sweep gives up after 30·n iterations with an error.
-fn unblocked_qz() -> faer::Spec<faer::linalg::gevd::GevdParams, f64> {
-    let mut params: faer::Spec<faer::linalg::gevd::GevdParams, f64> = Default::default();
-    params.config.schur.blocking_threshold = usize::MAX;
-    params
-}
-
-/// Eigenvalues only: faer 0.24.4's eigenvector back-substitution panics on 1×1 pencils
-/// (its scratch space is sized too small), and eigenvectors are not needed here.
-pub fn generalized_eigenvalues(a: &Matrix, b: &Matrix) -> Result<Vec<PencilEigenvalue>> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::{evd::ComputeEigenvectors, gevd};
-    let n = a.nrows();
-    if n == 0 {
-        return Ok(Vec::new());
-    }
-    if !is_finite(a) || !is_finite(b) {
-        return Err(Error::NonFinite { what: "pencil passed to the QZ solver".into() });
-    }
-    let par = faer::get_global_parallelism();
-    let (mut re, mut im, mut beta) =
-        (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
-    let no = ComputeEigenvectors::No;
-    let mut buffer = MemBuffer::new(gevd::gevd_scratch::<f64>(n, no, no, par, unblocked_qz()));
-    let (mut a, mut b) = (a.clone(), b.clone());
-    gevd::gevd_real(
-        a.as_mut(),
-        b.as_mut(),
-        re.as_mut(),
-        im.as_mut(),
-        beta.as_mut(),
-        None,
-        None,
-        par,
-        MemStack::new(&mut buffer),
-        unblocked_qz(),
-    )
-    .map_err(|e| Error::numerical("QZ (generalised eigenvalues)", format!("{e:?}")))?;
-    // A complex pair occupies (j, j+1) with im[j] > 0. faer's QZ keeps entry j consistent
-    // but may scale alpha[j+1] and beta[j+1] differently (its 2×2 deflation), so the
-    // partner is taken as the conjugate of entry j, as faer's own `GeneralizedEigen` does.
-    let (re, im, beta) = (re.column_vector(), im.column_vector(), beta.column_vector());
-    let mut out = Vec::with_capacity(n);
-    while out.len() < n {
-        let j = out.len();
-        let first = PencilEigenvalue { alpha: c64::new(re[j], im[j]), beta: c64::new(beta[j], 0.0) };
-        out.push(first);
-        if im[j] != 0.0 && j + 1 < n {
-            out.push(PencilEigenvalue { alpha: first.alpha.conj(), beta: first.beta });
-        }
-    }
-    Ok(out)
-}
-
 /// The singular values of `a`, descending.
 pub fn singular_values(a: &Matrix) -> Result<Vec<f64>> {
     if a.nrows() == 0 || a.ncols() == 0 {
@@ -389,36 +317,6 @@ mod tests {
     fn eigenvalues_of_rotation() {
         let a = from_row_slice(2, 2, &[0.0, -2.0, 2.0, 0.0]);
         assert!((spectral_radius(&a).unwrap() - 2.0).abs() < 1e-14);
-    }
-
-    #[test]
-    fn pencil_with_infinite_eigenvalue() {
-        let a = eye(2);
-        let b = from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
-        let ev = generalized_eigenvalues(&a, &b).unwrap();
-        let finite: Vec<_> = ev.iter().filter_map(|e| e.finite(1e-12)).collect();
-        assert_eq!(finite.len(), 1);
-        assert!((finite[0].re - 1.0).abs() < 1e-14);
-    }
-
-    #[test]
-    fn complex_pencil_eigenvalues_come_in_conjugate_pairs() {
-        // det([0 −2; 1 0] − λ[2 0.5; 0 1]) = 2λ² + 0.5λ + 2, plus a real eigenvalue 3.
-        let a = from_row_slice(3, 3, &[0.0, -2.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 3.0]);
-        let b = from_row_slice(3, 3, &[2.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
-        let mut ev: Vec<c64> =
-            generalized_eigenvalues(&a, &b).unwrap().iter().map(|e| e.finite(1e-12).unwrap()).collect();
-        ev.sort_by(|x, y| x.im.total_cmp(&y.im));
-        let disc = (0.25f64 - 16.0).abs().sqrt();
-        assert!((ev[0] - c64::new(-0.125, -disc / 4.0)).norm() < 1e-14, "{ev:?}");
-        assert!((ev[2] - c64::new(-0.125, disc / 4.0)).norm() < 1e-14, "{ev:?}");
-        assert!((ev[1] - c64::new(3.0, 0.0)).norm() < 1e-14, "{ev:?}");
-    }
-
-    #[test]
-    fn one_by_one_pencil() {
-        let ev = generalized_eigenvalues(&from_row_slice(1, 1, &[3.0]), &from_row_slice(1, 1, &[2.0])).unwrap();
-        assert!((ev[0].finite(1e-12).unwrap().re - 1.5).abs() < 1e-15);
     }
 
     #[test]

@@ -37,63 +37,8 @@ impl GeneralizedSchur {
     /// [`super::generalized_eigenvalues`]); a result that is not finite and triangular is
     /// reported as a failure.
     pub fn new(a: &Matrix, b: &Matrix) -> Result<Self> {
-        let n = a.nrows();
-        if !super::is_finite(a) || !super::is_finite(b) {
-            return Err(Error::NonFinite { what: "pencil passed to the complex QZ".into() });
-        }
-        let to_complex = |m: &Matrix| Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
-        // b = Q₀R: the QZ algorithm starts from a triangular b.
-        let qr = b.qr();
-        let q0 = qr.compute_Q();
-        let r = qr.R().to_owned();
-        let mut s = to_complex(&(q0.transpose() * a));
-        let mut t =
-            Mat::<c64>::from_fn(n, n, |i, j| if i <= j { c64::new(r[(i, j)], 0.0) } else { c64::new(0.0, 0.0) });
-        let mut q = to_complex(&q0);
-        let mut z = Mat::<c64>::identity(n, n);
-        let par = faer::Par::Seq;
-        let mut hess: faer::Spec<gen_hessenberg::GeneralizedHessenbergParams, c64> = Default::default();
-        hess.config.block_size = 1;
-        let mut schur: faer::Spec<faer::linalg::gevd::GeneralizedSchurParams, c64> = Default::default();
-        schur.config.blocking_threshold = usize::MAX;
-        let scratch = gen_hessenberg::generalized_hessenberg_scratch::<c64>(n, hess.config)
-            .or(qz_cplx::hessenberg_to_qz_scratch::<c64>(n, par, schur.config));
-        let mut buffer = MemBuffer::new(scratch);
-        let stack = MemStack::new(&mut buffer);
-        gen_hessenberg::generalized_hessenberg(
-            s.as_mut(),
-            t.as_mut(),
-            Some(q.as_mut()),
-            Some(z.as_mut()),
-            par,
-            stack,
-            hess.config,
-        );
-        let (mut alpha, mut beta) = (faer::Col::<c64>::zeros(n), faer::Col::<c64>::zeros(n));
-        qz_cplx::hessenberg_to_qz(
-            s.as_mut(),
-            t.as_mut(),
-            Some(q.as_mut()),
-            Some(z.as_mut()),
-            alpha.as_mut(),
-            beta.as_mut(),
-            ComputeEigenvectors::Yes,
-            par,
-            schur.config,
-            stack,
-        );
-        let finite = |m: &Mat<c64>| m.is_all_finite();
-        let scale = s.norm_max() + t.norm_max();
-        let below = (0..n).flat_map(|j| (j + 1..n).map(move |i| (i, j)));
-        let triangular =
-            below.clone().all(|(i, j)| s[(i, j)].norm() <= 1e-12 * scale && t[(i, j)].norm() <= 1e-12 * scale);
-        if !(finite(&s) && finite(&t) && finite(&q) && finite(&z) && triangular) {
-            return Err(Error::numerical("complex QZ", "the generalised Schur iteration did not converge"));
-        }
-        for (i, j) in (0..n).flat_map(|j| (j + 1..n).map(move |i| (i, j))) {
-            s[(i, j)] = c64::new(0.0, 0.0);
-            t[(i, j)] = c64::new(0.0, 0.0);
-        }
+        let (s, t, factors) = triangularise(a, b, true)?;
+        let (q, z) = factors.expect("factors were asked for");
         Ok(GeneralizedSchur { s, t, q, z })
     }
 
@@ -177,6 +122,77 @@ impl GeneralizedSchur {
         self.s[(j + 1, j)] = c64::new(0.0, 0.0);
         self.t[(j + 1, j)] = c64::new(0.0, 0.0);
     }
+}
+
+/// The eigenvalue pairs `(sᵢᵢ, tᵢᵢ)` of the real pencil `a − λb` (square, same size,
+/// finite) by the complex QZ of [`GeneralizedSchur::new`], without its unitary factors.
+pub fn eigenvalue_pairs(a: &Matrix, b: &Matrix) -> Result<Vec<(c64, c64)>> {
+    let (s, t, _) = triangularise(a, b, false)?;
+    Ok((0..s.nrows()).map(|i| (s[(i, i)], t[(i, i)])).collect())
+}
+
+/// Triangular `(S, T)` with `a = Q S Zᴴ`, `b = Q T Zᴴ`, and `(Q, Z)` when `factors`:
+/// `b = Q₀R` first (the QZ algorithm starts from a triangular b), then faer's
+/// generalised Hessenberg reduction and complex QZ sweep, checked to have converged.
+#[allow(clippy::type_complexity)]
+fn triangularise(a: &Matrix, b: &Matrix, factors: bool) -> Result<(Mat<c64>, Mat<c64>, Option<(Mat<c64>, Mat<c64>)>)> {
+    let n = a.nrows();
+    if !super::is_finite(a) || !super::is_finite(b) {
+        return Err(Error::NonFinite { what: "pencil passed to the complex QZ".into() });
+    }
+    let to_complex = |m: &Matrix| Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
+    let qr = b.qr();
+    let q0 = qr.compute_Q();
+    let r = qr.R().to_owned();
+    let mut s = to_complex(&(q0.transpose() * a));
+    let mut t = Mat::<c64>::from_fn(n, n, |i, j| if i <= j { c64::new(r[(i, j)], 0.0) } else { c64::new(0.0, 0.0) });
+    let mut unitary = factors.then(|| (to_complex(&q0), Mat::<c64>::identity(n, n)));
+    let par = faer::Par::Seq;
+    let mut hess: faer::Spec<gen_hessenberg::GeneralizedHessenbergParams, c64> = Default::default();
+    hess.config.block_size = 1;
+    let mut schur: faer::Spec<faer::linalg::gevd::GeneralizedSchurParams, c64> = Default::default();
+    schur.config.blocking_threshold = usize::MAX;
+    let scratch = gen_hessenberg::generalized_hessenberg_scratch::<c64>(n, hess.config)
+        .or(qz_cplx::hessenberg_to_qz_scratch::<c64>(n, par, schur.config));
+    let mut buffer = MemBuffer::new(scratch);
+    let stack = MemStack::new(&mut buffer);
+    let (q, z) = match unitary.as_mut() {
+        Some((q, z)) => (Some(q.as_mut()), Some(z.as_mut())),
+        None => (None, None),
+    };
+    gen_hessenberg::generalized_hessenberg(s.as_mut(), t.as_mut(), q, z, par, stack, hess.config);
+    let (q, z) = match unitary.as_mut() {
+        Some((q, z)) => (Some(q.as_mut()), Some(z.as_mut())),
+        None => (None, None),
+    };
+    let (mut alpha, mut beta) = (faer::Col::<c64>::zeros(n), faer::Col::<c64>::zeros(n));
+    let eigenvectors = if factors { ComputeEigenvectors::Yes } else { ComputeEigenvectors::No };
+    qz_cplx::hessenberg_to_qz(
+        s.as_mut(),
+        t.as_mut(),
+        q,
+        z,
+        alpha.as_mut(),
+        beta.as_mut(),
+        eigenvectors,
+        par,
+        schur.config,
+        stack,
+    );
+    let scale = s.norm_max() + t.norm_max();
+    let below = || (0..n).flat_map(|j| (j + 1..n).map(move |i| (i, j)));
+    let triangular = below().all(|(i, j)| s[(i, j)].norm() <= 1e-12 * scale && t[(i, j)].norm() <= 1e-12 * scale);
+    let finite = s.is_all_finite()
+        && t.is_all_finite()
+        && unitary.as_ref().is_none_or(|(q, z)| q.is_all_finite() && z.is_all_finite());
+    if !(finite && triangular) {
+        return Err(Error::numerical("complex QZ", "the generalised Schur iteration did not converge"));
+    }
+    for (i, j) in below() {
+        s[(i, j)] = c64::new(0.0, 0.0);
+        t[(i, j)] = c64::new(0.0, 0.0);
+    }
+    Ok((s, t, unitary))
 }
 
 #[cfg(test)]

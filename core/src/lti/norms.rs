@@ -438,6 +438,29 @@ mod tests {
     }
 
     #[test]
+    fn hinf_behind_a_delay_line_is_the_norm_without_it() {
+        // z^−N·H(z) and H(z) have one norm; the delay line puts N nilpotent states (and
+        // 2N eigenvalues at 0 and ∞) in the symplectic pencil, whose unit-circle
+        // eigenvalues a QZ must still find. The peak sits at θ = 2.6, not at an end.
+        let ts = 0.1;
+        let filter = resonance(26.0, 0.02, ts);
+        let expected = filter.hinf_norm(1e-10).unwrap();
+        assert!((expected.frequency * ts - 2.6).abs() < 0.01, "{expected:?}");
+        for n in [1, 4, 8, 16, 40] {
+            let line = discrete(
+                Matrix::from_fn(n, n, |i, j| if j == i + 1 { 1.0 } else { 0.0 }),
+                Matrix::from_fn(n, 1, |i, _| if i == n - 1 { 1.0 } else { 0.0 }),
+                Matrix::from_fn(1, n, |_, j| if j == 0 { 1.0 } else { 0.0 }),
+                scalar(0.0),
+                ts,
+            );
+            let delayed = crate::lti::series(&line, &filter).unwrap();
+            let h = delayed.hinf_norm(1e-10).unwrap();
+            assert!((h.value - expected.value).abs() <= 1e-9 * expected.value, "N = {n}: {h:?} vs {expected:?}");
+        }
+    }
+
+    #[test]
     fn hinf_mimo_rotation_invariance_and_sweep() {
         // G = U·diag(1/(z − 0.5), 2/(z + 0.8))·V with orthogonal U, V: ‖G‖∞ = 2/0.2 = 10
         // at Nyquist, with the states coupled by a similarity T.
