@@ -229,9 +229,8 @@ impl<'a> Dare<'a> {
     /// [`RiccatiFailure::BadScaling`]. `equation` names the equation in errors, e.g.
     /// `"H2 control DARE"`.
     pub fn solve(&self, equation: &str) -> Result<DareSolution> {
-        self.validate(equation)?;
         let fail = |failure| Error::riccati(equation, failure);
-        let reduced = self.doubling_data().map_err(fail)?;
+        let reduced = self.checked_doubling_data(equation)?;
         let identity = StateScaling::identity(self.a.nrows());
         let scaling = match &reduced {
             Some((a_hat, g, h)) => StateScaling::balance(a_hat, g, h),
@@ -253,10 +252,16 @@ impl<'a> Dare<'a> {
     /// balancing is worth).
     #[cfg(test)]
     pub(super) fn solve_unbalanced(&self, equation: &str) -> Result<DareSolution> {
+        let doubling = self.checked_doubling_data(equation)?.is_some();
+        self.solve_scaled(doubling, StateScaling::identity(self.a.nrows())).map_err(|f| Error::riccati(equation, f))
+    }
+
+    /// Step 1 of [`Dare::solve`]: the data checked, then its doubling data
+    /// ([`Dare::doubling_data`]).
+    #[allow(clippy::type_complexity)]
+    fn checked_doubling_data(&self, equation: &str) -> Result<Option<(Matrix, Matrix, Matrix)>> {
         self.validate(equation)?;
-        let fail = |failure| Error::riccati(equation, failure);
-        let doubling = self.doubling_data().map_err(fail)?.is_some();
-        self.solve_scaled(doubling, StateScaling::identity(self.a.nrows())).map_err(fail)
+        self.doubling_data().map_err(|f| Error::riccati(equation, f))
     }
 
     /// Steps 2–4 of [`Dare::solve`] in the coordinates `scaling` (doubling first when R is
