@@ -11,11 +11,10 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { launch } from './chromium.mjs';
+import { SYNTHESIS_TIMEOUT, drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
 
 const url = process.env.PREVIEW_URL;
 const artifacts = new URL('./artifacts/', import.meta.url).pathname;
-const SYNTHESIS_TIMEOUT = 120_000;
 
 let chromium;
 let page;
@@ -26,8 +25,7 @@ before(async () => {
   mkdirSync(artifacts, { recursive: true });
   chromium = await launch('bench');
   page = chromium.page;
-  page.on('console', (msg) => { if (msg.type() === 'error') consoleErrors.push(msg.text()); });
-  page.on('pageerror', (err) => consoleErrors.push(`uncaught: ${err.message}`));
+  watchErrors(page, consoleErrors);
   await page.goto(url);
   await waitDrawn(0);
 });
@@ -36,12 +34,8 @@ after(async () => {
   await chromium?.close();
 });
 
-const drawnCount = () => page.evaluate(() => Number(document.getElementById('latency').dataset.count));
-
-async function waitDrawn(count) {
-  await page.waitForFunction((n) => Number(document.getElementById('latency').dataset.count) > n,
-    count, { timeout: SYNTHESIS_TIMEOUT });
-}
+const drawnCount = () => drawnCountOf(page);
+const waitDrawn = (count) => waitDrawnOf(page, count);
 
 async function choosePreset(value) {
   const count = await drawnCount();

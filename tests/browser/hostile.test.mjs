@@ -5,32 +5,21 @@
 //   PREVIEW_URL=http://127.0.0.1:PORT/ node --test hostile.test.mjs
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { chromium } from 'playwright-core';
+import { SYNTHESIS_TIMEOUT as TIMEOUT, launch } from './chromium.mjs';
 import { toBase64Url, STORAGE_KEY } from '../../www/state.js';
 
 const url = process.env.PREVIEW_URL;
-const chromiumPath = process.env.CHROMIUM ?? '/usr/bin/chromium';
-const TIMEOUT = 120_000;
-
+let chromium;
 let browser;
-let profile;
 
 before(async () => {
   assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
-  profile = mkdtempSync(join(tmpdir(), 'preview-lab-hostile-'));
-  browser = await chromium.launchPersistentContext(profile, {
-    executablePath: chromiumPath,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--no-first-run'],
-    viewport: { width: 1280, height: 800 },
-  });
+  chromium = await launch('hostile');
+  ({ browser } = chromium);
 });
 
 after(async () => {
-  await browser?.close();
-  if (profile) rmSync(profile, { recursive: true, force: true });
+  await chromium?.close();
 });
 
 const code = (value) => toBase64Url(typeof value === 'string' ? value : JSON.stringify(value));

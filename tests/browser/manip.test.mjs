@@ -13,54 +13,39 @@
 //   PREVIEW_URL=http://127.0.0.1:PORT/ node --test manip.test.mjs   (scripts/test.sh serves www/)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { chromium } from 'playwright-core';
+import { SYNTHESIS_TIMEOUT, drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
 
 const url = process.env.PREVIEW_URL;
 const artifacts = new URL('./artifacts/', import.meta.url).pathname;
-const chromiumPath = process.env.CHROMIUM ?? '/usr/bin/chromium';
-const TIMEOUT = 120_000;
 
-let browser;
+let chromium;
 let page;
-let profile;
 const consoleErrors = [];
 
 before(async () => {
   assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
   mkdirSync(artifacts, { recursive: true });
-  profile = mkdtempSync(join(tmpdir(), 'preview-lab-manip-'));
-  browser = await chromium.launchPersistentContext(profile, {
-    executablePath: chromiumPath,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--no-first-run'],
-    viewport: { width: 1280, height: 900 },
-    hasTouch: true,
-  });
-  page = browser.pages()[0] ?? await browser.newPage();
-  page.on('console', (msg) => { if (msg.type() === 'error') consoleErrors.push(msg.text()); });
-  page.on('pageerror', (err) => consoleErrors.push(`uncaught: ${err.message}`));
+  chromium = await launch('manip', { viewport: { width: 1280, height: 900 }, hasTouch: true });
+  page = chromium.page;
+  watchErrors(page, consoleErrors);
   await page.goto(url);
   await waitDrawn(0);
 });
 
 after(async () => {
-  await browser?.close();
-  if (profile) rmSync(profile, { recursive: true, force: true });
+  await chromium?.close();
 });
 
-const drawnCount = () => page.evaluate(() => Number(document.getElementById('latency').dataset.count));
+const drawnCount = () => drawnCountOf(page);
 
 /** Waits until more than `count` views were drawn and nothing is being synthesised. */
-async function waitDrawn(count) {
-  await page.waitForFunction((n) => Number(document.getElementById('latency').dataset.count) > n
-    && document.getElementById('busy').textContent === '', count, { timeout: TIMEOUT });
-}
+const waitDrawn = (count) => waitDrawnOf(page, count, { idle: true });
 
 /** Waits until the page has settled after an edit: synthesised, or an error shown. */
 async function waitSettled() {
-  await page.waitForFunction(() => document.getElementById('busy').textContent === '', null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => document.getElementById('busy').textContent === '', null, { timeout: SYNTHESIS_TIMEOUT });
 }
 
 async function choosePreset(value) {
@@ -351,7 +336,7 @@ test('a zero dragged onto the stability boundary turns red with the assumption, 
   const zero = await page.$$eval('#plant-pole-zero [role=option]', (nodes) => nodes.findIndex((n) => /^zero/.test(n.getAttribute('aria-label'))));
   assert.ok(zero >= 0, 'a zero was added');
   await drag(await rootAt(zero), await pointOf(0.02, 0));
-  await page.waitForFunction(() => !document.querySelector('.plant-map-error').hidden, null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => !document.querySelector('.plant-map-error').hidden, null, { timeout: SYNTHESIS_TIMEOUT });
   await waitSettled();
   const kept = await stepHash();
   const message = await text('.plant-map-error');
@@ -404,6 +389,6 @@ test('undo takes a whole drag back in one step', async (t) => {
   await waitDrawn(count);
   assert.notEqual(await plantText(), start);
   await page.click('#undo');
-  await page.waitForFunction((s) => document.getElementById('plant-editor').value === s, start, { timeout: TIMEOUT });
+  await page.waitForFunction((s) => document.getElementById('plant-editor').value === s, start, { timeout: SYNTHESIS_TIMEOUT });
   assert.deepEqual(await labels(), ['pole at −1 ± 10j, |s| = 10', 'pole at 0, |s| = 0'].sort());
 });

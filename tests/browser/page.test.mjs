@@ -12,67 +12,38 @@
 // tests/browser/artifacts/.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { chromium } from 'playwright-core';
+import { drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
 
 const url = process.env.PREVIEW_URL;
 const artifacts = new URL('./artifacts/', import.meta.url).pathname;
-const chromiumPath = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const CANVASES = ['pole-zero', 'step-response', 'bode', 'gauge'];
-/** Generous: the first H∞ synthesis at N = 300 of a dev (unoptimised) wasm build. */
-const SYNTHESIS_TIMEOUT = 120_000;
 
+let chromium;
 let browser;
 let page;
-let profile;
 const consoleErrors = [];
-
-function watch(p) {
-  p.on('console', (msg) => { if (msg.type() === 'error') consoleErrors.push(msg.text()); });
-  p.on('pageerror', (err) => consoleErrors.push(`uncaught: ${err.message}`));
-  p.on('requestfailed', (req) => consoleErrors.push(`request failed: ${req.url()}`));
-}
+const watch = (p) => watchErrors(p, consoleErrors);
 
 before(async () => {
   assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
   mkdirSync(artifacts, { recursive: true });
-  profile = mkdtempSync(join(tmpdir(), 'preview-lab-chromium-'));
-  // A fresh profile (user-data-dir) per run, and a HiDPI screen so that the
-  // devicePixelRatio scaling is exercised; 1280×800 is the layout the page is made for.
-  browser = await chromium.launchPersistentContext(profile, {
-    executablePath: chromiumPath,
-    // On this machine's closed network Chromium's background connections only fail.
-    args: [
-      '--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync', '--disable-quic', '--no-first-run',
-    ],
-    viewport: { width: 1280, height: 800 },
-    deviceScaleFactor: 2,
-    acceptDownloads: true,
-  });
-  page = browser.pages()[0] ?? await browser.newPage();
+  chromium = await launch('page', { acceptDownloads: true });
+  ({ browser, page } = chromium);
   watch(page);
   await page.goto(url);
   await waitDrawn(0);
 });
 
 after(async () => {
-  await browser?.close();
-  if (profile) rmSync(profile, { recursive: true, force: true });
+  await chromium?.close();
 });
 
-/** How many views the page has drawn (it counts them on #latency). */
-const drawnCount = () => page.evaluate(() => Number(document.getElementById('latency').dataset.count));
+const drawnCount = () => drawnCountOf(page);
 
-/** Waits until more than `count` views were drawn and the page is not computing. */
-async function waitDrawn(count, predicate = '') {
-  await page.waitForFunction(([n, p]) => {
-    const node = document.getElementById('latency');
-    return Number(node.dataset.count) > n && (p === '' || new Function('d', `return ${p}`)(node.dataset));
-  }, [count, predicate], { timeout: SYNTHESIS_TIMEOUT });
-}
+/** Waits until more than `count` views were drawn, the last one satisfying `predicate`. */
+const waitDrawn = (count, predicate = '') => waitDrawnOf(page, count, { predicate });
 
 /** Sets an input's value as a user moving or typing would: the value, then one input event. */
 async function setValue(selector, value) {
@@ -310,22 +281,19 @@ test('the design survives a reload, through the link and through local storage',
   const other = await browser.newPage();
   watch(other);
   await other.goto(link);
-  await other.waitForFunction(() => Number(document.getElementById('latency').dataset.count) > 0,
-    null, { timeout: SYNTHESIS_TIMEOUT });
+  await waitDrawnOf(other, 0);
   await restored(other, 'link');
   // Storage alone: the link's design was stored on load; open the page without a hash.
   await other.waitForFunction(() => JSON.parse(localStorage.getItem('preview-lab.design')).design.preview === 17);
   await other.goto(url);
-  await other.waitForFunction(() => Number(document.getElementById('latency').dataset.count) > 0,
-    null, { timeout: SYNTHESIS_TIMEOUT });
+  await waitDrawnOf(other, 0);
   await restored(other, 'storage');
   // A damaged link pasted into the address bar (only the hash changes, so the page itself
   // reloads): said so, and the stored design opens instead.
   const reloaded = other.waitForEvent('load');
   await other.evaluate(() => { location.hash = 'design=not$base64'; });
   await reloaded;
-  await other.waitForFunction(() => Number(document.getElementById('latency').dataset.count) > 0,
-    null, { timeout: SYNTHESIS_TIMEOUT });
+  await waitDrawnOf(other, 0);
   assert.match(await other.locator('#action-status').textContent(), /damaged.*opened the stored design instead/);
   await restored(other, 'storage after a damaged link');
   await other.close();
