@@ -8,5 +8,4 @@ mod h2;
 mod hinf;
 mod plant;
 mod table81;
-mod timing;
 mod unstable_of;
