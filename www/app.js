@@ -512,6 +512,7 @@ $('import-design').addEventListener('change', async (event) => {
     describePreset();
     writeControls(imported);
     submit(imported);
+    undoSteps.commit();
     status(`opened ${file.name}`);
   } catch (e) {
     showError(e);
@@ -672,8 +673,8 @@ const pinProblems = [];
 compare.load(pinProblems);
 if (pinProblems.length) status([ui.actionStatus.textContent, `${pinProblems.join('; ')}: no designs pinned`].filter(Boolean).join('; '));
 
-// Undo and redo of committed edits (www/history.js).
-setUpHistory({
+// Undo and redo of committed edits (www/history.js); an opened file is one too.
+const undoSteps = setUpHistory({
   undoButton: $('undo'),
   redoButton: $('redo'),
   sources: [ui.form, ui.preset],

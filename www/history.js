@@ -59,7 +59,9 @@ const typing = (event) => event.target instanceof HTMLElement
 /**
  * Wires #undo and #redo, Ctrl+Z / Ctrl+Shift+Z (Cmd on macOS) and the recording of steps.
  * `current()` is the page's state `{preset, edited, design}`; `apply(state)` shows it and
- * re-synthesises. Call after the page has opened its first design.
+ * re-synthesises. Call after the page has opened its first design. Returns `{history,
+ * commit}`: `commit()` records an edit that arrives by another way than a 'change' event
+ * of `sources` (a file opened).
  */
 export function setUpHistory({ undoButton, redoButton, sources, current, apply, storage }) {
   const history = History.load(storage);
@@ -74,9 +76,9 @@ export function setUpHistory({ undoButton, redoButton, sources, current, apply, 
     if (state) apply(state);
     refresh();
   };
-  for (const source of sources) {
-    source.addEventListener('change', () => { if (history.record(current())) refresh(); });
-  }
+  /** Records the page's state as a step (unless it is the current one). */
+  const commit = () => { if (history.record(current())) refresh(); };
+  for (const source of sources) source.addEventListener('change', commit);
   undoButton.addEventListener('click', () => step(() => history.canUndo && history.undo()));
   redoButton.addEventListener('click', () => step(() => history.canRedo && history.redo()));
   addEventListener('keydown', (event) => {
@@ -86,5 +88,5 @@ export function setUpHistory({ undoButton, redoButton, sources, current, apply, 
     else undoButton.click();
   });
   refresh();
-  return history;
+  return { history, commit };
 }

@@ -331,6 +331,16 @@ test('export and import the design JSON, export the controller JSON', async () =
   assert.equal(await page.inputValue('#preview-number'), '21');
   assert.equal(await errorShown(), false, await text('#error'));
   assert.equal(await page.isVisible('#matrix-form'), false);
+  // Opening a file is one undo step: undo goes back to the preset, redo to the file.
+  let steps = await drawnCount();
+  await page.click('#undo');
+  await waitDrawn(steps);
+  assert.equal(await page.inputValue('#preset'), enabled[0].value, 'undo: the preset again');
+  assert.notEqual(await page.inputValue('#preview-number'), '21', 'undo: not the file\'s N');
+  steps = await drawnCount();
+  await page.click('#redo');
+  await waitDrawn(steps, "d.preview === '21'");
+  assert.equal(await page.inputValue('#preset'), '', 'redo: the opened file again');
 
   // A design in the command line's matrix form ("plant", "weights"): synthesised and
   // drawn, its setup editors off, N still live.
