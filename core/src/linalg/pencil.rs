@@ -191,6 +191,20 @@ mod tests {
     }
 
     #[test]
+    fn finiteness_is_relative_and_a_vanishing_pair_is_not_finite() {
+        // The same eigenvalue 0.5 and the same infinite one at every scale of (α, β).
+        for scale in [1e-20, 1.0, 1e20] {
+            let half = PencilEigenvalue { alpha: c64::new(0.5 * scale, 0.0), beta: c64::new(scale, 0.0) };
+            assert_eq!(half.finite(1e-12), Some(c64::new(0.5, 0.0)), "scale {scale}");
+            let huge = PencilEigenvalue { alpha: c64::new(scale, 0.0), beta: c64::new(1e-14 * scale, 0.0) };
+            assert_eq!(huge.finite(1e-12), None, "scale {scale}");
+        }
+        // α = β = 0 (a singular pencil's): no eigenvalue, and never 0/0 = NaN.
+        let vanishing = PencilEigenvalue { alpha: c64::new(0.0, 0.0), beta: c64::new(0.0, 0.0) };
+        assert_eq!(vanishing.finite(1e-12), None);
+    }
+
+    #[test]
     fn one_by_one_pencil() {
         let ev = generalized_eigenvalues(&from_row_slice(1, 1, &[3.0]), &from_row_slice(1, 1, &[2.0])).unwrap();
         assert!((ev[0].finite(1e-12).unwrap().re - 1.5).abs() < 1e-15);
