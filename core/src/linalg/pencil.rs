@@ -169,7 +169,7 @@ mod tests {
     fn a_real_pencil_gives_exact_conjugates_and_exactly_real_eigenvalues() {
         // Complex-QZ output in any order and phase: a pair whose lower member comes
         // first, rounding in both members, a real eigenvalue off the axis by rounding,
-        // an infinite one.
+        // an infinite one, a singular pencil's 0/0.
         let (i, one) = (c64::new(0.0, 1.0), c64::new(1.0, 0.0));
         let phase = c64::new(0.6, 0.8);
         let pairs = vec![
@@ -177,9 +177,10 @@ mod tests {
             (c64::new(2.0, 3e-17) * i, i),
             (c64::new(0.3, 0.4 + 2e-16), one),
             (c64::new(-5.0, 0.0), c64::new(0.0, 0.0)),
+            (c64::new(0.0, 0.0), c64::new(0.0, 0.0)),
         ];
         let ev = real_pencil_eigenvalues(pairs);
-        assert_eq!(ev.len(), 4);
+        assert_eq!(ev.len(), 5);
         let upper = ev[0].finite(1e-12).unwrap();
         assert!((upper - c64::new(0.3, 0.4)).norm() < 1e-15 && upper.im > 0.0, "{ev:?}");
         assert_eq!(ev[1].alpha, ev[0].alpha.conj());
@@ -187,7 +188,11 @@ mod tests {
         let real = ev[2].finite(1e-12).unwrap();
         assert_eq!(real.im, 0.0);
         assert!((real.re - 2.0).abs() < 1e-15);
+        // The infinite one scaled to exactly (1, 0), without a 0/0 in its phase.
+        assert_eq!((ev[3].alpha, ev[3].beta), (c64::new(1.0, 0.0), c64::new(0.0, 0.0)));
         assert!(ev[3].finite(1e-12).is_none());
+        // A singular pencil's 0/0 stays 0/0, not NaN.
+        assert_eq!((ev[4].alpha, ev[4].beta), (c64::new(0.0, 0.0), c64::new(0.0, 0.0)));
     }
 
     #[test]
