@@ -210,6 +210,11 @@ mod tests {
     }
 
     #[test]
+    fn an_empty_pencil_has_no_eigenvalues() {
+        assert!(generalized_eigenvalues(&Matrix::zeros(0, 0), &Matrix::zeros(0, 0)).unwrap().is_empty());
+    }
+
+    #[test]
     fn one_by_one_pencil() {
         let ev = generalized_eigenvalues(&from_row_slice(1, 1, &[3.0]), &from_row_slice(1, 1, &[2.0])).unwrap();
         assert!((ev[0].finite(1e-12).unwrap().re - 1.5).abs() < 1e-15);
