@@ -254,8 +254,9 @@ fn realisations() -> [(&'static str, StateSpace); 4] {
 /// give 1000.0 (We = 1000, N = 30), 1536.25 (We = 100/(1 − Z), N = 30; the bracket
 /// [1536.23, 1536.33] of the project's realisation) and 1331.742 (N = 50, the
 /// frequency-wise bound of `hinf_column`) to 2e-4, by the efficient search and, for
-/// N = 30 in the project's realisation and the companion form, by the brute force on the
-/// augmented plant (for the scaled ones see `brute_force_in_scaled_realisations`).
+/// N = 30, by the brute force on the augmented plant. (Before the brute force balanced
+/// the augmented plant, its (A3) test read x = 10⁻⁴·x′ as having a pencil zero at z = 1,
+/// PBH rank 33 < 34, and its γ search ended at 1536.71 in x = 10⁴·x′.)
 #[test]
 fn hinf_column_in_other_realisations() {
     let realisations = realisations();
@@ -270,7 +271,7 @@ fn hinf_column_in_other_realisations() {
             let gamma = efficient_hinf(&pr).unwrap().design.gamma;
             eprintln!("{name}, {we:?}, N = {n}: efficient γ_opt = {gamma:.6}");
             assert!(relative(gamma, expected) < 2e-4, "{name}, {we:?}, N = {n}: γ_opt = {gamma}, expected {expected}");
-            if n == 30 && !name.contains("x′") {
+            if n == 30 {
                 let gp = pr.augmented().unwrap().generalized_plant().unwrap();
                 let brute = optimal_hinf_full_information(&gp).unwrap().gamma;
                 eprintln!("{name}, {we:?}, N = {n}: brute-force γ_opt = {brute:.6}");
@@ -280,19 +281,5 @@ fn hinf_column_in_other_realisations() {
                 );
             }
         }
-    }
-}
-
-/// The brute force in the scaled companion forms, which fails today: its (A3) test reads
-/// the augmented plant of x = 10⁻⁴·x′ as having a pencil zero at z = 1 (PBH rank 33 < 34)
-/// although the transfer function, and the efficient route's test, have none.
-#[test]
-#[ignore = "the brute force's (A3) test misreads the scaled companion form; run with --ignored"]
-fn brute_force_in_scaled_realisations() {
-    for (name, g) in realisations().iter().filter(|(name, _)| name.contains("x′")) {
-        let pr = table81_design_with(g, ErrorWeight::Integrator100, 30).to_problem().unwrap();
-        let gp = pr.augmented().unwrap().generalized_plant().unwrap();
-        let brute = optimal_hinf_full_information(&gp).unwrap_or_else(|e| panic!("{name}: {e}")).gamma;
-        assert!(relative(brute, 1536.25) < 2e-4, "{name}: brute force {brute}, expected 1536.25");
     }
 }

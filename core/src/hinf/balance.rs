@@ -36,19 +36,10 @@ pub fn balance(p: &PlantPartitions) -> (PlantPartitions, StateScaling) {
     (scaled, scaling)
 }
 
-/// `D⁻¹·X·D⁻¹`: a cost matrix of x̃_g (x̃'X̃x̃) as one of x_g.
-pub fn cost_to_original(x: &Matrix, d: &StateScaling) -> Matrix {
-    Matrix::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)] / (d[i] * d[j]))
-}
-
-/// `D·X·D`: a cost matrix of x_g as one of x̃_g.
-pub fn cost_to_balanced(x: &Matrix, d: &StateScaling) -> Matrix {
-    Matrix::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)] * d[i] * d[j])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::linalg::balance::{congruence_down, congruence_up};
     use crate::linalg::{from_row_slice, zeros};
 
     #[test]
@@ -77,6 +68,6 @@ mod tests {
         let markov = |q: &PlantPartitions| (&q.c1g * &q.ag * &q.b2g)[(0, 0)];
         assert_eq!(markov(&s), markov(&p));
         let x = from_row_slice(2, 2, &[2.0, 3.0, 3.0, 5.0]);
-        assert_eq!(cost_to_original(&cost_to_balanced(&x, &d), &d), x);
+        assert_eq!(congruence_down(&congruence_up(&x, &d), &d), x);
     }
 }

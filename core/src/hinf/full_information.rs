@@ -9,9 +9,10 @@
 //! L̄ = L̄(N)β(N)' − R̄·Σ_j W(j)T2(j)'β(j)'. With β(j) of Lemma 6.10 this is one backward
 //! sweep over the steps, O(N) plant-sized products ([`gain`]).
 
-use super::balance::{StateScaling, balance, cost_to_original};
+use super::balance::{StateScaling, balance};
 use super::reduction::{DareData, Recursion, SingularStep, Sizes, WeightData, weight_data};
 use crate::error::{Error, Result, RiccatiFailure};
+use crate::linalg::balance::congruence_down;
 use crate::linalg::convert::{from_nalgebra, to_dmatrix};
 use crate::linalg::{Lu, Matrix, hstack, spectral_radius, sub, symmetric_eigenvalues, symmetrize, transpose};
 use crate::preview::{PlantPartitions, PreviewProblem};
@@ -215,7 +216,7 @@ pub fn existence(data: &PreviewData, rec: &mut Recursion, n: usize) -> Result<st
         preview: n,
         reduced: sol,
         nabla,
-        xgg: cost_to_original(&xgg, &data.scaling),
+        xgg: congruence_down(&xgg, &data.scaling),
         spectral_radius: rho,
     }))
 }

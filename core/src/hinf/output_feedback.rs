@@ -23,10 +23,10 @@
 //! controller reproduce the delay line and Wr⁻¹ exactly, so the columns of AK_g and CK
 //! that act on x_p are fed by the measured r(k−N) … r(k−1) instead (6.79).
 
-use super::balance::{cost_to_balanced, cost_to_original};
 use super::full_information::{Existence, Failure, PreviewData, existence, l_bar};
 use super::reduction::Recursion;
 use crate::error::{Assumption, Error, Result};
+use crate::linalg::balance::{congruence_down, congruence_up};
 use crate::linalg::{Lu, Matrix, block, eye, hstack, spectral_radius, sub, symmetric_eigenvalues, vstack, zeros};
 use crate::lti::StateSpace;
 use crate::preview::PreviewProblem;
@@ -98,7 +98,7 @@ pub fn estimation(data: &PreviewData, gamma: f64) -> Result<std::result::Result<
         return Ok(Err(Failure::FilterNotFeasible { max_eigenvalue: max }));
     }
     // A covariance of x̃_g = D⁻¹x_g: Yg = D·Ỹg·D.
-    Ok(Ok(Estimation { yg: cost_to_balanced(&sol.x, &data.scaling) }))
+    Ok(Ok(Estimation { yg: congruence_up(&sol.x, &data.scaling) }))
 }
 
 /// Algorithm 6.2 at the recursion's γ: the full-information test (Lemma 6.9), Yg
@@ -184,8 +184,8 @@ pub fn low_order_controller(
     let nabla_l = nabla_lu.solve(&l_nabla);
     let nabla_d21t = nabla_lu.solve(&rows.d21.transpose().to_owned());
     // In the balanced coordinates of `data.parts`: X̃gg = D·Xgg·D, Ỹg = D⁻¹·Yg·D⁻¹.
-    let xgg = cost_to_balanced(&fi.xgg, &data.scaling);
-    let yg = cost_to_original(&e.estimation.yg, &data.scaling);
+    let xgg = congruence_up(&fi.xgg, &data.scaling);
+    let yg = congruence_down(&e.estimation.yg, &data.scaling);
     let zg = &yg
         * Lu::new(&(eye(ng) - Scale(1.0 / g2) * &xgg * &yg), "the coupling of control and estimation (I − γ⁻²XggYg)")?
             .inverse();

@@ -165,6 +165,30 @@ pub fn scale_columns(m: &Matrix, d: &[f64]) -> Matrix {
     Matrix::from_fn(m.nrows(), m.ncols(), |r, c| m[(r, c)] * d[c])
 }
 
+/// `D·M̃`: the rows of `m` (a matrix acting into the scaled state) back in the original
+/// coordinates; the inverse of [`scale_rows`].
+pub fn unscale_rows(m: &Matrix, d: &[f64]) -> Matrix {
+    Matrix::from_fn(m.nrows(), m.ncols(), |r, c| m[(r, c)] * d[r])
+}
+
+/// `M̃·D⁻¹`: the columns of `m` (a matrix reading the scaled state) back in the original
+/// coordinates; the inverse of [`scale_columns`].
+pub fn unscale_columns(m: &Matrix, d: &[f64]) -> Matrix {
+    Matrix::from_fn(m.nrows(), m.ncols(), |r, c| m[(r, c)] / d[c])
+}
+
+/// `D⁻¹·X·D⁻¹`: a quadratic form of x̃ (a cost x̃'X̃x̃) as one of x, or a covariance of x
+/// as one of x̃.
+pub fn congruence_down(x: &Matrix, d: &[f64]) -> Matrix {
+    Matrix::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)] / (d[i] * d[j]))
+}
+
+/// `D·X·D`: a quadratic form of x as one of x̃, or a covariance of x̃ as one of x; the
+/// inverse of [`congruence_down`].
+pub fn congruence_up(x: &Matrix, d: &[f64]) -> Matrix {
+    Matrix::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)] * d[i] * d[j])
+}
+
 #[cfg(test)]
 mod block_tests {
     use super::*;

@@ -6,6 +6,7 @@
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
 mod analysis;
+mod balanced;
 mod connect;
 mod discretise;
 mod factored;

@@ -35,14 +35,27 @@ pub const OUTPUT_FEEDBACK_ASSUMPTIONS: [Assumption; 6] =
     [Assumption::A1, Assumption::A2, Assumption::A3, Assumption::A4, Assumption::A5, Assumption::A6];
 
 /// Checks each assumption in `list` in turn; the error names the first that fails.
+/// The tests run on P's [`GeneralizedPlant::balanced`] form, so that they do not depend
+/// on the state coordinates P is written in.
 pub fn check_assumptions(p: &GeneralizedPlant, list: &[Assumption]) -> Result<()> {
-    list.iter().try_for_each(|&a| check_assumption(p, a))
+    check_balanced_assumptions(&p.balanced().0, list)
+}
+
+/// [`check_assumptions`] on a plant already balanced.
+pub(super) fn check_balanced_assumptions(p: &GeneralizedPlant, list: &[Assumption]) -> Result<()> {
+    list.iter().try_for_each(|&a| check_balanced(p, a))
 }
 
 /// Checks one assumption; [`Error::Assumption`] names it (with the offending
 /// eigenvalue or rank) when it fails. (A3) is tested under (A2) and (A6) under (A5):
-/// when that prerequisite fails, its error is returned.
+/// when that prerequisite fails, its error is returned. Like [`check_assumptions`], it
+/// tests P's balanced form.
 pub fn check_assumption(p: &GeneralizedPlant, assumption: Assumption) -> Result<()> {
+    check_balanced(&p.balanced().0, assumption)
+}
+
+/// [`check_assumption`] on a plant already balanced.
+fn check_balanced(p: &GeneralizedPlant, assumption: Assumption) -> Result<()> {
     match assumption {
         Assumption::A1 => pbh(&p.a(), &p.b2(), assumption, Region::OutsideOpenDisc, "uncontrollable from u"),
         Assumption::A4 => {

@@ -15,7 +15,9 @@
 //! controller that fails that check is a solver failure, reported as such with both
 //! numbers, never returned.
 
-use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
+use super::assumptions::{
+    FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions, check_balanced_assumptions,
+};
 use super::connect::{closed_loop, closed_loop_full_information};
 use super::hinf::{full_information_at, output_feedback_at};
 use super::{GeneralizedPlant, HinfFullInformation, HinfOutputFeedback, Infeasibility};
@@ -77,21 +79,39 @@ pub struct GammaOptimum<T> {
     pub closed_loop_norm: f64,
 }
 
+impl<T> GammaOptimum<T> {
+    /// The same optimum with the design mapped by `f`.
+    fn map_design<U>(self, f: impl FnOnce(T) -> U) -> GammaOptimum<U> {
+        let GammaOptimum { gamma, lower, design, trials, closed_loop_norm } = self;
+        GammaOptimum { gamma, lower, design: f(design), trials, closed_loop_norm }
+    }
+}
+
 /// Relative tolerance of the closed-loop H∞ norm that certifies the returned level.
 pub const CERTIFICATE_TOLERANCE: f64 = 1e-7;
 
 /// The Parrott-type lower bound σ̄((I − P12)D11) on the full-information γ_opt.
 pub fn gamma_lower_bound_full_information(p: &GeneralizedPlant) -> Result<f64> {
     check_assumptions(p, &FULL_INFORMATION_ASSUMPTIONS)?;
-    let d11 = p.d11();
-    let residual = &d11 - column_projector(&p.d12())? * &d11;
-    largest_singular_value(&residual)
+    parrott_full_information(p)
 }
 
 /// The Parrott lower bound max(σ̄((I − P12)D11), σ̄(D11(I − P21))) on the output-feedback
 /// γ_opt.
 pub fn gamma_lower_bound_output_feedback(p: &GeneralizedPlant) -> Result<f64> {
     check_assumptions(p, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
+    parrott_output_feedback(p)
+}
+
+/// [`gamma_lower_bound_full_information`] once the assumptions are known to hold.
+fn parrott_full_information(p: &GeneralizedPlant) -> Result<f64> {
+    let d11 = p.d11();
+    let residual = &d11 - column_projector(&p.d12())? * &d11;
+    largest_singular_value(&residual)
+}
+
+/// [`gamma_lower_bound_output_feedback`] once the assumptions are known to hold.
+fn parrott_output_feedback(p: &GeneralizedPlant) -> Result<f64> {
     let d11 = p.d11();
     let left = &d11 - column_projector(&p.d12())? * &d11;
     let d21t = p.d21().transpose().to_owned();
@@ -100,19 +120,27 @@ pub fn gamma_lower_bound_output_feedback(p: &GeneralizedPlant) -> Result<f64> {
 }
 
 /// The H∞-optimal full-information controller (thesis §6.2.1), γ_opt to a relative
-/// [`GAMMA_RELATIVE_TOLERANCE`].
+/// [`GAMMA_RELATIVE_TOLERANCE`]. The search runs on P's [`GeneralizedPlant::balanced`]
+/// form, so that its verdicts do not depend on P's state coordinates.
 pub fn optimal_hinf_full_information(p: &GeneralizedPlant) -> Result<GammaOptimum<HinfFullInformation>> {
-    let lower = gamma_lower_bound_full_information(p)?;
-    let certificate = |d: &HinfFullInformation| closed_loop_full_information(p, &d.gain);
-    bisect(lower, start(p, lower), |g| full_information_at(p, g), certificate)
+    let (p, d) = p.balanced();
+    check_balanced_assumptions(&p, &FULL_INFORMATION_ASSUMPTIONS)?;
+    let lower = parrott_full_information(&p)?;
+    let certificate = |design: &HinfFullInformation| closed_loop_full_information(&p, &design.gain);
+    let optimum = bisect(lower, start(&p, lower), |g| full_information_at(&p, g), certificate)?;
+    Ok(optimum.map_design(|design| design.in_original(&d)))
 }
 
 /// The H∞-optimal output-feedback central controller (thesis §6.3.1), γ_opt to a
-/// relative [`GAMMA_RELATIVE_TOLERANCE`].
+/// relative [`GAMMA_RELATIVE_TOLERANCE`], searched like
+/// [`optimal_hinf_full_information`].
 pub fn optimal_hinf_output_feedback(p: &GeneralizedPlant) -> Result<GammaOptimum<HinfOutputFeedback>> {
-    let lower = gamma_lower_bound_output_feedback(p)?;
-    let certificate = |d: &HinfOutputFeedback| closed_loop(p, &d.controller);
-    bisect(lower, start(p, lower), |g| output_feedback_at(p, g), certificate)
+    let (p, d) = p.balanced();
+    check_balanced_assumptions(&p, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
+    let lower = parrott_output_feedback(&p)?;
+    let certificate = |design: &HinfOutputFeedback| closed_loop(&p, &design.controller);
+    let optimum = bisect(lower, start(&p, lower), |g| output_feedback_at(&p, g), certificate)?;
+    Ok(optimum.map_design(|design| design.in_original(&d)))
 }
 
 /// The first trial level: above the lower bound, on the scale of the plant's data.

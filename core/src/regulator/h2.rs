@@ -1,10 +1,11 @@
 //! H2-optimal generalised regulators: full information (thesis §4.2.1) and output
 //! feedback (thesis §4.3.1), after Zhou, Doyle & Glover (1996), discrete time.
 
-use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
+use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_balanced_assumptions};
 use super::connect::absorb_d22;
-use super::{FullInformationGain, GeneralizedPlant};
+use super::{FullInformationGain, GeneralizedPlant, estimator_in_original};
 use crate::error::{Error, Result};
+use crate::linalg::balance::{congruence_down, congruence_up, unscale_rows};
 use crate::linalg::{Lu, Matrix, transpose};
 use crate::lti::StateSpace;
 use crate::riccati::{Dare, Diagnostics};
@@ -33,8 +34,18 @@ pub struct H2FullInformation {
 /// (4.7) minimises the w-to-z cost one step ahead, and the optimal norm is
 /// `‖Fl(P_FI, K_FI)‖₂² = Tr{(D11 + D12F0)'(D11 + D12F0) + (B1 + B2F0)'X(B1 + B2F0)}`.
 pub fn h2_full_information(p: &GeneralizedPlant) -> Result<H2FullInformation> {
-    check_assumptions(p, &FULL_INFORMATION_ASSUMPTIONS)?;
-    full_information_unchecked(p)
+    let (balanced, d) = p.balanced();
+    check_balanced_assumptions(&balanced, &FULL_INFORMATION_ASSUMPTIONS)?;
+    Ok(full_information_unchecked(&balanced)?.in_original(&d))
+}
+
+impl H2FullInformation {
+    /// The design for the balanced coordinates of [`GeneralizedPlant::balanced`]
+    /// (scaling `d`) as one for P's own: F_x·D⁻¹ and D⁻¹XD⁻¹ (R̄ and the norm do not
+    /// change).
+    fn in_original(self, d: &[f64]) -> Self {
+        H2FullInformation { gain: self.gain.in_original(d), x: congruence_down(&self.x, d), ..self }
+    }
 }
 
 /// [`h2_full_information`] once the assumptions are known to hold.
@@ -91,7 +102,28 @@ pub struct H2OutputFeedback {
 /// K = K0(I + D22 K0)⁻¹ (the closed loop, and so the norm, is unchanged). The optimal norm is
 /// `‖Fl(P, K)‖₂² = ‖Fl(P_FI, K_FI)‖₂² + Tr{R̄[(L0D21 − F0)(L0D21 − F0)' + (L0C2 − F2)Y(L0C2 − F2)']}`.
 pub fn h2_output_feedback(p: &GeneralizedPlant) -> Result<H2OutputFeedback> {
-    check_assumptions(p, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
+    let (balanced, d) = p.balanced();
+    check_balanced_assumptions(&balanced, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
+    Ok(output_feedback_unchecked(&balanced)?.in_original(&d))
+}
+
+impl H2OutputFeedback {
+    /// The design for the balanced coordinates of [`GeneralizedPlant::balanced`]
+    /// (scaling `d`) as one for P's own: the controller's estimate of x̃ becomes one of
+    /// x, Y = DỸD and L2 = D·L̃2 (L0 and the norm do not change).
+    fn in_original(self, d: &[f64]) -> Self {
+        H2OutputFeedback {
+            controller: estimator_in_original(self.controller, d),
+            full_information: self.full_information.in_original(d),
+            y: congruence_up(&self.y, d),
+            l2: unscale_rows(&self.l2, d),
+            ..self
+        }
+    }
+}
+
+/// [`h2_output_feedback`] once the assumptions are known to hold.
+fn output_feedback_unchecked(p: &GeneralizedPlant) -> Result<H2OutputFeedback> {
     let fi = full_information_unchecked(p)?;
     let (a, b1, b2, c2, d21) = (p.a(), p.b1(), p.b2(), p.c2(), p.d21());
     let (at, c2t) = (transpose(&a), transpose(&c2));

@@ -8,10 +8,11 @@
 
 use std::fmt;
 
-use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
+use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_balanced_assumptions};
 use super::connect::absorb_d22;
-use super::{FullInformationGain, GeneralizedPlant};
+use super::{FullInformationGain, GeneralizedPlant, estimator_in_original};
 use crate::error::{Error, Result, RiccatiFailure};
+use crate::linalg::balance::{congruence_down, congruence_up, unscale_columns};
 use crate::linalg::{
     Lu, Matrix, block, block_diag, eye, hstack, inverse, max_abs, spectral_radius, sub, symmetric_eigenvalues,
     transpose, vstack, zeros,
@@ -110,8 +111,23 @@ pub struct HinfFullInformation {
 /// (6.3) and ∇ < 0 (6.4); then K = −R̄3⁻¹[L̄2, R̄2] (6.5).
 pub fn hinf_full_information(p: &GeneralizedPlant, gamma: f64) -> Result<Result<HinfFullInformation, Infeasibility>> {
     validate_gamma(gamma)?;
-    check_assumptions(p, &FULL_INFORMATION_ASSUMPTIONS)?;
-    full_information_at(p, gamma)
+    let (balanced, d) = p.balanced();
+    check_balanced_assumptions(&balanced, &FULL_INFORMATION_ASSUMPTIONS)?;
+    Ok(full_information_at(&balanced, gamma)?.map(|design| design.in_original(&d)))
+}
+
+impl HinfFullInformation {
+    /// The design for the balanced coordinates of [`GeneralizedPlant::balanced`]
+    /// (scaling `d`) as one for P's own: F_x·D⁻¹, D⁻¹XD⁻¹ and L̄·D⁻¹ (R̄ and ∇ do not
+    /// change).
+    pub(super) fn in_original(self, d: &[f64]) -> Self {
+        HinfFullInformation {
+            gain: self.gain.in_original(d),
+            x: congruence_down(&self.x, d),
+            l_bar: unscale_columns(&self.l_bar, d),
+            ..self
+        }
+    }
 }
 
 /// [`hinf_full_information`] once γ and the assumptions are known to be valid.
@@ -198,8 +214,23 @@ pub struct HinfOutputFeedback {
 /// cost signal (Green & Limebeer's discrete central controller).
 pub fn hinf_output_feedback(p: &GeneralizedPlant, gamma: f64) -> Result<Result<HinfOutputFeedback, Infeasibility>> {
     validate_gamma(gamma)?;
-    check_assumptions(p, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
-    output_feedback_at(p, gamma)
+    let (balanced, d) = p.balanced();
+    check_balanced_assumptions(&balanced, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
+    Ok(output_feedback_at(&balanced, gamma)?.map(|design| design.in_original(&d)))
+}
+
+impl HinfOutputFeedback {
+    /// The design for the balanced coordinates of [`GeneralizedPlant::balanced`]
+    /// (scaling `d`) as one for P's own: the controller's estimate of x̃ becomes one of
+    /// x, and Y = DỸD (ρ(XY) does not change).
+    pub(super) fn in_original(self, d: &[f64]) -> Self {
+        HinfOutputFeedback {
+            controller: estimator_in_original(self.controller, d),
+            full_information: self.full_information.in_original(d),
+            y: congruence_up(&self.y, d),
+            ..self
+        }
+    }
 }
 
 /// [`hinf_output_feedback`] once γ and the assumptions are known to be valid.

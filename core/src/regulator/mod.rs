@@ -48,6 +48,7 @@ pub use hinf::{
 };
 
 use crate::error::{Error, Result};
+use crate::linalg::balance::{unscale_columns, unscale_rows};
 use crate::linalg::{Matrix, eye, sub, vstack, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 
@@ -155,6 +156,17 @@ impl GeneralizedPlant {
         GeneralizedPlant { system, nw, nu, nz: self.nz, ny: n + nw }
     }
 
+    /// P in the Osborne-balanced state coordinates x = D·x̃ of its whole system matrix
+    /// `[A, B1, B2; C1, C2, ·]` ([`StateSpace::balanced`]): `D⁻¹AD`, `D⁻¹B`, `CD`, the D terms
+    /// unchanged; and the diagonal of D. D holds powers of two, so this is exact and
+    /// changes no transfer function, rank condition or norm, while rank tests, Riccati
+    /// equations and γ searches on the result stop depending on how the states of P
+    /// happen to be scaled. Each brute-force result maps back with its `in_original`.
+    pub fn balanced(&self) -> (GeneralizedPlant, Vec<f64>) {
+        let (system, d) = self.system.balanced();
+        (GeneralizedPlant { system, ..*self }, d)
+    }
+
     /// The underlying state space (inputs `[w, u]`, outputs `[z, y]`).
     pub fn system(&self) -> &StateSpace {
         &self.system
@@ -236,6 +248,18 @@ impl GeneralizedPlant {
     }
 }
 
+/// A controller whose state is an estimate of the balanced state x̃ of
+/// [`GeneralizedPlant::balanced`] (scaling `d`), as one whose state estimates x: the
+/// similarity x̂ = D·x̂̃ (`D·A·D⁻¹`, `D·B`, `C·D⁻¹`); the transfer function y → u is the same.
+pub(crate) fn estimator_in_original(k: StateSpace, d: &[f64]) -> StateSpace {
+    StateSpace {
+        a: unscale_rows(&unscale_columns(&k.a, d), d),
+        b: unscale_rows(&k.b, d),
+        c: unscale_columns(&k.c, d),
+        ..k
+    }
+}
+
 /// A static full-information control law u = F_x x + F_w w (the K_FI of eq. (4.7) and
 /// (6.5)).
 #[derive(Debug, Clone, PartialEq)]
@@ -250,6 +274,12 @@ impl FullInformationGain {
     /// K = [F_x, F_w], acting on [x; w].
     pub fn matrix(&self) -> Matrix {
         crate::linalg::hstack(&[&self.fx, &self.fw])
+    }
+
+    /// The gain of the balanced coordinates x̃ of [`GeneralizedPlant::balanced`] (scaling
+    /// `d`) as one on x: F_x = F̃_x·D⁻¹.
+    pub fn in_original(self, d: &[f64]) -> Self {
+        FullInformationGain { fx: unscale_columns(&self.fx, d), fw: self.fw }
     }
 
     /// K as a static-gain state space on [x; w] in `domain`.

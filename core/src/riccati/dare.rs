@@ -73,6 +73,9 @@ const RESIDUAL_TOLERANCE: f64 = 1e-8;
 /// Closed-loop spectral radius at or above which a solution is not stabilising.
 const STABILITY_MARGIN: f64 = 1.0 - 1e-10;
 const MAX_NEWTON_STEPS: usize = 6;
+/// Relative residual in the caller's coordinates above which a solution refined in
+/// balanced coordinates is refined again in the caller's ([`Balanced::polish`]).
+const POLISH_ABOVE: f64 = 1e-13;
 /// Largest order for which the Schur method is tried: one complex QZ of order 2n and its
 /// reordering, O(n³) with a large constant (seconds at this order). Above it a failed
 /// doubling is reported as it failed (the efficient syntheses apply to such plants).
@@ -334,6 +337,31 @@ impl<'a> Dare<'a> {
     }
 }
 
+/// Newton (Kleinman–Hewer) steps `Ac'ΔAc − Δ + (D(X) − X) = 0` on `dare` from `x`, kept
+/// while the residual falls by half or more (the Stein equation of a step is solvable
+/// only while Ac is stable; stability of the result is checked afterwards); the best
+/// iterate and the steps taken to it.
+fn newton(dare: &Dare<'_>, mut x: Matrix) -> (Matrix, usize) {
+    let mut best: Option<(Matrix, f64, usize)> = None;
+    for step in 0..=MAX_NEWTON_STEPS {
+        let Ok(ev) = dare.evaluate(&x) else { break };
+        if best.as_ref().is_some_and(|(_, r, _)| ev.relative_residual >= 0.5 * r) {
+            break;
+        }
+        best = Some((x.clone(), ev.relative_residual, step));
+        if ev.relative_residual < 1e-15 {
+            break;
+        }
+        let Ok(delta) = solve_stein(&ev.closed_loop, &ev.residual, "Newton step") else { break };
+        x += delta.x;
+        symmetrize(&mut x);
+    }
+    match best {
+        Some((x, _, steps)) => (x, steps),
+        None => (x, 0),
+    }
+}
+
 /// Picks the failure that best explains why no solution came back: a breakdown (the
 /// pencil is not disconjugate) over a non-stabilising result over non-convergence over
 /// inaccuracy; among equals the later one (the pencil's verdict over the doubling's).
@@ -431,28 +459,36 @@ impl<'a> Balanced<'a> {
         self.schur().and_then(|x| self.refine_and_check(x, 0, DareMethod::Schur))
     }
 
-    /// Newton steps `Ac'ΔAc − Δ + (D(X) − X) = 0` from `x` in balanced coordinates, kept
-    /// while the residual falls by half or more (the Stein equation of a step is solvable
-    /// only while Ac is stable; stability of the result is checked afterwards).
-    fn refine(&self, mut x: Matrix) -> (Matrix, usize) {
-        let dare = self.dare();
-        let mut best: Option<(Matrix, f64, usize)> = None;
-        for step in 0..=MAX_NEWTON_STEPS {
-            let Ok(ev) = dare.evaluate(&x) else { break };
-            if best.as_ref().is_some_and(|(_, r, _)| ev.relative_residual >= 0.5 * r) {
-                break;
+    /// Newton refinement ([`newton`]) of `x` in balanced coordinates.
+    fn refine(&self, x: Matrix) -> (Matrix, usize) {
+        newton(&self.dare(), x)
+    }
+
+    /// Newton refinement of the balanced `x̃` on the caller's own equation, when its
+    /// residual there is above [`POLISH_ABOVE`]; kept only if the larger of the two
+    /// residuals (balanced and the caller's) falls. The balanced residual is normwise
+    /// in the scaled coordinates, so the small entries of X that a wide scaling stretches
+    /// can keep relative errors that the caller's residual shows (3e-10 for an H2
+    /// estimation DARE of order 13 with scaling range 2²⁴), and that formulas built on X
+    /// carry on.
+    fn polish(&self, x_balanced: Matrix) -> (Matrix, usize) {
+        let x = self.scaling.unscale_solution(&x_balanced);
+        let worst = |x_balanced: &Matrix, x: &Matrix| -> f64 {
+            match (self.dare().evaluate(x_balanced), self.original.evaluate(x)) {
+                (Ok(b), Ok(o)) => b.relative_residual.max(o.relative_residual),
+                _ => f64::INFINITY,
             }
-            best = Some((x.clone(), ev.relative_residual, step));
-            if ev.relative_residual < 1e-15 {
-                break;
-            }
-            let Ok(delta) = solve_stein(&ev.closed_loop, &ev.residual, "Newton step") else { break };
-            x += delta.x;
-            symmetrize(&mut x);
-        }
-        match best {
-            Some((x, _, steps)) => (x, steps),
-            None => (x, 0),
+        };
+        let before = match self.original.evaluate(&x) {
+            Ok(ev) if ev.relative_residual > POLISH_ABOVE && self.scaling.range() > 1.0 => worst(&x_balanced, &x),
+            _ => return (x_balanced, 0),
+        };
+        let (polished, steps) = newton(&self.original, x);
+        let polished_balanced = self.scaling.scale_solution(&polished);
+        if steps > 0 && worst(&polished_balanced, &polished) < before {
+            (polished_balanced, steps)
+        } else {
+            (x_balanced, 0)
         }
     }
 
@@ -463,7 +499,9 @@ impl<'a> Balanced<'a> {
         iterations: usize,
         method: DareMethod,
     ) -> Result<DareSolution, RiccatiFailure> {
-        let (x_balanced, refinement_steps) = self.refine(x);
+        let (x_balanced, balanced_steps) = self.refine(x);
+        let (x_balanced, polish_steps) = self.polish(x_balanced);
+        let refinement_steps = balanced_steps + polish_steps;
         let balanced = self.dare().evaluate(&x_balanced)?;
         let balanced_residual = balanced.relative_residual;
         // The balanced closed loop D⁻¹AcD is similar to Ac and its eigenvalues are the

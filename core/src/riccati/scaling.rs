@@ -99,6 +99,12 @@ impl StateScaling {
         (a_s, b_s, q_s, l_s)
     }
 
+    /// `X̃ = D X D`, the inverse of [`StateScaling::unscale_solution`].
+    pub(super) fn scale_solution(&self, x: &Matrix) -> Matrix {
+        let n = x.nrows();
+        Matrix::from_fn(n, n, |i, j| x[(i, j)] * self.d(i) * self.d(j))
+    }
+
     /// `X = D⁻¹ X̃ D⁻¹`.
     pub(super) fn unscale_solution(&self, x_scaled: &Matrix) -> Matrix {
         let n = x_scaled.nrows();

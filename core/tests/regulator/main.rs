@@ -4,6 +4,7 @@
 //! the closed loop, and the thesis' §1.2 closed forms.
 
 mod common;
+mod coordinates;
 mod h2;
 mod hinf;
 mod plant;
