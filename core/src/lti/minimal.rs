@@ -8,9 +8,12 @@ impl StateSpace {
     /// A minimal realisation with the same transfer function: the uncontrollable states
     /// are removed by the controllability staircase of `(A, B)`, then the unobservable
     /// ones by the staircase of the dual `(A', C')` (Kalman decomposition by orthogonal
-    /// transformations, Van Dooren 1981). A singular value of a staircase block counts as
-    /// zero when it is at most `tol·‖[A B]‖_F`; `tol` around `1e-10` suits data known to
-    /// working precision.
+    /// transformations, Van Dooren 1981), both on the [`StateSpace::balanced`]
+    /// realisation. A singular value of a staircase block counts as zero when it is at
+    /// most `tol·‖[A B]‖_F`; `tol` around `1e-10` suits data known to working precision.
+    /// Balancing first keeps that relative test from discarding the weakly coupled modes
+    /// of a plant whose states have very different sizes (millimetres beside
+    /// kilonewtons).
     pub fn minimal(&self, tol: f64) -> Result<StateSpace> {
         if !(tol.is_finite() && tol >= 0.0) {
             return Err(Error::input(
@@ -19,7 +22,7 @@ impl StateSpace {
                 "give a small relative tolerance such as 1e-10",
             ));
         }
-        let controllable = self.controllable_part(tol)?;
+        let controllable = self.balanced().0.controllable_part(tol)?;
         let dual = StateSpace {
             a: transpose(&controllable.a),
             b: transpose(&controllable.c),

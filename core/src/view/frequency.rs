@@ -1,7 +1,7 @@
 //! The closed loop's frequency response through the structure of K̄: the delay line is
 //! z^−k exactly (never a state) and the FIR taps are summed by Horner's rule, so one
-//! frequency costs O(N·lr·h) for the taps and a solve of K̄'s IIR order (ng + nr), never
-//! anything of order N.
+//! frequency costs O(N·lr·h) for the taps and a solve of the loop's IIR order (G's
+//! order plus K̄'s, ng + nk), never anything of order N.
 
 use faer::linalg::solvers::Solve;
 
@@ -9,9 +9,13 @@ use super::closed_loop::plant;
 use crate::design::Design;
 use crate::error::{Error, Result};
 use crate::h2::PreviewController;
-use crate::linalg::{Matrix, c64};
+use crate::linalg::{Matrix, c64, eye, hstack, sub, vstack, zeros};
+use crate::lti::{StateSpace, lft};
 
 type CMat = faer::Mat<c64>;
+
+/// The staircase tolerance of the loop's minimal realisation (relative to ‖[A B]‖_F).
+const MINIMAL_TOLERANCE: f64 = 1e-10;
 
 fn complex(m: &Matrix) -> CMat {
     CMat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
@@ -53,59 +57,69 @@ impl Taps {
     }
 }
 
-/// K̄(z) split as `(K_y(z), K_r(z))`: with ζ = [y; r(k−N); r(k); v],
-/// `K_r(z) = C(zI − A)⁻¹B_R(z) + D_R(z)`, `B_R = B_old z^−N + B_new + B_v V(z)` (likewise
-/// D_R; for N = 0, r(k−N) = r(k)).
-pub fn controller_at(k: &PreviewController, taps: &Taps, z: c64) -> Result<(CMat, CMat)> {
-    let (nk, m, q, lr, n) = (k.order(), k.c.nrows(), k.measurements, k.previewed, k.preview);
-    let h = k.fir.nrows();
-    let w = c64::new(1.0, 0.0) / z;
-    let v = taps.at(w);
-    let delay = w.powi(n as i32);
-    // [B; D] on r: B_old·z^−N + B_new + B_v·V.
-    let bd = |row: usize, col: usize| if row < nk { k.b[(row, col)] } else { k.d[(row - nk, col)] };
-    let bd_r = CMat::from_fn(nk + m, lr, |row, c| {
-        let fir: c64 = (0..h).map(|i| v[c * h + i] * bd(row, q + 2 * lr + i)).sum();
-        delay * bd(row, q + c) + bd(row, q + lr + c) + fir
-    });
-    let pencil = CMat::from_fn(nk, nk, |i, j| if i == j { z } else { c64::new(0.0, 0.0) }) - complex(&k.a);
-    let rhs = CMat::from_fn(nk, q + lr, |i, j| if j < q { c64::new(k.b[(i, j)], 0.0) } else { bd_r[(i, j - q)] });
-    let x = pencil.partial_piv_lu().solve(&rhs);
-    let cx = complex(&k.c) * &x;
-    let k_y = CMat::from_fn(m, q, |i, j| cx[(i, j)] + k.d[(i, j)]);
-    let k_r = CMat::from_fn(m, lr, |i, j| cx[(i, q + j)] + bd_r[(nk + i, j)]);
-    if k_y.as_ref().is_all_finite() && k_r.as_ref().is_all_finite() {
-        Ok((k_y, k_r))
-    } else {
-        Err(Error::numerical("the controller's frequency response", format!("z = {z} is a pole of K̄")))
-    }
+/// The loop of G and K̄'s IIR part as one state space, state `[x; ξ]`, from the
+/// controller's inputs other than y, `[r(k−N); r(k); v]` (lr, lr, h; the plant receives
+/// r(k−N)), to `[z; u]`: the LTI toolkit's lower LFT of K̄'s IIR part around G extended by
+/// u and those inputs as outputs, made minimal. Its poles are the closed loop's
+/// controllable and observable ones, so its frequency response stays accurate where G's
+/// poles lie on the unit circle (an integrator, the cart-table's triple pole at z = 1),
+/// which the open-loop formula `T_z = G_zr·z⁻ᴺ + G_zu·T_u` loses to cancellation; so do
+/// modes the loop cannot move (the ZMP servo's loop keeps four poles at exactly z = 1
+/// that no input reaches), which the staircase removes.
+fn loop_realisation(design: &Design, k: &PreviewController) -> Result<StateSpace> {
+    let ch = design.channels();
+    let g = plant(design)?;
+    let (n, nz, q, m, lr, h) = (g.order(), ch.z, ch.y, ch.u, ch.r, k.fir.nrows());
+    let b_r = sub(&g.b, 0, 0, n, lr);
+    let b_u = sub(&g.b, 0, lr + ch.w, n, m);
+    let (c_z, c_y) = (sub(&g.c, 0, 0, nz, n), sub(&g.c, nz, 0, q, n));
+    let d = |r0: usize, nr: usize, c0: usize, nc: usize| sub(&g.d, r0, c0, nr, nc);
+    let (d_zr, d_zu, d_yr, d_yu) = (d(0, nz, 0, lr), d(0, nz, lr + ch.w, m), d(nz, q, 0, lr), d(nz, q, lr + ch.w, m));
+    let inputs = 2 * lr + h;
+    let b = hstack(&[&b_r, &zeros(n, lr + h), &b_u]);
+    let c = vstack(&[&c_z, &zeros(m, n), &c_y, &zeros(inputs, n)]);
+    let d = vstack(&[
+        &hstack(&[&d_zr, &zeros(nz, lr + h), &d_zu]),
+        &hstack(&[&zeros(m, inputs), &eye(m)]),
+        &hstack(&[&d_yr, &zeros(q, lr + h), &d_yu]),
+        &hstack(&[&eye(inputs), &zeros(inputs, m)]),
+    ]);
+    let extended = StateSpace::named("plant with its loop signals", g.a.clone(), b, c, d, g.domain)?;
+    let iir = StateSpace::named("controller", k.a.clone(), k.b.clone(), k.c.clone(), k.d.clone(), g.domain)?;
+    lft(&extended, &iir, q + inputs, m)?.minimal(MINIMAL_TOLERANCE)
 }
 
 /// The closed-loop responses from the first previewed channel r₁(k) (as the controller
 /// receives it) to the first regulated output e and to the first control u, at the
-/// frequencies `omega` (rad/s): with d = z^−N,
-/// `T_u = (I − K_y G_yu)⁻¹(K_y G_yr d + K_r)`, `T_z = G_zr d + G_zu T_u`.
+/// frequencies `omega` (rad/s): with d = z^−N and V(z) the taps' response,
+/// `T = C_L (zI − A_L)⁻¹ b(z) + d_L(z)` on the [`loop_realisation`], whose input column is
+/// `b(z) = B_old·d + B_new + B_v·V(z)` (likewise `d_L(z)`).
 pub fn frequency_response(design: &Design, k: &PreviewController, omega: &[f64]) -> Result<Vec<(c64, c64)>> {
-    let ch = design.channels();
-    let g = plant(design)?;
-    let (q, lr, n) = (k.measurements, k.previewed, k.preview);
+    let (nz, lr, n) = (design.channels().z, k.previewed, k.preview);
+    let h = k.fir.nrows();
+    let cl = loop_realisation(design, k)?;
+    let order = cl.order();
     let taps = Taps::new(k);
-    let plant_response = g.frequency_response(omega)?;
+    let a = complex(&cl.a);
     omega
         .iter()
-        .zip(plant_response)
-        .map(|(&w, gz)| {
-            let z = g.frequency_point(w);
+        .map(|&w| {
+            let z = cl.frequency_point(w);
             let delay = z.powi(-(n as i32));
-            let gblock = |r0: usize, nr: usize, c0: usize, nc: usize| gz.as_ref().submatrix(r0, c0, nr, nc).to_owned();
-            let (g_zr, g_zu) = (gblock(0, ch.z, 0, lr), gblock(0, ch.z, lr + ch.w, ch.u));
-            let (g_yr, g_yu) = (gblock(ch.z, q, 0, lr), gblock(ch.z, q, lr + ch.w, ch.u));
-            let (k_y, k_r) = controller_at(k, &taps, z)?;
-            let lhs = CMat::identity(ch.u, ch.u) - &k_y * &g_yu;
-            let rhs = faer::Scale(delay) * (&k_y * &g_yr) + &k_r;
-            let t_u = lhs.partial_piv_lu().solve(&rhs);
-            let t_z = faer::Scale(delay) * &g_zr + &g_zu * &t_u;
-            let (e, u) = (t_z[(0, 0)], t_u[(0, 0)]);
+            let v = taps.at(c64::new(1.0, 0.0) / z);
+            // Column r₁ of [B; D] with the window: B_old·d + B_new + B_v·V(z)[:, 0].
+            let bd = |row: usize, col: usize| if row < order { cl.b[(row, col)] } else { cl.d[(row - order, col)] };
+            let column = |row: usize| -> c64 {
+                let fir: c64 = (0..h).map(|i| v[i] * bd(row, 2 * lr + i)).sum();
+                delay * bd(row, 0) + bd(row, lr) + fir
+            };
+            let pencil = CMat::from_fn(order, order, |i, j| if i == j { z } else { c64::new(0.0, 0.0) }) - &a;
+            let rhs = CMat::from_fn(order, 1, |i, _| column(i));
+            let x = pencil.partial_piv_lu().solve(&rhs);
+            let output = |row: usize| -> c64 {
+                (0..order).map(|j| x[(j, 0)] * cl.c[(row, j)]).sum::<c64>() + column(order + row)
+            };
+            let (e, u) = (output(0), output(nz));
             if e.re.is_finite() && e.im.is_finite() && u.re.is_finite() && u.im.is_finite() {
                 Ok((e, u))
             } else {
