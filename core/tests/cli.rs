@@ -318,3 +318,31 @@ fn efficient_hinf_at_a_given_gamma() {
         assert!((named - optimum).abs() <= 1e-5 * optimum, "{information}: names {named}, optimum {optimum}");
     }
 }
+
+/// An efficient synthesis reports each plant-sized Riccati equation it solved: the H2
+/// full-information design its control DARE, the H∞ output-feedback design the reduced
+/// DARE and the estimation DARE at the returned γ; each solution satisfies its equation
+/// and stabilises. The brute force reports none.
+#[test]
+fn efficient_designs_report_their_riccati_equations() {
+    let efficient = set(siso(), &["method"], json!("efficient"));
+    let h2 = stdout_json(&synth(&efficient));
+    let hinf = stdout_json(&synth(&set(set(efficient, &["norm"], json!("hinf")), &["information"], json!("output"))));
+    for (v, equations) in [
+        (&h2, vec!["H2 control DARE (4.8)"]),
+        (&hinf, vec!["reduced H∞ full-information DARE (6.59)", "H∞ estimation DARE (6.76)"]),
+    ] {
+        let reports = v["riccati"].as_array().unwrap_or_else(|| panic!("no riccati in {v}"));
+        let names: Vec<&str> = reports.iter().map(|r| r["equation"].as_str().unwrap()).collect();
+        assert_eq!(names, equations);
+        for r in reports {
+            assert!(r["relative_residual"].as_f64().unwrap() < 1e-8, "{r}");
+            assert!(r["closed_loop_spectral_radius"].as_f64().unwrap() < 1.0, "{r}");
+            assert!(["doubling", "schur"].contains(&r["method"].as_str().unwrap()), "{r}");
+            assert!(r["order"].as_u64().unwrap() >= 1, "{r}");
+            assert!(r["condition_estimate"].is_null() || r["condition_estimate"].as_f64().unwrap() > 0.0, "{r}");
+        }
+    }
+    assert!(h2["riccati"][0]["condition_estimate"].as_f64().is_some(), "{h2}");
+    assert!(stdout_json(&synth(&siso())).get("riccati").is_none());
+}

@@ -24,7 +24,7 @@ pub mod setup;
 mod synth;
 
 pub use budget::{Budget, Cost, estimate};
-pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, SignalBlock, SynthesisResult};
+pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, RiccatiSummary, SignalBlock, SynthesisResult};
 pub use pipeline::{HinfLevels, Levels, Synthesis};
 pub use synth::{full_information_blocks, synthesize};
 

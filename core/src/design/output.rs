@@ -3,6 +3,7 @@
 use super::Rows;
 use crate::linalg::{Matrix, to_rows};
 use crate::lti::StateSpace;
+use crate::riccati::{DareMethod, SolutionReport};
 use serde::{Deserialize, Serialize};
 
 /// What `preview synth` prints.
@@ -18,6 +19,10 @@ pub struct SynthesisResult {
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub hinf: Option<HinfSummary>,
     pub controller: Controller,
+    /// The plant-sized Riccati equations of an efficient synthesis (at the returned γ
+    /// for H∞): how well each solution satisfies its equation and how sensitive it is.
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub riccati: Vec<RiccatiSummary>,
     /// Synthesis time in seconds.
     pub seconds: f64,
     /// Why a field is `null`, and other remarks a user should read with the numbers.
@@ -44,6 +49,10 @@ impl SynthesisResult {
             Controller::FullInformation { d, .. } => rows(d),
             Controller::OutputFeedback { a, b, c, d, .. } => rows(a) && rows(b) && rows(c) && rows(d),
         };
+        for r in &self.riccati {
+            numbers.push(("riccati.relative_residual", r.relative_residual));
+            numbers.push(("riccati.closed_loop_spectral_radius", r.closed_loop_spectral_radius));
+        }
         let bad = numbers.iter().find(|(_, x)| !x.is_finite()).map(|(name, _)| *name);
         match bad.or((!controller).then_some("controller")) {
             None => Ok(()),
@@ -87,6 +96,41 @@ pub struct HinfSummary {
 pub struct PointSetLevel {
     pub gamma: f64,
     pub detail: String,
+}
+
+/// One solved Riccati equation of a synthesis (docs/numerics.md, the DARE solver).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RiccatiSummary {
+    /// Which equation, with its number in the thesis.
+    pub equation: String,
+    pub order: usize,
+    /// `"doubling"` or `"schur"`.
+    pub method: String,
+    /// ‖D(X) − X‖ over the norms of the equation's terms, in the caller's coordinates.
+    pub relative_residual: f64,
+    /// ρ(A − B R̄⁻¹L̄), below 1 for the stabilising solution.
+    pub closed_loop_spectral_radius: f64,
+    /// κ with ‖δX‖/‖X‖ ≤ κ·ε for relative data perturbations ε (first order), in the
+    /// plant's own coordinates; `None` when X = 0 (no relative change is defined) or when
+    /// it cannot be estimated (a closed-loop eigenvalue next to the unit circle, κ huge).
+    pub condition_estimate: Option<f64>,
+}
+
+impl From<&SolutionReport> for RiccatiSummary {
+    fn from(r: &SolutionReport) -> Self {
+        RiccatiSummary {
+            equation: r.equation.clone(),
+            order: r.order,
+            method: match r.diagnostics.method {
+                DareMethod::Doubling => "doubling",
+                DareMethod::Schur => "schur",
+            }
+            .to_string(),
+            relative_residual: r.diagnostics.relative_residual,
+            closed_loop_spectral_radius: r.diagnostics.spectral_radius,
+            condition_estimate: r.condition_estimate,
+        }
+    }
 }
 
 /// A named block of a controller's input vector.

@@ -18,6 +18,7 @@ use crate::h2::{self, OuterWeight, PlantSolution, PreviewAnalysis, PreviewContro
 use crate::hinf::{self, PointSetFailure};
 use crate::linalg::Matrix;
 use crate::preview::PreviewProblem;
+use crate::riccati::SolutionReport;
 
 /// A synthesised design.
 #[derive(Debug, Clone)]
@@ -32,6 +33,9 @@ pub struct Synthesis {
     pub hinf: Option<HinfLevels>,
     /// h2 only: the cost analysis of §4.5 (norm at N = 0, N → ∞, γ%,imp).
     pub analysis: Option<PreviewAnalysis>,
+    /// The plant-sized Riccati equations the controller was built from: diagnostics and
+    /// condition estimates.
+    pub riccati: Vec<SolutionReport>,
 }
 
 /// The H∞ levels of a design.
@@ -104,6 +108,10 @@ impl Synthesis {
             closed_loop_norm: d.norm,
             hinf: None,
             analysis: Some(d.analysis),
+            riccati: std::iter::once(&plant.control.report)
+                .chain(plant.estimator.as_ref().and_then(|e| e.report.as_ref()))
+                .cloned()
+                .collect(),
         })
     }
 
@@ -117,7 +125,7 @@ impl Synthesis {
         let with_optimum = levels == Levels::WithOptimum;
         let gamma_low = || -> Result<f64> { Ok(hinf::gamma_low(&hinf::PreviewData::new(problem)?)?.gamma) };
         // The optimum first (when asked for), so that a level below it is refused with it.
-        let (controller, gain, gamma, stepped_around, optimum, low) = match design.information {
+        let (controller, gain, gamma, stepped_around, optimum, low, riccati) = match design.information {
             Information::Full => {
                 let (chosen, opt) = match design.gamma {
                     None => {
@@ -133,7 +141,7 @@ impl Synthesis {
                 let optimum = opt.map(|o| Optimum { gamma_opt: o.design.gamma, lower: o.lower });
                 let gain = chosen.gain.matrix();
                 let k = PreviewController::full_information(&gain, n, &p, &OuterWeight::new(problem)?, domain)?;
-                (k, Some(gain), chosen.gamma, chosen.stepped_around, optimum, low)
+                (k, Some(gain), chosen.gamma, chosen.stepped_around, optimum, low, chosen.riccati)
             }
             Information::Output => {
                 let (chosen, opt) = match design.gamma {
@@ -149,7 +157,7 @@ impl Synthesis {
                 let low = opt.as_ref().map_or_else(gamma_low, |o| Ok(o.gamma_low.gamma))?;
                 let optimum = opt.map(|o| Optimum { gamma_opt: o.design.gamma, lower: o.lower });
                 let k = PreviewController::from_state_space(&chosen.controller, q, lr, n);
-                (k, None, chosen.gamma, chosen.stepped_around, optimum, low)
+                (k, None, chosen.gamma, chosen.stepped_around, optimum, low, chosen.riccati)
             }
         };
         Ok(Synthesis {
@@ -158,6 +166,7 @@ impl Synthesis {
             closed_loop_norm: gamma,
             hinf: Some(HinfLevels { gamma, gamma_low: low, optimum, stepped_around }),
             analysis: None,
+            riccati,
         })
     }
 

@@ -11,7 +11,8 @@
 
 use super::pipeline::{HinfLevels, Levels, Synthesis};
 use super::{
-    Controller, Design, H2Summary, HinfSummary, Information, Method, Norm, PointSetLevel, SignalBlock, SynthesisResult,
+    Controller, Design, H2Summary, HinfSummary, Information, Method, Norm, PointSetLevel, RiccatiSummary, SignalBlock,
+    SynthesisResult,
 };
 use crate::error::Result;
 use crate::hinf;
@@ -93,8 +94,9 @@ fn efficient(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResul
         Some(gain) => Controller::full_information(gain, full_information_blocks(problem)),
         None => Controller::output_feedback(&s.controller.state_space(), low_order_inputs(problem)),
     };
+    let riccati = s.riccati.iter().map(RiccatiSummary::from).collect();
     Ok(match (&s.hinf, &s.analysis) {
-        (Some(levels), _) => hinf_result(design, levels, controller),
+        (Some(levels), _) => hinf_result(design, levels, controller, riccati),
         (None, analysis) => SynthesisResult {
             closed_loop_norm: s.closed_loop_norm,
             h2: analysis.as_ref().map(|a| H2Summary {
@@ -104,6 +106,7 @@ fn efficient(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResul
             }),
             hinf: None,
             controller,
+            riccati,
             seconds: 0.0,
             notes: Vec::new(),
         },
@@ -112,7 +115,12 @@ fn efficient(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResul
 
 /// The result of an efficient H∞ synthesis, with notes on the search and on every level
 /// stepped around (§7.3).
-fn hinf_result(design: &Design, levels: &HinfLevels, controller: Controller) -> SynthesisResult {
+fn hinf_result(
+    design: &Design,
+    levels: &HinfLevels,
+    controller: Controller,
+    riccati: Vec<RiccatiSummary>,
+) -> SynthesisResult {
     let gamma = levels.gamma;
     let mut notes = Vec::new();
     if let Some(opt) = levels.optimum.filter(|_| design.gamma.is_none()) {
@@ -146,6 +154,7 @@ fn hinf_result(design: &Design, levels: &HinfLevels, controller: Controller) -> 
                 .collect(),
         }),
         controller,
+        riccati,
         seconds: 0.0,
         notes,
     }
@@ -187,6 +196,7 @@ fn brute_force_h2(design: &Design, p: &GeneralizedPlant, dims: &AugmentedDims) -
         h2: Some(H2Summary { zero_preview, infinite_preview: None, gamma_imp_percent: None }),
         hinf: None,
         controller,
+        riccati: Vec::new(),
         seconds: 0.0,
         notes: vec![
             "h2.infinite_preview and h2.gamma_imp_percent are null: they come from the low-order analysis of thesis §4.5 (eqs. 4.48, 4.49), which \"method\": \"brute-force\" does not run".to_string(),
@@ -227,6 +237,7 @@ fn brute_force_hinf(design: &Design, p: &GeneralizedPlant, dims: &AugmentedDims)
         h2: None,
         hinf: Some(HinfSummary { gamma, gamma_low: None, point_set_failures: Vec::new() }),
         controller,
+        riccati: Vec::new(),
         seconds: 0.0,
         notes,
     })

@@ -9,7 +9,7 @@
 use crate::error::{Assumption, Error, Result};
 use crate::linalg::{Matrix, spectral_radius, transpose, zeros};
 use crate::preview::PlantPartitions;
-use crate::riccati::{Dare, solve_stein};
+use crate::riccati::{Dare, SolutionReport, solve_stein};
 
 /// The plant-sized estimator of Lemma 4.8.
 #[derive(Debug, Clone)]
@@ -20,6 +20,8 @@ pub struct Estimator {
     pub s_bar_g: Matrix,
     /// L2g = −(Ag Yg C2g' + B1gw D21gw') S̄g⁻¹ (ng × q).
     pub l2g: Matrix,
+    /// The DARE solution's diagnostics and condition estimate (`None` without y).
+    pub report: Option<SolutionReport>,
 }
 
 impl Estimator {
@@ -39,7 +41,7 @@ impl Estimator {
                 });
             }
             let yg = solve_stein(&transpose(&p.ag), &bbt, "open-loop covariance of w (feedforward, §4.4)")?.x;
-            return Ok(Estimator { yg, s_bar_g: zeros(0, 0), l2g: zeros(ng, 0) });
+            return Ok(Estimator { yg, s_bar_g: zeros(0, 0), l2g: zeros(ng, 0), report: None });
         }
         let d21t = transpose(&p.d21gw);
         let (at, ct) = (transpose(&p.ag), transpose(&p.c2g));
@@ -49,6 +51,7 @@ impl Estimator {
         let sol = dare.solve(
             "H2 estimation DARE (4.38) of the plant G (it needs (A4g) (Ag, C2g) detectable and (A6g) no zeros from w to y on the unit circle)",
         )?;
-        Ok(Estimator { yg: sol.x, s_bar_g: sol.r_bar, l2g: -transpose(&sol.gain) })
+        let report = Some(dare.report("H2 estimation DARE (4.38)", &sol));
+        Ok(Estimator { yg: sol.x, s_bar_g: sol.r_bar, l2g: -transpose(&sol.gain), report })
     }
 }

@@ -8,7 +8,7 @@ use super::trace;
 use crate::error::Result;
 use crate::linalg::{Lu, Matrix, hstack, transpose, zeros};
 use crate::preview::PlantPartitions;
-use crate::riccati::Dare;
+use crate::riccati::{Dare, SolutionReport};
 
 /// The plant-sized part of the full-information solution, independent of N and Wr
 /// (Lemma 4.1 and Remark 4.6).
@@ -30,6 +30,8 @@ pub struct ControlRiccati {
     pub f0w: Matrix,
     /// R̄⁻¹B2g' (m × ng), the factor shared by every shift-register gain.
     pub r_bar_inv_b2gt: Matrix,
+    /// The solution's diagnostics and condition estimate.
+    pub report: SolutionReport,
 }
 
 impl ControlRiccati {
@@ -42,6 +44,7 @@ impl ControlRiccati {
         let sol = dare.solve(
             "H2 control DARE (4.8) of the plant G (it needs (A1g) (Ag, B2g) stabilisable and (A3g) no zeros from u to z on the unit circle)",
         )?;
+        let report = dare.report("H2 control DARE (4.8)", &sol);
         let r_bar_lu = Lu::new(&sol.r_bar, "R̄ = D12'D12 + B2g'XggB2g (4.10)")?;
         let f2g = -sol.gain;
         let acg = sol.closed_loop;
@@ -52,7 +55,7 @@ impl ControlRiccati {
         let f2p0 = -r_bar_lu.solve(&(&b2gt * &xgg * &p.b1gr + transpose(&p.d12) * &p.d11gr));
         let f0w = -r_bar_lu.solve(&(&b2gt * &xgg * &p.b1gw + transpose(&p.d12) * &p.d11gw));
         let r_bar_inv_b2gt = r_bar_lu.solve(&b2gt);
-        Ok(ControlRiccati { xgg, r_bar: sol.r_bar, f2g, acg, s, f2p0, f0w, r_bar_inv_b2gt })
+        Ok(ControlRiccati { xgg, r_bar: sol.r_bar, f2g, acg, s, f2p0, f0w, r_bar_inv_b2gt, report })
     }
 
     /// γ²wc = Tr{(D11gw + D12F0w)'(D11gw + D12F0w) + (B1gw + B2gF0w)'Xgg(B1gw + B2gF0w)}:

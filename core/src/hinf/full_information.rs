@@ -17,7 +17,7 @@ use crate::linalg::convert::{from_nalgebra, to_dmatrix};
 use crate::linalg::{Lu, Matrix, hstack, spectral_radius, sub, symmetric_eigenvalues, symmetrize, transpose};
 use crate::preview::{PlantPartitions, PreviewProblem};
 use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, FullInformationGain, GeneralizedPlant, check_assumptions};
-use crate::riccati::{Dare, DareSolution};
+use crate::riccati::{Dare, DareSolution, SolutionReport};
 
 /// Why the efficient full-information test rejects a level γ.
 #[derive(Debug, Clone, PartialEq)]
@@ -229,6 +229,16 @@ fn xgg(x_reduced: &Matrix, beta_g: &Matrix, psi_gg: &Matrix, ng: usize) -> Matri
     x
 }
 
+/// The name of the reduced DARE in errors and reports.
+const REDUCED_DARE: &str = "reduced H∞ full-information DARE (6.59)";
+
+/// The reduced DARE's diagnostics and condition estimate for the existence `e` found
+/// with the recursion `rec` (on its unscaled data; [`solve`] maps the solution back to
+/// them).
+pub fn reduced_report(data: &PreviewData, rec: &Recursion, e: &Existence) -> SolutionReport {
+    rec.final_dare(&data.wr).dare().report(REDUCED_DARE, &e.reduced)
+}
+
 /// The stabilising solution of the reduced DARE; a singular R (a point-set failure) is
 /// told apart from a DARE without stabilising solution.
 ///
@@ -245,12 +255,8 @@ fn solve(d: &DareData) -> std::result::Result<DareSolution, Failure> {
     let s = Matrix::from_fn(k, k, |i, j| if i == j { scale[i] } else { 0.0 });
     let s_inv = Matrix::from_fn(k, k, |i, j| if i == j { scale[i].recip() } else { 0.0 });
     let (b, r, l) = (&d.b * &s, &s * &d.r * &s, &s * &d.l);
-    match (Dare { a: &d.a, b: &b, q: &d.q, r: &r, l: &l }).solve("reduced H∞ full-information DARE (6.59)") {
-        Ok(sol) => {
-            let mut r_bar = &s_inv * &sol.r_bar * &s_inv;
-            symmetrize(&mut r_bar);
-            Ok(DareSolution { r_bar, l_bar: &s_inv * &sol.l_bar, gain: &s * &sol.gain, ..sol })
-        }
+    match (Dare { a: &d.a, b: &b, q: &d.q, r: &r, l: &l }).solve(REDUCED_DARE) {
+        Ok(sol) => Ok(sol.with_inputs_unscaled(&s, &s_inv)),
         Err(Error::Riccati { failure, .. }) => Err(Failure::Riccati(failure)),
         Err(other) => Err(Failure::Singular { detail: other.to_string() }),
     }

@@ -14,7 +14,7 @@
 //! that passed every check of Lemma 6.9.
 
 use super::bounds::{GammaLow, gamma_low};
-use super::full_information::{Existence, Failure, PreviewData, existence, gain};
+use super::full_information::{Existence, Failure, PreviewData, existence, gain, reduced_report};
 use super::output_feedback::{
     OutputFeedbackExistence, check_output_feedback_assumptions, low_order_controller, output_feedback_existence,
 };
@@ -23,6 +23,7 @@ use crate::error::{Error, Result};
 use crate::lti::StateSpace;
 use crate::preview::PreviewProblem;
 use crate::regulator::{FullInformationGain, decided_trial, validate_gamma};
+use crate::riccati::SolutionReport;
 
 /// The search stops when (γ_feasible − γ_infeasible) ≤ this × γ_feasible (0.01 %).
 pub const GAMMA_RELATIVE_TOLERANCE: f64 = 1e-4;
@@ -47,6 +48,8 @@ pub struct FullInformationDesign {
     pub gain: FullInformationGain,
     /// Levels stepped around before this one was reached.
     pub stepped_around: Vec<PointSetFailure>,
+    /// The reduced DARE (6.59) at this level: diagnostics and condition estimate.
+    pub riccati: Vec<SolutionReport>,
 }
 
 /// The optimal full-information design.
@@ -221,7 +224,8 @@ fn full_information_design(
     log: &Log,
 ) -> Result<FullInformationDesign> {
     let gain = gain(data, &rec, &e)?;
-    Ok(FullInformationDesign { gamma, existence: e, gain, stepped_around: log.stepped_around.clone() })
+    let riccati = vec![reduced_report(data, &rec, &e)];
+    Ok(FullInformationDesign { gamma, existence: e, gain, stepped_around: log.stepped_around.clone(), riccati })
 }
 
 /// The H∞ full-information preview controller at level `gamma` (Algorithm 6.1). When
@@ -262,6 +266,9 @@ pub struct OutputFeedbackDesign {
     pub controller: StateSpace,
     /// Levels stepped around before this one was reached.
     pub stepped_around: Vec<PointSetFailure>,
+    /// The reduced DARE (6.59) and the estimation DARE (6.76) at this level:
+    /// diagnostics and condition estimates.
+    pub riccati: Vec<SolutionReport>,
 }
 
 /// The optimal output-feedback design.
@@ -309,7 +316,8 @@ fn output_feedback_design(
     log: &Log,
 ) -> Result<OutputFeedbackDesign> {
     let controller = low_order_controller(problem, data, &rec, &e)?;
-    Ok(OutputFeedbackDesign { gamma, existence: e, controller, stepped_around: log.stepped_around.clone() })
+    let riccati = vec![reduced_report(data, &rec, &e.full_information), e.estimation.report()];
+    Ok(OutputFeedbackDesign { gamma, existence: e, controller, stepped_around: log.stepped_around.clone(), riccati })
 }
 
 /// The checked data of an output-feedback problem ((A1)–(A6)).

@@ -24,14 +24,14 @@
 //! that act on x_p are fed by the measured r(k−N) … r(k−1) instead (6.79).
 
 use super::full_information::{Existence, Failure, PreviewData, existence, l_bar};
-use super::reduction::Recursion;
+use super::reduction::{DareData, Recursion};
 use crate::error::{Assumption, Error, Result};
 use crate::linalg::balance::{congruence_down, congruence_up};
 use crate::linalg::{Lu, Matrix, block, eye, hstack, spectral_radius, sub, symmetric_eigenvalues, vstack, zeros};
 use crate::lti::StateSpace;
 use crate::preview::PreviewProblem;
 use crate::regulator::check_assumptions;
-use crate::riccati::Dare;
+use crate::riccati::{DareSolution, SolutionReport};
 use faer::Scale;
 
 /// Relative tolerance of Yg ≥ 0: the smallest eigenvalue may be this × (max|Yg| +
@@ -39,11 +39,25 @@ use faer::Scale;
 /// reconstructed from y, passes).
 const NONNEGATIVITY_TOLERANCE: f64 = 1e-9;
 
+/// The name of the estimation DARE in errors and reports.
+const ESTIMATION_DARE: &str = "H∞ estimation DARE (6.76)";
+
 /// The solution of the estimation DARE (6.76) at a level γ.
 #[derive(Debug, Clone)]
 pub struct Estimation {
     /// The stabilising, feasible, non-negative Yg (ng×ng), in G's own coordinates.
     pub yg: Matrix,
+    /// The equation (on G's balanced partitions) and its solution there, for
+    /// [`Estimation::report`].
+    equation: DareData,
+    solution: DareSolution,
+}
+
+impl Estimation {
+    /// The estimation DARE's diagnostics and condition estimate.
+    pub fn report(&self) -> SolutionReport {
+        self.equation.dare().report(ESTIMATION_DARE, &self.solution)
+    }
 }
 
 /// A level γ that passed Algorithm 6.2.
@@ -75,7 +89,8 @@ pub fn estimation(data: &PreviewData, gamma: f64) -> Result<std::result::Result<
     let qy = &p.b1gw * p.b1gw.transpose();
     let s = &dg * dg.transpose() - super::reduction::gamma_block(pz, q, gamma);
     let mt = &dg * p.b1gw.transpose();
-    let sol = match (Dare { a: &at, b: &ct, q: &qy, r: &s, l: &mt }).solve("H∞ estimation DARE (6.76)") {
+    let equation = DareData { a: at, b: ct, q: qy, r: s, l: mt };
+    let sol = match equation.dare().solve(ESTIMATION_DARE) {
         Ok(sol) => sol,
         Err(Error::Riccati { failure, .. }) => return Ok(Err(Failure::FilterRiccati(failure))),
         Err(other) => {
@@ -84,7 +99,7 @@ pub fn estimation(data: &PreviewData, gamma: f64) -> Result<std::result::Result<
     };
     let ev = symmetric_eigenvalues(&sol.x)?;
     let min = ev.first().copied().unwrap_or(0.0);
-    if min < -NONNEGATIVITY_TOLERANCE * (crate::linalg::max_abs(&sol.x) + crate::linalg::max_abs(&qy)) {
+    if min < -NONNEGATIVITY_TOLERANCE * (crate::linalg::max_abs(&sol.x) + crate::linalg::max_abs(&equation.q)) {
         return Ok(Err(Failure::FilterNotNonnegative { min_eigenvalue: min }));
     }
     let nabla = match sol.nabla(pz) {
@@ -98,7 +113,7 @@ pub fn estimation(data: &PreviewData, gamma: f64) -> Result<std::result::Result<
         return Ok(Err(Failure::FilterNotFeasible { max_eigenvalue: max }));
     }
     // A covariance of x̃_g = D⁻¹x_g: Yg = D·Ỹg·D.
-    Ok(Ok(Estimation { yg: congruence_up(&sol.x, &data.scaling) }))
+    Ok(Ok(Estimation { yg: congruence_up(&sol.x, &data.scaling), equation, solution: sol }))
 }
 
 /// Algorithm 6.2 at the recursion's γ: the full-information test (Lemma 6.9), Yg

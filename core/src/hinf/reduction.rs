@@ -36,6 +36,7 @@ use crate::linalg::convert::{from_nalgebra, to_dmatrix};
 use crate::linalg::householder::{apply_q, qr_in_place};
 use crate::linalg::{Matrix, block, block_diag, eye, hstack, sub, transpose, zeros};
 use crate::preview::PlantPartitions;
+use crate::riccati::Dare;
 use faer::Scale;
 use nalgebra::{DMatrix, DMatrixView};
 
@@ -488,6 +489,13 @@ pub struct DareData {
     pub q: Matrix,
     pub r: Matrix,
     pub l: Matrix,
+}
+
+impl DareData {
+    /// The equation these data define.
+    pub fn dare(&self) -> Dare<'_> {
+        Dare { a: &self.a, b: &self.b, q: &self.q, r: &self.r, l: &self.l }
+    }
 }
 
 /// The plant of the preview problem for N = 0 (no shift register; r reaches G through

@@ -66,6 +66,8 @@ pub struct DareSolution {
     /// Ac(A, B, R, L; X) = A − B R̄⁻¹ L̄.
     pub closed_loop: Matrix,
     pub diagnostics: Diagnostics,
+    /// The state scaling the solver balanced the equation with.
+    pub(super) scaling: StateScaling,
 }
 
 /// Relative residual above which a solution is rejected.
@@ -86,6 +88,15 @@ const REGULARISATION_SHIFTS: [f64; 2] = [1e-8, 1e-4];
 const SIGN_TOLERANCE: f64 = 1e-10;
 
 impl DareSolution {
+    /// The solution of the equation whose inputs were scaled, v = S·ṽ (data `B·S`,
+    /// `S·R·S`, `S·L`), as one of the equation in v: X and the closed loop do not change,
+    /// `R̄ = S⁻¹R̃̄S⁻¹`, `L̄ = S⁻¹L̃̄`, gain `S·K̃`.
+    pub fn with_inputs_unscaled(self, s: &Matrix, s_inv: &Matrix) -> DareSolution {
+        let mut r_bar = s_inv * &self.r_bar * s_inv;
+        symmetrize(&mut r_bar);
+        DareSolution { r_bar, l_bar: s_inv * &self.l_bar, gain: s * &self.gain, ..self }
+    }
+
     /// The H∞ feasibility quantity ∇ = R̄₁ − R̄₂'R̄₃⁻¹R̄₂ of eq. (6.4), where R̄ is
     /// partitioned after its first `l` rows and columns (the disturbance channels).
     pub fn nabla(&self, l: usize) -> Result<Matrix> {
@@ -538,6 +549,7 @@ impl<'a> Balanced<'a> {
             gain: ev.gain,
             closed_loop: ev.closed_loop,
             diagnostics,
+            scaling: self.scaling.clone(),
         })
     }
 }

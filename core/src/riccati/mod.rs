@@ -31,6 +31,7 @@ mod stein;
 #[cfg(test)]
 mod tests;
 
+pub use condition::SolutionReport;
 pub use dare::{Dare, DareMethod, DareSolution, Diagnostics, ensure_nonnegative};
 pub use filtering::{FilteringDare, FilteringSolution};
 pub use lyapunov::solve_lyapunov;

@@ -99,6 +99,16 @@ impl StateScaling {
         (a_s, b_s, q_s, l_s)
     }
 
+    /// `D⁻¹ M D`: a map of the state (a closed loop) in the scaled coordinates.
+    pub(super) fn scale_state_map(&self, m: &Matrix) -> Matrix {
+        Matrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] * self.d(j) / self.d(i))
+    }
+
+    /// `M D`: a matrix reading the state (a gain) in the scaled coordinates.
+    pub(super) fn scale_reading(&self, m: &Matrix) -> Matrix {
+        Matrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] * self.d(j))
+    }
+
     /// `X̃ = D X D`, the inverse of [`StateScaling::unscale_solution`].
     pub(super) fn scale_solution(&self, x: &Matrix) -> Matrix {
         let n = x.nrows();
