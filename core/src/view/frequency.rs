@@ -1,25 +1,18 @@
 //! The closed loop's frequency response through the structure of K̄: the delay line is
 //! z^−k exactly (never a state) and the FIR taps are summed by Horner's rule, so one
-//! frequency costs O(N·lr·h) for the taps and a solve of the loop's IIR order (G's
-//! order plus K̄'s, ng + nk), never anything of order N.
-
-use faer::linalg::solvers::Solve;
+//! frequency costs O(N·lr·h) for the taps and a Hessenberg solve of the loop's minimal
+//! realisation (at most G's order plus K̄'s IIR order, ng + nk), never anything of
+//! order N.
 
 use super::closed_loop::plant;
 use crate::design::Design;
 use crate::error::{Error, Result};
 use crate::h2::PreviewController;
-use crate::linalg::{Matrix, c64, eye, hstack, sub, vstack, zeros};
+use crate::linalg::{c64, eye, hstack, sub, vstack, zeros};
 use crate::lti::{StateSpace, lft};
-
-type CMat = faer::Mat<c64>;
 
 /// The staircase tolerance of the loop's minimal realisation (relative to ‖[A B]‖_F).
 const MINIMAL_TOLERANCE: f64 = 1e-10;
-
-fn complex(m: &Matrix) -> CMat {
-    CMat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
-}
 
 /// The FIR taps of K̄ laid out for Horner's rule: tap j's (h × lr) block, column-major,
 /// one after the other.
@@ -91,35 +84,27 @@ fn loop_realisation(design: &Design, k: &PreviewController) -> Result<StateSpace
 
 /// The closed-loop responses from the first previewed channel r₁(k) (as the controller
 /// receives it) to the first regulated output e and to the first control u, at the
-/// frequencies `omega` (rad/s): with d = z^−N and V(z) the taps' response,
-/// `T = C_L (zI − A_L)⁻¹ b(z) + d_L(z)` on the [`loop_realisation`], whose input column is
-/// `b(z) = B_old·d + B_new + B_v·V(z)` (likewise `d_L(z)`).
+/// frequencies `omega` (rad/s): with d = z^−N and V(z) the taps' response, the
+/// [`loop_realisation`]'s response `T_L(z)` (the LTI toolkit's Hessenberg evaluation,
+/// O(n²) per frequency) on the input weights of r₁,
+/// `T = T_L,old·d + T_L,new + T_L,v·V(z)[:, 0]`.
 pub fn frequency_response(design: &Design, k: &PreviewController, omega: &[f64]) -> Result<Vec<(c64, c64)>> {
     let (nz, lr, n) = (design.channels().z, k.previewed, k.preview);
     let h = k.fir.nrows();
     let cl = loop_realisation(design, k)?;
-    let order = cl.order();
     let taps = Taps::new(k);
-    let a = complex(&cl.a);
     omega
         .iter()
-        .map(|&w| {
+        .zip(cl.frequency_response(omega)?)
+        .map(|(&w, t)| {
             let z = cl.frequency_point(w);
             let delay = z.powi(-(n as i32));
             let v = taps.at(c64::new(1.0, 0.0) / z);
-            // Column r₁ of [B; D] with the window: B_old·d + B_new + B_v·V(z)[:, 0].
-            let bd = |row: usize, col: usize| if row < order { cl.b[(row, col)] } else { cl.d[(row - order, col)] };
-            let column = |row: usize| -> c64 {
-                let fir: c64 = (0..h).map(|i| v[i] * bd(row, 2 * lr + i)).sum();
-                delay * bd(row, 0) + bd(row, lr) + fir
+            let of_r1 = |row: usize| -> c64 {
+                let fir: c64 = (0..h).map(|i| v[i] * t[(row, 2 * lr + i)]).sum();
+                delay * t[(row, 0)] + t[(row, lr)] + fir
             };
-            let pencil = CMat::from_fn(order, order, |i, j| if i == j { z } else { c64::new(0.0, 0.0) }) - &a;
-            let rhs = CMat::from_fn(order, 1, |i, _| column(i));
-            let x = pencil.partial_piv_lu().solve(&rhs);
-            let output = |row: usize| -> c64 {
-                (0..order).map(|j| x[(j, 0)] * cl.c[(row, j)]).sum::<c64>() + column(order + row)
-            };
-            let (e, u) = (output(0), output(nz));
+            let (e, u) = (of_r1(0), of_r1(nz));
             if e.re.is_finite() && e.im.is_finite() && u.re.is_finite() && u.im.is_finite() {
                 Ok((e, u))
             } else {
