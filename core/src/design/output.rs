@@ -128,7 +128,7 @@ impl From<&SolutionReport> for RiccatiSummary {
             .to_string(),
             relative_residual: r.diagnostics.relative_residual,
             closed_loop_spectral_radius: r.diagnostics.spectral_radius,
-            condition_estimate: r.condition_estimate,
+            condition_estimate: r.condition_estimate(),
         }
     }
 }

@@ -53,16 +53,28 @@ impl Dare<'_> {
 }
 
 /// One solved equation as a synthesis reports it: which equation, its order, the
-/// solver's [`Diagnostics`] and the condition estimate κ ([`Dare::condition_estimate`]).
-#[derive(Debug, Clone, PartialEq)]
+/// solver's [`Diagnostics`], and (on request, [`SolutionReport::condition_estimate`]) κ.
+/// It keeps a copy of the equation and its solution, O(n²), so that the estimate's
+/// Stein solve is paid only by a caller that prints it, not by every synthesis.
+#[derive(Debug, Clone)]
 pub struct SolutionReport {
     pub equation: String,
     pub order: usize,
     pub diagnostics: Diagnostics,
-    /// `None` when X = 0 (no relative change is defined) or when the estimate's Stein
-    /// equation cannot be solved accurately (a closed-loop eigenvalue next to the unit
-    /// circle, where κ is very large).
-    pub condition_estimate: Option<f64>,
+    data: [Matrix; 5],
+    solution: DareSolution,
+}
+
+impl SolutionReport {
+    /// [`Dare::condition_estimate`] of the solution; `None` when X = 0 (no relative
+    /// change is defined) or when the estimate's Stein equation cannot be solved
+    /// accurately (a closed-loop eigenvalue next to the unit circle, where κ is very
+    /// large).
+    pub fn condition_estimate(&self) -> Option<f64> {
+        let [a, b, q, r, l] = &self.data;
+        let dare = Dare { a, b, q, r, l };
+        dare.condition_estimate(&self.solution).ok().filter(|k| k.is_finite())
+    }
 }
 
 impl Dare<'_> {
@@ -72,7 +84,8 @@ impl Dare<'_> {
             equation: equation.to_string(),
             order: self.a.nrows(),
             diagnostics: solution.diagnostics,
-            condition_estimate: self.condition_estimate(solution).ok().filter(|k| k.is_finite()),
+            data: [self.a.clone(), self.b.clone(), self.q.clone(), self.r.clone(), self.l.clone()],
+            solution: solution.clone(),
         }
     }
 }
