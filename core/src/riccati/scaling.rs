@@ -91,12 +91,8 @@ impl StateScaling {
         q: &Matrix,
         l: &Matrix,
     ) -> (Matrix, Matrix, Matrix, Matrix) {
-        let n = a.nrows();
-        let a_s = Matrix::from_fn(n, n, |i, j| a[(i, j)] * self.d(j) / self.d(i));
-        let b_s = Matrix::from_fn(n, b.ncols(), |i, j| b[(i, j)] / self.d(i));
-        let q_s = Matrix::from_fn(n, n, |i, j| q[(i, j)] * self.d(i) * self.d(j));
-        let l_s = Matrix::from_fn(l.nrows(), n, |i, j| l[(i, j)] * self.d(j));
-        (a_s, b_s, q_s, l_s)
+        let b_s = Matrix::from_fn(b.nrows(), b.ncols(), |i, j| b[(i, j)] / self.d(i));
+        (self.scale_state_map(a), b_s, self.scale_solution(q), self.scale_reading(l))
     }
 
     /// `D⁻¹ M D`: a map of the state (a closed loop) in the scaled coordinates.
