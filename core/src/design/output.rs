@@ -111,8 +111,9 @@ pub struct RiccatiSummary {
     /// ρ(A − B R̄⁻¹L̄), below 1 for the stabilising solution.
     pub closed_loop_spectral_radius: f64,
     /// κ with ‖δX‖/‖X‖ ≤ κ·ε for relative data perturbations ε (first order), in the
-    /// plant's own coordinates; `None` when X = 0 (no relative change is defined) or when
-    /// it cannot be estimated (a closed-loop eigenvalue next to the unit circle, κ huge).
+    /// state coordinates the solver balanced the equation in; `None` when X = 0 (no
+    /// relative change is defined) or when it cannot be estimated (a closed-loop
+    /// eigenvalue next to the unit circle, κ huge).
     pub condition_estimate: Option<f64>,
 }
 
