@@ -169,6 +169,7 @@ pub fn ensure_nonnegative(x: &Matrix, equation: &str) -> Result<()> {
 }
 
 /// `(R̄, L̄, gain, Ac, D(X) − X, relative residual)` of a candidate X.
+#[derive(Clone)]
 struct Evaluation {
     r_bar: Matrix,
     l_bar: Matrix,
@@ -348,29 +349,39 @@ impl<'a> Dare<'a> {
     }
 }
 
+/// The best Newton iterate, the steps taken to it, and the equation evaluated there (or
+/// why the starting point could not be evaluated).
+struct Refined {
+    x: Matrix,
+    steps: usize,
+    evaluation: Result<Evaluation, RiccatiFailure>,
+}
+
 /// Newton (Kleinman–Hewer) steps `Ac'ΔAc − Δ + (D(X) − X) = 0` on `dare` from `x`, kept
 /// while the residual falls by half or more (the Stein equation of a step is solvable
-/// only while Ac is stable; stability of the result is checked afterwards); the best
-/// iterate and the steps taken to it.
-fn newton(dare: &Dare<'_>, mut x: Matrix) -> (Matrix, usize) {
-    let mut best: Option<(Matrix, f64, usize)> = None;
-    for step in 0..=MAX_NEWTON_STEPS {
-        let Ok(ev) = dare.evaluate(&x) else { break };
-        if best.as_ref().is_some_and(|(_, r, _)| ev.relative_residual >= 0.5 * r) {
-            break;
-        }
-        best = Some((x.clone(), ev.relative_residual, step));
+/// only while Ac is stable; stability of the result is checked afterwards).
+fn newton(dare: &Dare<'_>, x: Matrix) -> Refined {
+    let evaluation = match dare.evaluate(&x) {
+        Ok(ev) => ev,
+        Err(failure) => return Refined { x, steps: 0, evaluation: Err(failure) },
+    };
+    let mut best = (x, evaluation, 0);
+    for step in 1..=MAX_NEWTON_STEPS {
+        let (x, ev, _) = &best;
         if ev.relative_residual < 1e-15 {
             break;
         }
         let Ok(delta) = solve_stein(&ev.closed_loop, &ev.residual, "Newton step") else { break };
-        x += delta.x;
-        symmetrize(&mut x);
+        let mut next = x + delta.x;
+        symmetrize(&mut next);
+        let Ok(next_ev) = dare.evaluate(&next) else { break };
+        if next_ev.relative_residual >= 0.5 * ev.relative_residual {
+            break;
+        }
+        best = (next, next_ev, step);
     }
-    match best {
-        Some((x, _, steps)) => (x, steps),
-        None => (x, 0),
-    }
+    let (x, evaluation, steps) = best;
+    Refined { x, steps, evaluation: Ok(evaluation) }
 }
 
 /// Picks the failure that best explains why no solution came back: a breakdown (the
@@ -389,6 +400,25 @@ fn most_telling(failures: Vec<RiccatiFailure>) -> RiccatiFailure {
         .rev()
         .min_by_key(rank)
         .unwrap_or(RiccatiFailure::Breakdown { detail: "no solver applies".into() })
+}
+
+/// A refined solution in the caller's coordinates, with the equation evaluated there and
+/// in balanced coordinates.
+struct InBoth {
+    balanced: Result<Evaluation, RiccatiFailure>,
+    x: Matrix,
+    original: Result<Evaluation, RiccatiFailure>,
+    refinement_steps: usize,
+}
+
+impl InBoth {
+    /// The larger of the two relative residuals (infinite if either evaluation failed).
+    fn worst(&self) -> f64 {
+        match (&self.balanced, &self.original) {
+            (Ok(b), Ok(o)) => b.relative_residual.max(o.relative_residual),
+            _ => f64::INFINITY,
+        }
+    }
 }
 
 /// The DARE in balanced coordinates, with the caller's data kept for the final checks.
@@ -470,37 +500,33 @@ impl<'a> Balanced<'a> {
         self.schur().and_then(|x| self.refine_and_check(x, 0, DareMethod::Schur))
     }
 
-    /// Newton refinement ([`newton`]) of `x` in balanced coordinates.
-    fn refine(&self, x: Matrix) -> (Matrix, usize) {
-        newton(&self.dare(), x)
-    }
-
     /// Newton refinement of the balanced `x̃` on the caller's own equation, when its
     /// residual there is above [`POLISH_ABOVE`]; kept only if the larger of the two
     /// residuals (balanced and the caller's) falls. The balanced residual is normwise
     /// in the scaled coordinates, so the small entries of X that a wide scaling stretches
     /// can keep relative errors that the caller's residual shows (3e-10 for an H2
     /// estimation DARE of order 13 with scaling range 2²⁴), and that formulas built on X
-    /// carry on.
-    fn polish(&self, x_balanced: Matrix) -> (Matrix, usize) {
-        let x = self.scaling.unscale_solution(&x_balanced);
-        let worst = |x_balanced: &Matrix, x: &Matrix| -> f64 {
-            match (self.dare().evaluate(x_balanced), self.original.evaluate(x)) {
-                (Ok(b), Ok(o)) => b.relative_residual.max(o.relative_residual),
-                _ => f64::INFINITY,
-            }
-        };
-        let before = match self.original.evaluate(&x) {
-            Ok(ev) if ev.relative_residual > POLISH_ABOVE && self.scaling.range() > 1.0 => worst(&x_balanced, &x),
-            _ => return (x_balanced, 0),
-        };
-        let (polished, steps) = newton(&self.original, x);
-        let polished_balanced = self.scaling.scale_solution(&polished);
-        if steps > 0 && worst(&polished_balanced, &polished) < before {
-            (polished_balanced, steps)
-        } else {
-            (x_balanced, 0)
+    /// carry on. Without scaling the two equations are the same and nothing is evaluated
+    /// twice.
+    fn polish(&self, balanced: Refined) -> InBoth {
+        let x = self.scaling.unscale_solution(&balanced.x);
+        let unscaled = self.scaling.range() == 1.0;
+        let original = if unscaled { balanced.evaluation.clone() } else { self.original.evaluate(&x) };
+        let start = InBoth { balanced: balanced.evaluation, x, original, refinement_steps: balanced.steps };
+        if unscaled || !start.original.as_ref().is_ok_and(|ev| ev.relative_residual > POLISH_ABOVE) {
+            return start;
         }
+        let polished = newton(&self.original, start.x.clone());
+        if polished.steps == 0 {
+            return start;
+        }
+        let candidate = InBoth {
+            balanced: self.dare().evaluate(&self.scaling.scale_solution(&polished.x)),
+            x: polished.x,
+            original: polished.evaluation,
+            refinement_steps: start.refinement_steps + polished.steps,
+        };
+        if candidate.worst() < start.worst() { candidate } else { start }
     }
 
     /// Refines `x` and checks it in the caller's coordinates.
@@ -510,22 +536,20 @@ impl<'a> Balanced<'a> {
         iterations: usize,
         method: DareMethod,
     ) -> Result<DareSolution, RiccatiFailure> {
-        let (x_balanced, balanced_steps) = self.refine(x);
-        let (x_balanced, polish_steps) = self.polish(x_balanced);
-        let refinement_steps = balanced_steps + polish_steps;
-        let balanced = self.dare().evaluate(&x_balanced)?;
+        let refined = self.polish(newton(&self.dare(), x));
+        let balanced = refined.balanced?;
         let balanced_residual = balanced.relative_residual;
         // The balanced closed loop D⁻¹AcD is similar to Ac and its eigenvalues are the
         // accurately computable ones.
         let rho =
             spectral_radius(&balanced.closed_loop).map_err(|e| RiccatiFailure::Breakdown { detail: e.to_string() })?;
-        let x = self.scaling.unscale_solution(&x_balanced);
+        let x = refined.x;
         if !is_finite(&x) {
             return Err(RiccatiFailure::BadScaling {
                 detail: "the solution is not representable in double precision".into(),
             });
         }
-        let ev = self.original.evaluate(&x)?;
+        let ev = refined.original?;
         if !(rho < STABILITY_MARGIN) {
             return Err(RiccatiFailure::NotStabilising { spectral_radius: rho });
         }
@@ -538,7 +562,7 @@ impl<'a> Balanced<'a> {
             balanced_residual,
             spectral_radius: rho,
             iterations,
-            refinement_steps,
+            refinement_steps: refined.refinement_steps,
             method,
             scaling_range: self.scaling.range(),
         };
