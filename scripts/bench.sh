@@ -24,10 +24,10 @@ echo
 
 echo "## Native (cargo bench, release)"
 echo
-cargo bench -p preview-core --bench synthesis --no-run >&2
+cargo bench -p preview-core --features bench --bench synthesis --no-run >&2
 load "start of the native run"
 echo
-cargo bench -p preview-core --bench synthesis -- "$@"
+cargo bench -p preview-core --features bench --bench synthesis -- "$@"
 load "end of the native run"
 echo
 

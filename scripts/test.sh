@@ -5,7 +5,8 @@
 #   1. scripts/setup.sh             installs what a fresh machine lacks
 #   2. cargo fmt --check            the code is formatted as rustfmt.toml says
 #   3. cargo clippy                 no lint warnings (-D warnings), tests and benches included
-#   4. cargo test --workspace       native unit and integration tests (charts via SVG)
+#   4. cargo test --workspace       native unit and integration tests (charts via SVG),
+#      --all-features               the benchmarks' own included
 #   5. wasm-pack test --node wasm   the bindings compiled to WebAssembly, run in Node.js
 #   6. wasm-pack build (dev)        the page's WebAssembly, into www/pkg/
 #   7. node --test tests/browser    the page in headless Chromium, served on loopback
@@ -64,7 +65,7 @@ check_format() {
 }
 check_lints() {
   require cargo clippy
-  cargo clippy --workspace --all-targets -- -D warnings
+  cargo clippy --workspace --all-targets --all-features -- -D warnings
 }
 
 stage "import circles" python3 scripts/check-imports.py
@@ -72,7 +73,7 @@ stage "links" python3 scripts/check-links.py
 stage setup bash scripts/setup.sh
 stage "cargo fmt --check" check_format
 stage "cargo clippy" check_lints
-stage "cargo test" cargo test --workspace
+stage "cargo test" cargo test --workspace --all-features
 stage "wasm-pack test --node" wasm-pack test --node wasm
 stage "wasm-pack build --dev" wasm-pack build wasm --dev --target web --out-dir ../www/pkg
 stage "browser tests" browser_tests

@@ -3,7 +3,7 @@
 //! the fitted growth exponents and the H2 controller's step time. The measurements live
 //! in `preview_core::benchmark`, shared with the WebAssembly run (`wasm/bench/run.mjs`).
 //!
-//! `cargo bench -p preview-core --bench synthesis -- [--quick] [--sizes 10,100,1000]
+//! `cargo bench -p preview-core --features bench --bench synthesis -- [--quick] [--sizes 10,100,1000]
 //! [--brute-max N] [--budget SECONDS] [--only h2|hinf|rig] [--clock wall|cpu]`;
 //! `scripts/bench.sh` runs it and the wasm twin. Progress goes to stderr, the markdown
 //! tables to stdout. Run without `--bench` (as `cargo test --benches` does) it is a

@@ -21,7 +21,7 @@
 //! | [`setups`] | the problem family of §1.4 as high-level setups (tracking, integral action, uncertain preview, robust tracking, mixed sensitivity, pre-processing, smoothing) built into the generalised plant |
 //! | [`design`] | the design JSON of the `preview synth` command and its result |
 //! | [`export`] | the controller as C, Python and Octave/MATLAB code with test vectors (`preview export`) |
-//! | [`benchmark`] | synthesis-time benchmarks (efficient vs brute force against N), shared by the native bench and the wasm build |
+//! | [`benchmark`] | synthesis-time benchmarks (efficient vs brute force against N), shared by the native bench and the wasm build (feature `bench`) |
 //! | [`rig`] | the power-steering test rig of ch. 10 / App. B.2: model, PID loop, force-control and pre-processor preview designs, 1 kHz runs |
 //! | [`scenario`] | the named worked examples of `preview scenario NAME` |
 //! | [`vehicle`] | chapter 9's vehicle preview framework: trims, Σt, FI H2 preview design, gain schedule, tracker, path planning, closed-loop simulation |
@@ -29,6 +29,7 @@
 //! | [`walking`] | ZMP preview control of a walking robot: the cart-table model, the servo design, a footstep walk |
 //! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the nonlinear multibody Whipple bicycle (rigid or relaxed-tyre contact), the scenarios of Figs. 9.9–9.11 |
 
+#[cfg(feature = "bench")]
 pub mod benchmark;
 pub mod bicycle;
 pub mod design;

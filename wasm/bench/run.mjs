@@ -1,6 +1,6 @@
 // Runs the synthesis-time benchmarks compiled to WebAssembly in Node.js and prints the
 // markdown tables on stdout (progress on stderr). The same measurements as the native
-// `cargo bench -p preview-core --bench synthesis`; arguments are passed on unchanged:
+// `cargo bench -p preview-core --features bench --bench synthesis`; arguments are passed on unchanged:
 //
 //   wasm-pack build wasm --release --target nodejs --out-dir bench/pkg -- --features bench
 //   node wasm/bench/run.mjs [--quick] [--sizes 10,100,1000] [--brute-max N] [--budget S] [--only h2|hinf|rig]

@@ -1,7 +1,7 @@
 //! The synthesis-time benchmarks of `preview_core::benchmark`, compiled to WebAssembly
 //! (feature `bench`, off in the page's build) so that they can be run in Node.js by
 //! `wasm/bench/run.mjs`: the same measurements as the native
-//! `cargo bench -p preview-core --bench synthesis`, timed with `performance.now()`
+//! `cargo bench -p preview-core --features bench --bench synthesis`, timed with `performance.now()`
 //! (`--clock wall`) or Node's `process.cpuUsage()` (`--clock cpu`).
 
 use preview_core::benchmark::{Options, TimeKind, run};

@@ -1,6 +1,6 @@
 //! Synthesis-time benchmarks of the efficient preview syntheses against the brute force
 //! (thesis §1.3, Fig. 1.6 and Fig. 6.7), shared by the native bench
-//! (`cargo bench -p preview-core --bench synthesis`) and the WebAssembly build run in
+//! (`cargo bench -p preview-core --features bench --bench synthesis`) and the WebAssembly build run in
 //! Node.js (`preview-wasm` with feature `bench`, `wasm/bench/run.mjs`), so that both
 //! measure exactly the same thing. Time comes from a caller-supplied clock (seconds):
 //! `std::time::Instant` natively, `performance.now()` in JavaScript.
