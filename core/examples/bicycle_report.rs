@@ -5,8 +5,8 @@
 
 use preview_core::bicycle::coast::{Start, coast};
 use preview_core::bicycle::scenarios::{NAMES, run_with, scenario};
-use preview_core::bicycle::tyres::{Input, State, index};
 use preview_core::bicycle::{Bicycle, WhippleParameters};
+use preview_core::bicycle::{Input, State, index};
 use preview_core::vehicle::design::GainSchedule;
 use preview_core::vehicle::linearise::TrackingWeights;
 use preview_core::vehicle::tracker::YawReference;

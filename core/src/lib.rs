@@ -21,13 +21,19 @@
 //! | [`setups`] | the problem family of §1.4 as high-level setups (tracking, integral action, uncertain preview, robust tracking, mixed sensitivity, pre-processing, smoothing) built into the generalised plant |
 //! | [`design`] | the design JSON of the `preview synth` command and its result |
 //! | [`export`] | the controller as C, Python and Octave/MATLAB code with test vectors (`preview export`) |
-//! | [`benchmark`] | synthesis-time benchmarks (efficient vs brute force against N), shared by the native bench and the wasm build (feature `bench`) |
+//! | `benchmark` | synthesis-time benchmarks (efficient vs brute force against N), shared by the native bench and the wasm build (feature `bench`) |
 //! | [`rig`] | the power-steering test rig of ch. 10 / App. B.2: model, PID loop, force-control and pre-processor preview designs, 1 kHz runs |
 //! | [`scenario`] | the named worked examples of `preview scenario NAME` |
 //! | [`vehicle`] | chapter 9's vehicle preview framework: trims, Σt, FI H2 preview design, gain schedule, tracker, path planning, closed-loop simulation |
 //! | [`view`] | what the page shows, computed from a design's synthesis: step and frequency responses, poles and zeros, γ%,imp curve, the closed-loop simulator; incremental over edits |
 //! | [`walking`] | ZMP preview control of a walking robot: the cart-table model, the servo design, a footstep walk |
 //! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the nonlinear multibody Whipple bicycle (rigid or relaxed-tyre contact), the scenarios of Figs. 9.9–9.11 |
+//!
+//! Each module keeps its files private behind curated re-exports, so an item has one
+//! public path (`lti::TransferFunction`, not `lti::tf::TransferFunction`). The submodules
+//! that stay public are namespaces whose items are not re-exported, e.g.
+//! `bicycle::basu::table_1`; the one exception is [`Error`] and [`Result`], also at the
+//! crate root.
 
 #[cfg(feature = "bench")]
 pub mod benchmark;

@@ -13,7 +13,7 @@
 //! - [`basu`]: the published nonlinear benchmark state (Basu-Mandal et al. 2007, Table 1).
 //! - [`linearise`]: numerical linearisation (the benchmark's M, C1, K0, K2 recovered).
 //! - [`integrate`], [`coast`]: adaptive Dormand–Prince integration, uncontrolled coasting.
-//! - [`nonlinear`]: the simulation model — the multibody bicycle with relaxed tyres — as
+//! - `nonlinear.rs` ([`Bicycle`]): the simulation model — the multibody bicycle with relaxed tyres — as
 //!   a vehicle of the class (9.3)–(9.5).
 //! - [`scenarios`]: the closed-loop manoeuvres of Figs. 9.9–9.11.
 
@@ -24,11 +24,11 @@ pub mod jet;
 pub mod linearise;
 pub mod motion;
 pub mod multibody;
-pub mod nonlinear;
-pub mod parameters;
+mod nonlinear;
+mod parameters;
 pub mod scenarios;
-pub mod tyres;
-pub mod whipple;
+mod tyres;
+mod whipple;
 
 pub use nonlinear::{Bicycle, check_speed};
 pub use parameters::{BicycleParameters, Body, Tyre, Wheel, WhippleParameters};

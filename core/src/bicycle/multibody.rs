@@ -3,7 +3,7 @@
 //! evaluated on [`Jet`]s so that every position comes with its exact velocity and
 //! acceleration.
 //!
-//! Axes are those of [`super::parameters`] (x forward, y right, z down, the benchmark's
+//! Axes are those of [`super::BicycleParameters`] (x forward, y right, z down, the benchmark's
 //! reference configuration). The generalised coordinates are
 //!
 //!   q = [x, y, ψ, φ, θ, β_R, δ, β_F]

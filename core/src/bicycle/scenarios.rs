@@ -1,6 +1,6 @@
 //! The closed-loop bicycle manoeuvres of §9.9.4 (Figs. 9.9–9.11): a path, the time
 //! plan of §9.9.2, the gain-scheduled FI preview tracker of §9.7–§9.9.3 and the
-//! simulation model of [`super::nonlinear`], started at v_max with zero roll.
+//! simulation model of [`super::Bicycle`], started at v_max with zero roll.
 //!
 //! On the multibody bicycle with relaxed tyres and the weights of
 //! [`TrackingWeights::bicycle`], the chicane and the rising-and-falling curvature stay
@@ -80,7 +80,7 @@ pub fn scenario(name: &str) -> Result<Scenario> {
 /// The headline numbers of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
-    /// The simulation model: the multibody bicycle with relaxed tyres of [`super::nonlinear`].
+    /// The simulation model: the multibody bicycle with relaxed tyres of [`super::Bicycle`].
     pub model: &'static str,
     pub max_tracking_error_m: f64,
     pub rms_tracking_error_m: f64,

@@ -18,13 +18,14 @@ mod budget;
 mod json;
 mod output;
 mod parse;
-pub mod pipeline;
+mod pipeline;
 mod range;
 pub mod setup;
 mod synth;
 
 pub use budget::{Budget, Cost, estimate};
 pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, RiccatiSummary, SignalBlock, SynthesisResult};
+pub(crate) use pipeline::h2_information;
 pub use pipeline::{HinfLevels, Levels, Synthesis};
 pub use synth::{full_information_blocks, synthesize};
 

@@ -67,7 +67,7 @@ pub enum Levels {
 }
 
 /// The information structure of a design in the H2 synthesis' terms.
-pub fn h2_information(information: Information) -> h2::Information {
+pub(crate) fn h2_information(information: Information) -> h2::Information {
     match information {
         Information::Full => h2::Information::Full,
         Information::Output => h2::Information::Output,

@@ -11,7 +11,7 @@
 //! [ξ⁺; u] = K [ξ; y; r(k−N); r(k); v],      K = [A B; C D]
 //! ```
 //!
-//! [`runnable`] brings every kind of synthesis to that form; [`c`], [`python`] and
+//! [`Runnable`] brings every kind of synthesis to that form; [`c`], [`python`] and
 //! [`matlab`] print it; [`vectors`] runs it in Rust on seeded inputs; [`write`] puts the
 //! files on disk all at once or not at all.
 
@@ -19,7 +19,7 @@ pub mod c;
 pub mod matlab;
 mod modal;
 pub mod python;
-pub mod runnable;
+mod runnable;
 mod text;
 pub mod vectors;
 pub mod write;

@@ -7,7 +7,7 @@
 pub mod balance;
 pub mod convert;
 pub mod householder;
-pub mod pencil;
+mod pencil;
 pub mod qz;
 
 use crate::error::{Error, Result};

@@ -3,32 +3,32 @@
 //! plant of Fig. 1.5 / eq. (3.1) (inputs `[r, w, u]`, outputs `[z; y]`) with its weights,
 //! from which [`PreviewProblem::weighted`] builds the preview problem.
 //!
-//! | `setup.kind` | figure | module |
+//! | `setup.kind` | figure | type |
 //! |---|---|---|
-//! | `tracking` | Fig. 8.1/8.2, B.2: `z = [We(Φr − zg); Wu·u]` | [`tracking`] |
-//! | `disturbance` | Fig. 1.5 with G's first inputs previewed | [`tracking`] |
-//! | `tracking-integral` | Fig. 1.7 / 8.9: We1 on e, We2 on its integral | [`tracking_integral`] |
-//! | `uncertain-preview` | Fig. 1.8: the disturbance Φr̃ − µ | [`uncertain_preview`] |
-//! | `robust-tracking` | Fig. 1.9: G = M⁻¹N, coprime-factor perturbations | [`robust_tracking`] |
-//! | `mixed-sensitivity` | §1.4.4: weights on S, KS and T with a previewed reference | [`mixed_sensitivity`] |
-//! | `preprocessing` | §1.4.5, Fig. 10.11: a pre-processor for an existing loop Gc | [`preprocessing`] |
-//! | `smoothing` | §1.4.6: a fixed-lag smoother as the dual of a preview problem | [`smoothing`] |
-//! | `servo` | Katayama's servo form: increments and the error state, `z = [We·e; Wx·Δx; Wu·Δu]` | [`servo`] |
+//! | `tracking` | Fig. 8.1/8.2, B.2: `z = [We(Φr − zg); Wu·u]` | [`Tracking`] |
+//! | `disturbance` | Fig. 1.5 with G's first inputs previewed | [`Tracking`] |
+//! | `tracking-integral` | Fig. 1.7 / 8.9: We1 on e, We2 on its integral | [`TrackingIntegral`] |
+//! | `uncertain-preview` | Fig. 1.8: the disturbance Φr̃ − µ | [`UncertainPreview`] |
+//! | `robust-tracking` | Fig. 1.9: G = M⁻¹N, coprime-factor perturbations | [`RobustTracking`] |
+//! | `mixed-sensitivity` | §1.4.4: weights on S, KS and T with a previewed reference | [`MixedSensitivity`] |
+//! | `preprocessing` | §1.4.5, Fig. 10.11: a pre-processor for an existing loop Gc | [`Preprocessing`] |
+//! | `smoothing` | §1.4.6: a fixed-lag smoother as the dual of a preview problem | [`Smoothing`] |
+//! | `servo` | Katayama's servo form: increments and the error state, `z = [We·e; Wx·Δx; Wu·Δu]` | [`Servo`] |
 //!
 //! Every setup is a special case of Fig. 1.5, so the efficient syntheses of chapters 4–7
 //! apply to each directly. The one structure they do not cover is noise on the previewed
 //! signal itself (the "natural" alternative to Fig. 1.8, thesis §1.4.2 and §11.2): its
-//! delay line must be estimated, and [`uncertain_preview::noisy_preview_plant`] states it
+//! delay line must be estimated, and [`noisy_preview_plant`] states it
 //! for the brute-force regulator.
 
-pub mod mixed_sensitivity;
-pub mod preprocessing;
-pub mod robust_tracking;
-pub mod servo;
-pub mod smoothing;
-pub mod tracking;
-pub mod tracking_integral;
-pub mod uncertain_preview;
+mod mixed_sensitivity;
+mod preprocessing;
+mod robust_tracking;
+mod servo;
+mod smoothing;
+mod tracking;
+mod tracking_integral;
+mod uncertain_preview;
 mod wiring;
 
 pub use mixed_sensitivity::MixedSensitivity;
@@ -38,7 +38,7 @@ pub use servo::{Servo, ServoGains};
 pub use smoothing::Smoothing;
 pub use tracking::{Role, Tracking};
 pub use tracking_integral::TrackingIntegral;
-pub use uncertain_preview::UncertainPreview;
+pub use uncertain_preview::{UncertainPreview, noisy_preview_plant};
 
 use crate::error::{Error, Result};
 use crate::linalg::eye;

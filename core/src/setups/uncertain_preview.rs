@@ -116,7 +116,7 @@ fn vstack_rows(rows: &[(Matrix, bool)]) -> Matrix {
     crate::linalg::vstack(&kept)
 }
 
-/// The augmented plant of `problem` (DESIGN's P of order ng + N·lr + nr) with noise
+/// The augmented plant of `problem` (P of docs/formulation.md, order ng + N·lr + nr) with noise
 /// `sigma·n` on its measurement of the newest previewed value: the controller measures
 /// `[y; r(k) + σ·n(k)]` instead of `[y; r(k)]`, and n (lr, white or worst case) is a
 /// new exogenous input after w. For σ > 0 the delay line must be estimated, so only the

@@ -21,7 +21,7 @@ pub mod preview_gains;
 pub mod reference;
 pub mod requirements;
 pub mod rig;
-pub mod series;
+mod series;
 pub mod simulation;
 pub mod step;
 pub mod trace;
@@ -29,7 +29,7 @@ pub mod walk;
 
 pub use series::Series;
 
-use crate::design::pipeline::h2_information;
+use crate::design::h2_information;
 use crate::design::{Design, Information, Levels, Norm, Synthesis};
 use crate::error::{Error, Result};
 use crate::h2::{PlantSolution, PreviewAnalysis};

@@ -1,13 +1,13 @@
 //! ZMP preview control of a walking robot's centre of mass (Kajita et al. 2003) with the
 //! servo formulation of Katayama et al. (1985), set up in the thesis' framework: the
-//! cart-table model ([`cart_table`]) in the `servo` setup ([`crate::setups::servo`]), the
+//! cart-table model ([`cart_table()`]) in the `servo` setup ([`crate::setups::Servo`]), the
 //! full-information H2 preview controller of Corollary 4.3 written in its summed form,
-//! and a walk over a footstep plan ([`footsteps`], [`walk`]). `preview scenario
+//! and a walk over a footstep plan ([`FootstepPlan`], [`walk()`]). `preview scenario
 //! zmp-walking` prints [`ZmpWalking::to_json`] of [`ZmpWalking::kajita`].
 
-pub mod cart_table;
-pub mod footsteps;
-pub mod walk;
+mod cart_table;
+mod footsteps;
+mod walk;
 
 pub use cart_table::cart_table;
 pub use footsteps::FootstepPlan;

@@ -6,7 +6,7 @@
 use crate::support::{design, rel, synth, with};
 use preview_core::h2::{self, Information};
 use preview_core::regulator::h2_output_feedback;
-use preview_core::setups::uncertain_preview::noisy_preview_plant;
+use preview_core::setups::noisy_preview_plant;
 use serde_json::{Value, json};
 
 /// x⁺ = 0.9x + d + 0.5u, zg = x; the disturbance is previewed N = 6 ahead as r̃, the
