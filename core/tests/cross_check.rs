@@ -36,20 +36,6 @@ use std::time::Instant;
 /// times the search tolerance, so both searches' brackets fit inside.
 const PROBE: f64 = 3.0 * GAMMA_RELATIVE_TOLERANCE;
 
-struct Rng(SplitMix64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.0.unit()
-    }
-    fn int(&mut self, lo: usize, hi: usize) -> usize {
-        lo + (self.0.next_u64() % (hi - lo + 1) as u64) as usize
-    }
-    fn matrix(&mut self, r: usize, c: usize) -> Matrix {
-        Matrix::from_fn(r, c, |_, _| self.uniform(-1.0, 1.0))
-    }
-}
-
 fn rows(m: &Matrix) -> Value {
     json!((0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>())
 }
@@ -64,7 +50,7 @@ fn matrix(v: &Value) -> Matrix {
 
 /// A random design as its JSON (see the module docs), `norm`/`information`/`method` to
 /// be filled in.
-fn random_design(rng: &mut Rng) -> Value {
+fn random_design(rng: &mut SplitMix64) -> Value {
     let ng = rng.int(1, 6);
     let (lr, lw, m) = (rng.int(1, 3), rng.int(1, 3), rng.int(1, 3));
     // p > m: with a square D12, z can be cancelled outright under full information (optimum 0).
@@ -147,7 +133,7 @@ fn transformed(v: &Value, t: &Matrix) -> Value {
 /// 10^±3 at random (a change of the units of the controls and measurements): B's u
 /// columns and D's u columns times S_u, C's and D's y rows times S_y. Every closed loop,
 /// and so every optimum, is unchanged.
-fn io_scaled(v: &Value, rng: &mut Rng) -> Value {
+fn io_scaled(v: &Value, rng: &mut SplitMix64) -> Value {
     let mut v = v.clone();
     let size = |key: &str, which: &str| v["plant"][key][which].as_u64().unwrap() as usize;
     let (u0, m) = (size("inputs", "r") + size("inputs", "w"), size("inputs", "u"));
@@ -164,7 +150,7 @@ fn io_scaled(v: &Value, rng: &mut Rng) -> Value {
 }
 
 /// The k-th kind of coordinate change for a plant of order n.
-fn coordinates(rng: &mut Rng, n: usize, k: usize) -> (&'static str, Matrix) {
+fn coordinates(rng: &mut SplitMix64, n: usize, k: usize) -> (&'static str, Matrix) {
     match k % 4 {
         0 => (
             "diagonal 1e-4…1e4",
@@ -339,7 +325,7 @@ struct Case {
 /// The first `designs` cases of the committed seed (generated in order, so case k is the
 /// same whatever is run), or case `only` alone.
 fn cases(designs: usize, only: Option<usize>) -> Vec<Case> {
-    let mut rng = Rng(SplitMix64::new(20_261_217));
+    let mut rng = SplitMix64::new(20_261_217);
     let mut cases = Vec::new();
     for k in 0..designs {
         let design = random_design(&mut rng);
@@ -446,7 +432,7 @@ fn efficient_and_brute_force_agree_on_random_designs() {
 /// tolerance.
 #[test]
 fn optima_do_not_depend_on_the_units_of_u_and_y() {
-    let mut rng = Rng(SplitMix64::new(20_261_218));
+    let mut rng = SplitMix64::new(20_261_218);
     for case in cases(100, None) {
         let v = &case.design;
         let w = io_scaled(v, &mut rng);

@@ -67,20 +67,6 @@ const CLASSES: [&str; 12] = [
     "switches only",
 ];
 
-struct Rng(SplitMix64);
-
-impl Rng {
-    fn below(&mut self, n: usize) -> usize {
-        (self.0.next_u64() % n.max(1) as u64) as usize
-    }
-    fn pick<T: Clone>(&mut self, items: &[T]) -> T {
-        items[self.below(items.len())].clone()
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        self.0.unit() < p
-    }
-}
-
 /// The JSON pointers of every node below `v`.
 fn pointers(v: &Value, at: String, out: &mut Vec<String>) {
     match v {
@@ -102,7 +88,7 @@ fn nodes(v: &Value, keep: impl Fn(&Value) -> bool) -> Vec<String> {
 }
 
 /// Replaces a random node for which `keep` holds by `make()`; false when there is none.
-fn replace(v: &mut Value, rng: &mut Rng, keep: impl Fn(&Value) -> bool, make: Value) -> bool {
+fn replace(v: &mut Value, rng: &mut SplitMix64, keep: impl Fn(&Value) -> bool, make: Value) -> bool {
     let found = nodes(v, keep);
     if found.is_empty() {
         return false;
@@ -115,7 +101,7 @@ fn replace(v: &mut Value, rng: &mut Rng, keep: impl Fn(&Value) -> bool, make: Va
 const EXTREMES: [f64; 12] = [1e308, -1e308, 1e300, -1e300, 5e-324, -5e-324, 1e-300, 1e154, 5e149, 1e-154, 0.0, -0.0];
 
 /// The design text of one case of `class`.
-fn mutate(class: &str, mut v: Value, rng: &mut Rng) -> String {
+fn mutate(class: &str, mut v: Value, rng: &mut SplitMix64) -> String {
     if rng.chance(0.5) {
         switch(&mut v, rng);
     }
@@ -257,7 +243,7 @@ fn mutate(class: &str, mut v: Value, rng: &mut Rng) -> String {
 }
 
 /// Random norm, information, method and γ (the well-posed variations).
-fn switch(v: &mut Value, rng: &mut Rng) {
+fn switch(v: &mut Value, rng: &mut SplitMix64) {
     let Some(o) = v.as_object_mut() else { return };
     o.insert("norm".into(), json!(rng.pick(&["h2", "hinf"])));
     o.insert("information".into(), json!(rng.pick(&["output", "full"])));
@@ -373,7 +359,7 @@ fn mutated_designs_give_a_finite_answer_or_a_reason() {
     let (seconds, seed) = (env("PREVIEW_FUZZ_SECONDS", 60) as f64, env("PREVIEW_FUZZ_SEED", 16));
     let max_cases = env("PREVIEW_FUZZ_CASES", u64::MAX);
     let seeds = seeds();
-    let mut rng = Rng(SplitMix64::new(seed));
+    let mut rng = SplitMix64::new(seed);
     let mut counts: BTreeMap<(&str, String), usize> = BTreeMap::new();
     let mut failures = Vec::new();
     let started = Instant::now();

@@ -10,11 +10,12 @@ use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, eye};
 use preview_core::lti::StateSpace;
 use preview_core::preview::{PreviewProblem, Weights};
+use preview_core::random::SplitMix64;
 
 #[test]
 fn norm_for_every_n_from_one_pass_matches_brute_force() {
     for seed in 0..6 {
-        let mut rng = Rng::new(500 + seed);
+        let mut rng = SplitMix64::new(500 + seed);
         let measured = seed % 2 == 1;
         let shape = Shape::random(&mut rng, measured);
         let pr = random_problem(&mut rng, shape, 0);
@@ -32,7 +33,7 @@ fn norm_for_every_n_from_one_pass_matches_brute_force() {
 
 #[test]
 fn infinite_preview_limit_and_gamma_imp_are_consistent() {
-    let mut rng = Rng::new(42);
+    let mut rng = SplitMix64::new(42);
     let mut shape = Shape::random(&mut rng, false);
     shape.nr = 1;
     let pr = random_problem(&mut rng, shape, 0);

@@ -7,10 +7,11 @@ use h2_support::*;
 use preview_core::Error;
 use preview_core::error::Assumption;
 use preview_core::h2::{self, Information};
+use preview_core::random::SplitMix64;
 
 #[test]
 fn wr_that_is_not_minimum_phase_is_rejected() {
-    let mut rng = Rng::new(1);
+    let mut rng = SplitMix64::new(1);
     let mut shape = Shape::random(&mut rng, false);
     shape.ch.r = 1;
     let mut pr = random_problem(&mut rng, shape, 4);
@@ -22,7 +23,7 @@ fn wr_that_is_not_minimum_phase_is_rejected() {
 
 #[test]
 fn missing_measurement_noise_names_a5() {
-    let mut rng = Rng::new(2);
+    let mut rng = SplitMix64::new(2);
     let shape = Shape::random(&mut rng, true);
     let mut pr = random_problem(&mut rng, shape, 3);
     let (z, y, r, w) = (shape.ch.z, shape.ch.y, shape.ch.r, shape.ch.w);
@@ -37,7 +38,7 @@ fn missing_measurement_noise_names_a5() {
 
 #[test]
 fn unweighted_control_names_a2() {
-    let mut rng = Rng::new(3);
+    let mut rng = SplitMix64::new(3);
     let shape = Shape::random(&mut rng, false);
     let mut pr = random_problem(&mut rng, shape, 2);
     let (z, r, w, u) = (shape.ch.z, shape.ch.r, shape.ch.w, shape.ch.u);
@@ -52,7 +53,7 @@ fn unweighted_control_names_a2() {
 
 #[test]
 fn wrong_channel_counts_are_a_dimension_error() {
-    let mut rng = Rng::new(4);
+    let mut rng = SplitMix64::new(4);
     let shape = Shape::random(&mut rng, false);
     let mut pr = random_problem(&mut rng, shape, 2);
     pr.channels.u += 1;
@@ -62,7 +63,7 @@ fn wrong_channel_counts_are_a_dimension_error() {
 
 #[test]
 fn controller_step_checks_its_buffers() {
-    let mut rng = Rng::new(5);
+    let mut rng = SplitMix64::new(5);
     let shape = Shape::random(&mut rng, true);
     let pr = random_problem(&mut rng, shape, 3);
     let design = h2::synthesize(&pr, Information::Output).unwrap();

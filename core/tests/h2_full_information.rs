@@ -6,10 +6,11 @@ mod h2_support;
 use h2_support::*;
 use preview_core::h2::{self, ControlRiccati, FullInformation, Information, OuterWeight, recursion};
 use preview_core::linalg::{hstack, sub, transpose};
+use preview_core::random::SplitMix64;
 
 /// Relative errors of the efficient FI gain and norm against brute force.
 fn fi_errors(seed: u64, n: usize) -> (f64, f64) {
-    let mut rng = Rng::new(seed);
+    let mut rng = SplitMix64::new(seed);
     let shape = Shape::random(&mut rng, false);
     let pr = random_problem(&mut rng, shape, n);
     let design = h2::synthesize(&pr, Information::Full).unwrap();
@@ -28,7 +29,7 @@ fn gains_and_norm_match_brute_force_for_short_and_zero_preview() {
 
 #[test]
 fn stein_sum_gives_the_blocks_of_the_augmented_dare_solution() {
-    let mut rng = Rng::new(11);
+    let mut rng = SplitMix64::new(11);
     let mut shape = Shape::random(&mut rng, false);
     shape.nr = 2;
     let n = 7;
@@ -52,7 +53,7 @@ fn stein_sum_gives_the_blocks_of_the_augmented_dare_solution() {
 
 #[test]
 fn chapter_5_recursion_and_receding_horizon_reproduce_x_n() {
-    let mut rng = Rng::new(21);
+    let mut rng = SplitMix64::new(21);
     let mut shape = Shape::random(&mut rng, false);
     shape.nr = 0;
     shape.ch.w = 0;

@@ -8,9 +8,10 @@ use h2_support::*;
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, sub, zeros};
 use preview_core::preview::PreviewProblem;
+use preview_core::random::SplitMix64;
 
 /// Random controller inputs: columns [y(k); r(k)].
-fn random_inputs(rng: &mut Rng, q: usize, lr: usize, steps: usize) -> Matrix {
+fn random_inputs(rng: &mut SplitMix64, q: usize, lr: usize, steps: usize) -> Matrix {
     rng.matrix(q + lr, steps)
 }
 
@@ -50,7 +51,7 @@ struct OfCheck {
     kbar: f64,
 }
 
-fn of_errors(pr: &PreviewProblem, rng: &mut Rng) -> OfCheck {
+fn of_errors(pr: &PreviewProblem, rng: &mut SplitMix64) -> OfCheck {
     let design = h2::synthesize(pr, Information::Output).unwrap();
     let aug = augmented(pr);
     let of = brute_of(&aug);
@@ -66,7 +67,7 @@ fn of_errors(pr: &PreviewProblem, rng: &mut Rng) -> OfCheck {
 #[test]
 fn output_feedback_matches_brute_force() {
     for (seed, n) in [(1, 0), (2, 1), (3, 4), (4, 9), (5, 0), (6, 2), (7, 15)] {
-        let mut rng = Rng::new(100 + seed);
+        let mut rng = SplitMix64::new(100 + seed);
         let shape = Shape::random(&mut rng, true);
         let pr = random_problem(&mut rng, shape, n);
         let e = of_errors(&pr, &mut rng);
@@ -82,7 +83,7 @@ fn output_feedback_matches_brute_force() {
 
 #[test]
 fn estimation_riccati_solution_is_block_diagonal() {
-    let mut rng = Rng::new(7);
+    let mut rng = SplitMix64::new(7);
     let mut shape = Shape::random(&mut rng, true);
     shape.nr = 2;
     let pr = random_problem(&mut rng, shape, 5);
@@ -99,7 +100,7 @@ fn estimation_riccati_solution_is_block_diagonal() {
 #[test]
 fn feedforward_matches_brute_force_and_open_loop_w_cost() {
     for (seed, n) in [(1, 0), (2, 3), (3, 10)] {
-        let mut rng = Rng::new(200 + seed);
+        let mut rng = SplitMix64::new(200 + seed);
         let shape = Shape::random(&mut rng, false);
         let pr = random_problem(&mut rng, shape, n);
         let e = of_errors(&pr, &mut rng);
@@ -129,7 +130,7 @@ fn feedforward_matches_brute_force_and_open_loop_w_cost() {
 
 #[test]
 fn feedforward_of_an_unstable_plant_names_the_assumption() {
-    let mut rng = Rng::new(5);
+    let mut rng = SplitMix64::new(5);
     let mut shape = Shape::random(&mut rng, false);
     shape.unstable = true;
     let pr = random_problem(&mut rng, shape, 3);
@@ -143,7 +144,7 @@ fn closed_loop_response_equals_brute_force() {
     // controller, driven by the same η_r and w: the regulated outputs coincide. (D22 = 0
     // here to avoid the algebraic loop; the D22 loop shift is covered by the open-loop
     // comparisons above.)
-    let mut rng = Rng::new(300);
+    let mut rng = SplitMix64::new(300);
     let mut shape = Shape::random(&mut rng, true);
     shape.nr = 1;
     shape.d22 = false;

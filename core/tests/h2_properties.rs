@@ -12,11 +12,12 @@ use h2_support::*;
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, hstack, zeros};
 use preview_core::preview::{PreviewProblem, Weights};
+use preview_core::random::SplitMix64;
 
 const CASES: u64 = 240;
 
 /// N: mostly short, sometimes up to 80 with a one-channel r (brute force stays small).
-fn preview_length(rng: &mut Rng, lr: usize) -> usize {
+fn preview_length(rng: &mut SplitMix64, lr: usize) -> usize {
     match rng.int(0, 9) {
         0 => 0,
         1 if lr == 1 => rng.int(40, 80),
@@ -26,7 +27,7 @@ fn preview_length(rng: &mut Rng, lr: usize) -> usize {
 }
 
 /// Re-weights a random problem with dynamic Wz and Ww (absorbed by `preview`).
-fn with_dynamic_weights(rng: &mut Rng, pr: PreviewProblem) -> PreviewProblem {
+fn with_dynamic_weights(rng: &mut SplitMix64, pr: PreviewProblem) -> PreviewProblem {
     let ch = pr.channels;
     let wz = random_outer(rng, ch.z, 1);
     let ww = (ch.w > 0).then(|| random_outer(rng, ch.w, 1));
@@ -73,7 +74,7 @@ struct Worst {
 fn efficient_equals_brute_force_on_random_problems() {
     let mut worst = Worst::default();
     for seed in 0..CASES {
-        let mut rng = Rng::new(10_000 + seed);
+        let mut rng = SplitMix64::new(10_000 + seed);
         let kind = rng.int(0, 2); // 0 full information, 1 output feedback, 2 feedforward
         let shape = Shape::random(&mut rng, kind == 1);
         let n = preview_length(&mut rng, shape.ch.r);

@@ -6,11 +6,12 @@
 mod hinf_common;
 
 use faer::Mat;
-use hinf_common::{Rng, Shape, brute_plant, random_problem, response};
+use hinf_common::{Shape, brute_plant, random_problem, response};
 use preview_core::hinf::{PreviewData, gamma_low};
 use preview_core::linalg::{c64, hstack};
 use preview_core::lti::StateSpace;
 use preview_core::preview::PreviewProblem;
+use preview_core::random::SplitMix64;
 use preview_core::regulator::optimal_hinf_full_information;
 
 /// Points of the sweep on [0, π].
@@ -111,7 +112,7 @@ impl ByValue for (f64, f64) {
 /// exceeds it, it does not depend on N (Lemma 7.4), and it bounds the brute-force γ_opt.
 #[test]
 fn gamma_low_is_the_supremum_of_its_closed_form() {
-    let mut rng = Rng::new(75);
+    let mut rng = SplitMix64::new(75);
     for case in 0..10 {
         let shape = Shape { q: 0, ..Shape::random(&mut rng, false) };
         let problem = random_problem(&mut rng, shape, [0, 2, 5][case % 3]);

@@ -3,16 +3,17 @@
 
 mod hinf_common;
 
-use hinf_common::{Rng, Shape, brute_plant, random_problem, relative_difference};
+use hinf_common::{Shape, brute_plant, random_problem, relative_difference};
 use preview_core::hinf::{PreviewData, Recursion, existence, gain};
 use preview_core::linalg::sub;
+use preview_core::random::SplitMix64;
 use preview_core::regulator::{hinf_full_information, optimal_hinf_full_information};
 
 /// Existence verdicts at (1 ± 1e-3)·γ_opt and the controller at (1 + 1e-3)·γ_opt agree
 /// with brute force, over random problems with N from 0 to 30, static and dynamic Wr.
 #[test]
 fn full_information_matches_brute_force_on_random_problems() {
-    let mut rng = Rng::new(7);
+    let mut rng = SplitMix64::new(7);
     let previews = [0, 1, 2, 3, 5, 8, 13, 21, 30, 1, 4, 17];
     for (case, &n) in previews.iter().enumerate() {
         let shape = Shape::random(&mut rng, false);
@@ -44,7 +45,7 @@ fn full_information_matches_brute_force_on_random_problems() {
 /// The optimal γ agrees with brute-force bisection to 1e-4 relative, and γ_low is below it.
 #[test]
 fn optimal_gamma_matches_brute_force_and_gamma_low_is_below() {
-    let mut rng = Rng::new(11);
+    let mut rng = SplitMix64::new(11);
     for (case, &n) in [0usize, 1, 3, 6, 10, 25, 2, 15].iter().enumerate() {
         let shape = Shape::random(&mut rng, false);
         let problem = random_problem(&mut rng, shape, n);
@@ -74,7 +75,7 @@ fn optimal_gamma_matches_brute_force_and_gamma_low_is_below() {
 /// a fresh recursion, and these match the brute force at that N.
 #[test]
 fn recursion_is_reused_when_only_n_changes() {
-    let mut rng = Rng::new(11);
+    let mut rng = SplitMix64::new(11);
     let shape = Shape { nr: 2, ..Shape::random(&mut rng, false) };
     let problem = random_problem(&mut rng, shape, 15);
     let data = PreviewData::new(&problem).unwrap();

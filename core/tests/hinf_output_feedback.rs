@@ -3,11 +3,12 @@
 
 mod hinf_common;
 
-use hinf_common::{Rng, Shape, brute_plant, random_problem, response, with_delay_line};
+use hinf_common::{Shape, brute_plant, random_problem, response, with_delay_line};
 use preview_core::hinf::{
     PreviewData, Recursion, check_output_feedback_assumptions, low_order_controller, output_feedback_existence,
 };
 use preview_core::linalg::c64;
+use preview_core::random::SplitMix64;
 use preview_core::regulator::{hinf_output_feedback, optimal_hinf_output_feedback};
 
 /// Verdicts at (1 ± 1e-3)·γ_opt agree with brute force, and the low-order controller,
@@ -15,7 +16,7 @@ use preview_core::regulator::{hinf_output_feedback, optimal_hinf_output_feedback
 /// function from [y; r(k)].
 #[test]
 fn output_feedback_matches_brute_force_on_random_problems() {
-    let mut rng = Rng::new(23);
+    let mut rng = SplitMix64::new(23);
     for (case, &n) in [0usize, 1, 2, 4, 7, 12, 20, 3].iter().enumerate() {
         let shape = Shape::random(&mut rng, true);
         let problem = random_problem(&mut rng, shape, n);
@@ -64,7 +65,7 @@ fn output_feedback_matches_brute_force_on_random_problems() {
 /// above γ_low, and brute force accepts the returned controller's level.
 #[test]
 fn optimal_output_feedback_gamma_matches_brute_force() {
-    let mut rng = Rng::new(31);
+    let mut rng = SplitMix64::new(31);
     for (case, &n) in [0usize, 2, 5, 9, 16].iter().enumerate() {
         let shape = Shape::random(&mut rng, true);
         let problem = random_problem(&mut rng, shape, n);
@@ -89,7 +90,7 @@ fn optimal_output_feedback_gamma_matches_brute_force() {
 /// q = 0 give the brute-force γ_opt and controller (fed by r(k−N) … r(k) only).
 #[test]
 fn feedforward_matches_brute_force() {
-    let mut rng = Rng::new(41);
+    let mut rng = SplitMix64::new(41);
     let mut done = 0;
     for (case, &n) in [0usize, 3, 8, 1, 14, 6, 2, 10].iter().enumerate() {
         let shape = Shape { q: 0, ..Shape::random(&mut rng, true) };
@@ -134,7 +135,7 @@ fn feedforward_matches_brute_force() {
 /// unit-circle eigenvalues put the norm below the lower end.)
 #[test]
 fn optimal_controller_closed_loop_is_below_gamma() {
-    let mut rng = Rng::new(53);
+    let mut rng = SplitMix64::new(53);
     for (case, &n) in [0usize, 3, 8, 15].iter().enumerate() {
         let shape = Shape::random(&mut rng, true);
         let problem = random_problem(&mut rng, shape, n);

@@ -14,10 +14,11 @@
 
 mod hinf_common;
 
-use hinf_common::{Rng, Shape, brute_plant, random_problem, with_delay_line};
+use hinf_common::{Shape, brute_plant, random_problem, with_delay_line};
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, max_abs};
 use preview_core::lti::StateSpace;
+use preview_core::random::SplitMix64;
 use preview_core::regulator::{FullInformationGain, closed_loop, closed_loop_full_information};
 
 /// Relative perturbation size: ε·J″ ~ 1e-3·J dominates the rounding of J (~1e-13·J
@@ -49,18 +50,18 @@ fn perturbed(k: &StateSpace, dir: &[Matrix; 4], t: f64) -> StateSpace {
     }
 }
 
-fn direction(rng: &mut Rng, k: &StateSpace) -> [Matrix; 4] {
+fn direction(rng: &mut SplitMix64, k: &StateSpace) -> [Matrix; 4] {
     [
-        rng.matrix(k.a.nrows(), k.a.ncols(), 1.0),
-        rng.matrix(k.b.nrows(), k.b.ncols(), 1.0),
-        rng.matrix(k.c.nrows(), k.c.ncols(), 1.0),
-        rng.matrix(k.d.nrows(), k.d.ncols(), 1.0),
+        rng.matrix(k.a.nrows(), k.a.ncols()),
+        rng.matrix(k.b.nrows(), k.b.ncols()),
+        rng.matrix(k.c.nrows(), k.c.ncols()),
+        rng.matrix(k.d.nrows(), k.d.ncols()),
     ]
 }
 
 /// Asserts that `cost` is stationary with positive curvature at `k` along random
 /// directions.
-fn assert_stationary(what: &str, rng: &mut Rng, k: &StateSpace, cost: impl Fn(&StateSpace) -> f64) {
+fn assert_stationary(what: &str, rng: &mut SplitMix64, k: &StateSpace, cost: impl Fn(&StateSpace) -> f64) {
     let j0 = cost(k);
     for d in 0..DIRECTIONS {
         let dir = direction(rng, k);
@@ -76,7 +77,7 @@ fn assert_stationary(what: &str, rng: &mut Rng, k: &StateSpace, cost: impl Fn(&S
 
 #[test]
 fn efficient_h2_output_feedback_is_stationary() {
-    let mut rng = Rng::new(401);
+    let mut rng = SplitMix64::new(401);
     for (case, n) in [0usize, 2, 5, 1].into_iter().enumerate() {
         let shape = Shape::random(&mut rng, true);
         let problem = random_problem(&mut rng, shape, n);
@@ -95,7 +96,7 @@ fn efficient_h2_output_feedback_is_stationary() {
 
 #[test]
 fn efficient_h2_full_information_is_stationary() {
-    let mut rng = Rng::new(402);
+    let mut rng = SplitMix64::new(402);
     for (case, n) in [0usize, 3, 6].into_iter().enumerate() {
         let shape = Shape::random(&mut rng, false);
         let problem = random_problem(&mut rng, shape, n);
@@ -117,7 +118,7 @@ fn efficient_h2_full_information_is_stationary() {
 
 #[test]
 fn no_nearby_controller_beats_the_hinf_optimum() {
-    let mut rng = Rng::new(403);
+    let mut rng = SplitMix64::new(403);
     for (case, n) in [0usize, 2, 4].into_iter().enumerate() {
         let shape = Shape::random(&mut rng, true);
         let problem = random_problem(&mut rng, shape, n);

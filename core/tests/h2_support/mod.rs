@@ -8,40 +8,16 @@
 use preview_core::linalg::{Lu, Matrix, spectral_radius, sub, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::preview::{AugmentedPlant, Channels, PreviewProblem};
+use preview_core::random::SplitMix64;
 use preview_core::regulator::{GeneralizedPlant, h2_full_information, h2_output_feedback};
 
-/// xorshift64* — deterministic, dependency-free.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    /// Uniform in [-1, 1).
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    /// Uniform integer in lo..=hi.
-    pub fn int(&mut self, lo: usize, hi: usize) -> usize {
-        lo + (self.next_u64() % (hi - lo + 1) as u64) as usize
-    }
-    pub fn matrix(&mut self, r: usize, c: usize) -> Matrix {
-        Matrix::from_fn(r, c, |_, _| self.uniform())
-    }
-    /// A random square matrix scaled to spectral radius `rho`.
-    pub fn with_radius(&mut self, n: usize, rho: f64) -> Matrix {
-        loop {
-            let a = self.matrix(n, n);
-            let r = spectral_radius(&a).unwrap();
-            if r > 1e-3 {
-                return faer::Scale(rho / r) * &a;
-            }
+/// A random n×n matrix scaled to spectral radius `rho`.
+pub fn with_radius(rng: &mut SplitMix64, n: usize, rho: f64) -> Matrix {
+    loop {
+        let a = rng.matrix(n, n);
+        let r = spectral_radius(&a).unwrap();
+        if r > 1e-3 {
+            return faer::Scale(rho / r) * &a;
         }
     }
 }
@@ -61,7 +37,7 @@ pub struct Shape {
 }
 
 impl Shape {
-    pub fn random(rng: &mut Rng, measured: bool) -> Self {
+    pub fn random(rng: &mut SplitMix64, measured: bool) -> Self {
         // z has more channels than u: with D12 square (Q − L'R⁻¹L = 0) the riccati
         // module's solver fails on the brute-force DARE (4.4) of the augmented plant
         // ("pencil not disconjugate"), although the efficient ng-sized one solves.
@@ -82,10 +58,11 @@ impl Shape {
 }
 
 /// A random discrete preview problem of the given shape.
-pub fn random_problem(rng: &mut Rng, s: Shape, n: usize) -> PreviewProblem {
+pub fn random_problem(rng: &mut SplitMix64, s: Shape, n: usize) -> PreviewProblem {
     let Channels { r, w, u, z, y } = s.ch;
-    let rho = if s.unstable { 1.1 + 0.3 * rng.uniform().abs() } else { 0.2 + 0.7 * rng.uniform().abs() };
-    let a = rng.with_radius(s.ng, rho);
+    let rho =
+        if s.unstable { 1.1 + 0.3 * rng.uniform(-1.0, 1.0).abs() } else { 0.2 + 0.7 * rng.uniform(-1.0, 1.0).abs() };
+    let a = with_radius(rng, s.ng, rho);
     let b = rng.matrix(s.ng, r + w + u);
     let c = rng.matrix(z + y, s.ng);
     let mut d = rng.matrix(z + y, r + w + u);
@@ -108,7 +85,7 @@ pub fn random_problem(rng: &mut Rng, s: Shape, n: usize) -> PreviewProblem {
 }
 
 /// A random outer (stable, minimum-phase, invertible D) lr × lr weight of order nr.
-pub fn random_outer(rng: &mut Rng, lr: usize, nr: usize) -> StateSpace {
+pub fn random_outer(rng: &mut SplitMix64, lr: usize, nr: usize) -> StateSpace {
     loop {
         let mut dr = faer::Scale(0.3) * &rng.matrix(lr, lr);
         for i in 0..lr {
@@ -117,8 +94,8 @@ pub fn random_outer(rng: &mut Rng, lr: usize, nr: usize) -> StateSpace {
         if nr == 0 {
             return StateSpace::gain(dr, disc());
         }
-        let rho = 0.3 + 0.6 * rng.uniform().abs();
-        let ar = rng.with_radius(nr, rho);
+        let rho = 0.3 + 0.6 * rng.uniform(-1.0, 1.0).abs();
+        let ar = with_radius(rng, nr, rho);
         let br = rng.matrix(nr, lr);
         let cr = faer::Scale(0.5) * &rng.matrix(lr, nr);
         let zeros_m = &ar - &br * Lu::new(&dr, "Dr").unwrap().solve(&cr);

@@ -2,39 +2,14 @@
 //! brute-force generalised regulator on their augmented plant.
 #![allow(dead_code)]
 
+use faer::Scale;
 use preview_core::linalg::{Matrix, eye, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::preview::{Channels, PreviewProblem};
+use preview_core::random::SplitMix64;
 use preview_core::regulator::GeneralizedPlant;
 
 pub const TS: TimeDomain = TimeDomain::Discrete { ts: 0.1 };
-
-/// A small deterministic generator (xorshift64*), so the tests need no dependency.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    /// Uniform in [-1, 1).
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-    pub fn matrix(&mut self, r: usize, c: usize, scale: f64) -> Matrix {
-        Matrix::from_fn(r, c, |_, _| scale * self.uniform())
-    }
-}
 
 /// The shape of a random problem.
 #[derive(Debug, Clone, Copy)]
@@ -49,7 +24,7 @@ pub struct Shape {
 }
 
 impl Shape {
-    pub fn random(rng: &mut Rng, output_feedback: bool) -> Self {
+    pub fn random(rng: &mut SplitMix64, output_feedback: bool) -> Self {
         let m = 1 + rng.below(2);
         Shape {
             ng: 1 + rng.below(3),
@@ -65,23 +40,23 @@ impl Shape {
 }
 
 /// A random stable, minimum-phase, square Wr of order `nr` (Dr near I, small Br·Cr).
-pub fn random_wr(rng: &mut Rng, lr: usize, nr: usize) -> StateSpace {
-    let a = rng.matrix(nr, nr, 0.4);
-    let b = rng.matrix(nr, lr, 0.5);
-    let c = rng.matrix(lr, nr, 0.5);
-    let d = eye(lr) + rng.matrix(lr, lr, 0.25);
+pub fn random_wr(rng: &mut SplitMix64, lr: usize, nr: usize) -> StateSpace {
+    let a = Scale(0.4) * rng.matrix(nr, nr);
+    let b = Scale(0.5) * rng.matrix(nr, lr);
+    let c = Scale(0.5) * rng.matrix(lr, nr);
+    let d = eye(lr) + Scale(0.25) * rng.matrix(lr, lr);
     StateSpace::new(a, b, c, d, TS).unwrap()
 }
 
 /// A random preview problem of `shape` (unstable plants allowed), preview `n`. When
 /// `output_feedback`, D21gw has full row rank q.
-pub fn random_problem(rng: &mut Rng, shape: Shape, n: usize) -> PreviewProblem {
+pub fn random_problem(rng: &mut SplitMix64, shape: Shape, n: usize) -> PreviewProblem {
     loop {
         let Shape { ng, lr, lw, m, p, q, nr } = shape;
-        let a = rng.matrix(ng, ng, 0.9);
-        let b = rng.matrix(ng, lr + lw + m, 1.0);
-        let c = rng.matrix(p + q, ng, 1.0);
-        let mut d = rng.matrix(p + q, lr + lw + m, 0.5);
+        let a = Scale(0.9) * rng.matrix(ng, ng);
+        let b = rng.matrix(ng, lr + lw + m);
+        let c = rng.matrix(p + q, ng);
+        let mut d = Scale(0.5) * rng.matrix(p + q, lr + lw + m);
         // D12 with full column rank: identity on top of its rows.
         for i in 0..m {
             for j in 0..m {

@@ -3,9 +3,10 @@
 
 use faer::Scale;
 use preview_core::linalg::{
-    Matrix, block, eye, from_row_slice, hstack, singular_values, solve, spectral_radius, vstack, zeros,
+    block, eye, from_row_slice, hstack, singular_values, solve, spectral_radius, vstack, zeros,
 };
 use preview_core::lti::{StateSpace, TimeDomain};
+use preview_core::random::SplitMix64;
 use preview_core::regulator::GeneralizedPlant;
 use preview_core::riccati::solve_stein;
 
@@ -45,27 +46,6 @@ pub fn peak_gain(g: &StateSpace, points: usize) -> f64 {
     (0..=points).map(|i| gain_at(g, std::f64::consts::PI * i as f64 / points as f64)).fold(0.0, f64::max)
 }
 
-/// A deterministic xorshift generator, so failures reproduce.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-
-    /// Uniform in [−1, 1).
-    pub fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-
-    pub fn matrix(&mut self, r: usize, c: usize) -> Matrix {
-        Matrix::from_fn(r, c, |_, _| self.next())
-    }
-}
-
 /// Channel counts and order of a random plant.
 #[derive(Clone, Copy, Debug)]
 pub struct Dims {
@@ -79,7 +59,7 @@ pub struct Dims {
 /// A random plant meeting (A1)–(A6) generically: A with spectral radius `radius`
 /// (unstable when above 1), D12 = [random; I] (full column rank), D21 = [random, I]
 /// (full row rank), D22 zero or random.
-pub fn random_plant(rng: &mut Rng, dims: Dims, radius: f64, with_d22: bool) -> GeneralizedPlant {
+pub fn random_plant(rng: &mut SplitMix64, dims: Dims, radius: f64, with_d22: bool) -> GeneralizedPlant {
     let Dims { n, nw, nu, nz, ny } = dims;
     assert!(nz > nu && nw > ny);
     let a0 = rng.matrix(n, n);

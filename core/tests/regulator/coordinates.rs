@@ -4,9 +4,10 @@
 //! balances P internally and maps its results back, so this tests that mapping as well as
 //! its independence from the coordinates it was handed.
 
-use crate::common::{Dims, Rng, random_plant};
+use crate::common::{Dims, random_plant};
 use preview_core::linalg::{Matrix, inverse, max_abs, transpose};
 use preview_core::lti::StateSpace;
+use preview_core::random::SplitMix64;
 use preview_core::regulator::{
     GeneralizedPlant, h2_full_information, h2_output_feedback, hinf_full_information, hinf_output_feedback,
     optimal_hinf_full_information, optimal_hinf_output_feedback,
@@ -34,8 +35,8 @@ fn in_coordinates(p: &GeneralizedPlant, t: &Matrix) -> GeneralizedPlant {
 
 /// A change of units: T = diag(10^(2u)), u uniform in [−1, 1), so the states' sizes span
 /// up to four orders of magnitude and are not powers of two.
-fn units(rng: &mut Rng, n: usize) -> Matrix {
-    Matrix::from_fn(n, n, |i, j| if i == j { 10f64.powf(2.0 * rng.next()) } else { 0.0 })
+fn units(rng: &mut SplitMix64, n: usize) -> Matrix {
+    Matrix::from_fn(n, n, |i, j| if i == j { 10f64.powf(2.0 * rng.uniform(-1.0, 1.0)) } else { 0.0 })
 }
 
 /// `a` and `b` agree to `tol` relative to the larger of them.
@@ -68,7 +69,7 @@ fn relative(a: f64, b: f64) -> f64 {
 #[test]
 fn h2_designs_carry_over_to_other_units() {
     for seed in 0..6 {
-        let mut rng = Rng::new(700 + seed);
+        let mut rng = SplitMix64::new(700 + seed);
         let p = random_plant(&mut rng, DIMS, 1.2, seed % 2 == 1);
         let t = units(&mut rng, DIMS.n);
         let p_t = in_coordinates(&p, &t);
@@ -92,7 +93,7 @@ fn h2_designs_carry_over_to_other_units() {
 #[test]
 fn hinf_designs_carry_over_to_other_units() {
     for seed in 0..4 {
-        let mut rng = Rng::new(800 + seed);
+        let mut rng = SplitMix64::new(800 + seed);
         let p = random_plant(&mut rng, DIMS, 1.2, seed % 2 == 1);
         let t = units(&mut rng, DIMS.n);
         let p_t = in_coordinates(&p, &t);

@@ -1,9 +1,10 @@
 //! H2 full information (thesis §4.2.1) and output feedback (§4.3.1).
 
-use crate::common::{Dims, Rng, TS, h2_norm, random_plant, siso_preview};
+use crate::common::{Dims, TS, h2_norm, random_plant, siso_preview};
 use faer::Scale;
 use preview_core::linalg::{from_row_slice, zeros};
 use preview_core::lti::StateSpace;
+use preview_core::random::SplitMix64;
 use preview_core::regulator::{
     FullInformationGain, GeneralizedPlant, closed_loop, closed_loop_full_information, h2_full_information,
     h2_output_feedback,
@@ -54,7 +55,7 @@ fn h2_full_information_scalar_closed_form() {
 #[test]
 fn h2_full_information_norm_and_optimality_on_random_plants() {
     for seed in 0..8 {
-        let mut rng = Rng::new(seed);
+        let mut rng = SplitMix64::new(seed);
         let p = random_plant(&mut rng, DIMS, 1.3, false);
         let sol = h2_full_information(&p).unwrap();
         let cl = closed_loop_full_information(&p, &sol.gain).unwrap();
@@ -76,7 +77,7 @@ fn h2_full_information_norm_and_optimality_on_random_plants() {
 #[test]
 fn h2_output_feedback_norm_and_optimality_on_random_plants() {
     for seed in 0..8 {
-        let mut rng = Rng::new(100 + seed);
+        let mut rng = SplitMix64::new(100 + seed);
         let p = random_plant(&mut rng, DIMS, 1.2, false);
         let sol = h2_output_feedback(&p).unwrap();
         let direct = h2_norm(&closed_loop(&p, &sol.controller).unwrap());
@@ -104,8 +105,8 @@ fn h2_output_feedback_norm_and_optimality_on_random_plants() {
 #[test]
 fn h2_output_feedback_with_d22() {
     for seed in 0..4 {
-        let with = random_plant(&mut Rng::new(200 + seed), DIMS, 1.1, true);
-        let without = random_plant(&mut Rng::new(200 + seed), DIMS, 1.1, false);
+        let with = random_plant(&mut SplitMix64::new(200 + seed), DIMS, 1.1, true);
+        let without = random_plant(&mut SplitMix64::new(200 + seed), DIMS, 1.1, false);
         assert!(preview_core::linalg::max_abs(&with.d22()) > 0.1);
         let sol = h2_output_feedback(&with).unwrap();
         let reference = h2_output_feedback(&without).unwrap();

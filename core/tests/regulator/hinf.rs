@@ -1,10 +1,11 @@
 //! H∞ full information (thesis §6.2.1), the output-feedback central controller (§6.3.1)
 //! and the γ search.
 
-use crate::common::{Dims, Rng, TS, peak_gain, random_plant, siso_preview};
+use crate::common::{Dims, TS, peak_gain, random_plant, siso_preview};
 use preview_core::error::Error;
 use preview_core::linalg::{from_row_slice, max_abs, zeros};
 use preview_core::lti::StateSpace;
+use preview_core::random::SplitMix64;
 use preview_core::regulator::{
     GAMMA_RELATIVE_TOLERANCE, GeneralizedPlant, Infeasibility, closed_loop, closed_loop_full_information,
     gamma_lower_bound_full_information, gamma_lower_bound_output_feedback, h2_full_information, h2_output_feedback,
@@ -100,7 +101,7 @@ fn siso_preview_gamma_opt() {
 #[test]
 fn random_plants_optimal_levels_and_closed_loops() {
     for seed in 0..5 {
-        let p = random_plant(&mut Rng::new(300 + seed), DIMS, 1.2, seed % 2 == 1);
+        let p = random_plant(&mut SplitMix64::new(300 + seed), DIMS, 1.2, seed % 2 == 1);
         let fi = optimal_hinf_full_information(&p).unwrap();
         let of = optimal_hinf_output_feedback(&p).unwrap();
         assert!(gamma_lower_bound_full_information(&p).unwrap() <= fi.gamma);
@@ -135,7 +136,7 @@ fn markov(k: &StateSpace) -> Vec<preview_core::linalg::Matrix> {
 #[test]
 fn large_gamma_recovers_h2() {
     for seed in 0..3 {
-        let p = random_plant(&mut Rng::new(400 + seed), DIMS, 1.1, seed == 2);
+        let p = random_plant(&mut SplitMix64::new(400 + seed), DIMS, 1.1, seed == 2);
         let gamma = 1e4;
         let h2 = h2_full_information(&p).unwrap();
         let hinf = hinf_full_information(&p, gamma).unwrap().unwrap();

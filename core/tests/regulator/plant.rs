@@ -1,9 +1,10 @@
 //! The plant type, its validation, the assumption checks and the closed-loop formula.
 
-use crate::common::{Dims, Rng, TS, random_plant};
+use crate::common::{Dims, TS, random_plant};
 use preview_core::error::{Assumption, Error};
 use preview_core::linalg::{Lu, Matrix, column, eye, from_row_slice, max_abs, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
+use preview_core::random::SplitMix64;
 use preview_core::regulator::{
     GeneralizedPlant, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumption, check_assumptions, closed_loop,
 };
@@ -197,7 +198,7 @@ fn partitions_and_full_information_variant() {
 /// at every step.
 #[test]
 fn closed_loop_matches_loop_simulation() {
-    let mut rng = Rng::new(7);
+    let mut rng = SplitMix64::new(7);
     let p = random_plant(&mut rng, Dims { n: 3, nw: 3, nu: 2, nz: 4, ny: 2 }, 0.8, true);
     let k = StateSpace::new(
         faer::Scale(0.3) * rng.matrix(2, 2),
@@ -211,7 +212,7 @@ fn closed_loop_matches_loop_simulation() {
     let loop_lu = Lu::new(&(eye(2) - &k.d * p.d22()), "loop").unwrap();
     let (mut x, mut xi, mut xc) = (zeros(3, 1), zeros(2, 1), zeros(5, 1));
     for _ in 0..20 {
-        let w = column(&[rng.next(), rng.next(), rng.next()]);
+        let w = column(&[rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
         let u = loop_lu.solve(&(&k.c * &xi + &k.d * (p.c2() * &x + p.d21() * &w)));
         let y = p.c2() * &x + p.d21() * &w + p.d22() * &u;
         let z = p.c1() * &x + p.d11() * &w + p.d12() * &u;

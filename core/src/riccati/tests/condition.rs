@@ -1,7 +1,8 @@
 //! The condition estimate against sensitivities measured by perturbing the data.
 
-use super::{Data, Rng};
+use super::Data;
 use crate::linalg::{Matrix, from_row_slice, singular_values};
+use crate::random::SplitMix64;
 
 fn scalar(v: f64) -> Matrix {
     from_row_slice(1, 1, &[v])
@@ -63,7 +64,7 @@ fn estimate_grows_as_the_closed_loop_nears_the_unit_circle() {
 /// datum, the measured ‖δX‖/‖X‖ stays below κ·ε (to second order in ε).
 #[test]
 fn estimate_bounds_the_measured_sensitivity() {
-    let mut rng = Rng::new(41);
+    let mut rng = SplitMix64::new(41);
     let eps = 1e-7;
     for case in 0..20 {
         let (n, m) = (rng.int(1, 4), rng.int(1, 3));
@@ -80,7 +81,7 @@ fn estimate_bounds_the_measured_sensitivity() {
         let kappa = data.dare().condition_estimate(&sol).unwrap();
         let x_norm = norm_2(&sol.x);
         let mut step = |m: &Matrix| {
-            let d = Matrix::from_fn(m.nrows(), m.ncols(), |_, _| rng.uniform());
+            let d = Matrix::from_fn(m.nrows(), m.ncols(), |_, _| rng.uniform(-1.0, 1.0));
             let size = eps * norm_2(m) / norm_2(&d);
             m + d * size
         };

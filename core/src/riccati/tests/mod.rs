@@ -10,31 +10,7 @@ mod failures;
 mod random;
 
 use super::{Dare, DareSolution};
-use crate::linalg::{Matrix, max_abs};
-use crate::random::SplitMix64;
-
-/// Seeded random test problems (SplitMix64), so every one is reproducible.
-pub(super) struct Rng(SplitMix64);
-
-impl Rng {
-    pub(super) fn new(seed: u64) -> Self {
-        Rng(SplitMix64::new(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(1)))
-    }
-
-    /// Uniform on [−1, 1).
-    pub(super) fn uniform(&mut self) -> f64 {
-        2.0 * self.0.unit() - 1.0
-    }
-
-    /// Uniform integer in lo..=hi.
-    pub(super) fn int(&mut self, lo: usize, hi: usize) -> usize {
-        lo + (self.0.next_u64() % (hi - lo + 1) as u64) as usize
-    }
-
-    pub(super) fn matrix(&mut self, r: usize, c: usize) -> Matrix {
-        Matrix::from_fn(r, c, |_, _| self.uniform())
-    }
-}
+use crate::linalg::{Lu, Matrix, max_abs, norm_fro};
 
 /// Owned DARE data, for building test problems.
 pub(super) struct Data {
@@ -56,6 +32,32 @@ impl Data {
             Err(e) => panic!("{e}"),
         }
     }
+}
+
+/// A first-order bound on the rounding error of evaluating the DARE residual
+/// `A'XA − X + Q − L̄'R̄⁻¹L̄` at `x` (`L̄ = L + B'XA`, `R̄ = R + B'XB`), relative to the scale
+/// `‖A'XA‖ + ‖Q‖ + ‖L̄'R̄⁻¹L̄‖ + ‖X‖` of the solver's relative residual: each product of
+/// inner dimension k is off by at most γ_k = k·u times the product of the magnitudes
+/// (Higham 2002, §3.5), so no solver can certify a smaller residual when the terms
+/// cancel, and a test that demands one fails on the problem, not the solver.
+pub(super) fn residual_floor(data: &Data, x: &Matrix) -> f64 {
+    let abs = |m: &Matrix| Matrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)].abs());
+    let xb = x * &data.b;
+    let r_bar = &data.r + data.b.transpose() * &xb;
+    let l_bar = &data.l + xb.transpose() * &data.a;
+    let k = Lu::new(&r_bar, "R̄").expect("R̄ is invertible at a solution").solve(&l_bar);
+    let axa = data.a.transpose() * x * &data.a;
+    let lk = l_bar.transpose() * &k;
+    let scale = norm_fro(&axa) + norm_fro(&data.q) + norm_fro(&lk) + norm_fro(x);
+    let (a, x_abs, b) = (abs(&data.a), abs(x), abs(&data.b));
+    let l_bar_abs = abs(&data.l) + b.transpose() * &x_abs * &a;
+    let magnitude = norm_fro(&(a.transpose() * &x_abs * &a))
+        + norm_fro(&data.q)
+        + norm_fro(x)
+        + 2.0 * norm_fro(&(l_bar_abs.transpose() * abs(&k)));
+    let (n, m) = (data.b.nrows(), data.b.ncols());
+    let gamma = (2 * n + m + 2) as f64 * f64::EPSILON / 2.0;
+    gamma * magnitude / scale.max(f64::MIN_POSITIVE)
 }
 
 /// max |x − y| / max |y|.

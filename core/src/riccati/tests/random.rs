@@ -2,8 +2,9 @@
 //! solution (R > 0 and R indefinite, stable and unstable A), and H2 problems checked
 //! against the Schur method on the deflated pencil (6.6), an independent algorithm.
 
-use super::{Data, Rng, relative_error};
+use super::{Data, relative_error, residual_floor};
 use crate::linalg::{Matrix, eye, spectral_radius, symmetrize};
+use crate::random::SplitMix64;
 use crate::riccati::DareMethod;
 use crate::riccati::pencil::schur_solution;
 
@@ -13,7 +14,7 @@ fn with_spectral_radius(m: Matrix, rho: f64) -> Matrix {
     faer::Scale(rho / current) * m
 }
 
-fn symmetric(rng: &mut Rng, n: usize) -> Matrix {
+fn symmetric(rng: &mut SplitMix64, n: usize) -> Matrix {
     let mut s = rng.matrix(n, n);
     symmetrize(&mut s);
     s
@@ -24,7 +25,7 @@ fn symmetric(rng: &mut Rng, n: usize) -> Matrix {
 /// gain R̄⁻¹L̄ is K) and Q = X − A'XA + K'R̄K (so the DARE holds). X is then a solution
 /// whose closed loop A − BK = Ac is stable, i.e. the unique stabilising solution.
 /// `indefinite` picks R with eigenvalues of both signs, else R > 0 and X ≥ 0.
-fn constructed(rng: &mut Rng, n: usize, m: usize, indefinite: bool) -> Option<(Data, Matrix)> {
+fn constructed(rng: &mut SplitMix64, n: usize, m: usize, indefinite: bool) -> Option<(Data, Matrix)> {
     let b = rng.matrix(n, m);
     let (x, r) = if indefinite {
         let signs = Matrix::from_fn(m, m, |i, j| if i == j { if i % 2 == 0 { -2.0 } else { 2.0 } } else { 0.0 });
@@ -39,7 +40,7 @@ fn constructed(rng: &mut Rng, n: usize, m: usize, indefinite: bool) -> Option<(D
         return None;
     }
     let k = rng.matrix(m, n);
-    let rho = 0.05 + 0.9 * (0.5 * (rng.uniform() + 1.0));
+    let rho = 0.05 + 0.9 * (0.5 * (rng.uniform(-1.0, 1.0) + 1.0));
     let ac = with_spectral_radius(rng.matrix(n, n), rho);
     let a = &ac + &b * &k;
     let l = &r_bar * &k - b.transpose() * &x * &a;
@@ -50,7 +51,7 @@ fn constructed(rng: &mut Rng, n: usize, m: usize, indefinite: bool) -> Option<(D
 
 #[test]
 fn constructed_problems_return_their_known_solution() {
-    let mut rng = Rng::new(2);
+    let mut rng = SplitMix64::new(2);
     let (mut solved, mut unstable_a, mut fallbacks) = (0, 0, 0);
     for seed in 0..400 {
         let (n, m) = (rng.int(1, 8), rng.int(1, 4));
@@ -72,10 +73,10 @@ fn constructed_problems_return_their_known_solution() {
 /// result agrees with X = U₂U₁⁻¹ from the ordered Schur form of the deflated pencil.
 #[test]
 fn h2_problems_agree_with_the_schur_method() {
-    let mut rng = Rng::new(7);
+    let mut rng = SplitMix64::new(7);
     for seed in 0..300 {
         let (n, m, p) = (rng.int(1, 8), rng.int(1, 3), rng.int(1, 3));
-        let a = with_spectral_radius(rng.matrix(n, n), 0.3 + 1.7 * 0.5 * (rng.uniform() + 1.0));
+        let a = with_spectral_radius(rng.matrix(n, n), 0.3 + 1.7 * 0.5 * (rng.uniform(-1.0, 1.0) + 1.0));
         let b = rng.matrix(n, m);
         let c = rng.matrix(p, n);
         let d = rng.matrix(p, m);
@@ -91,9 +92,10 @@ fn h2_problems_agree_with_the_schur_method() {
         let oracle = schur_solution(&data.a, &data.b, &data.q, &data.r, &data.l).unwrap().0;
         let err = relative_error(&sol.x, &oracle);
         assert!(err < 1e-8, "seed {seed} (n {n}): differs from the Schur solution by {err:e}");
+        let floor = residual_floor(&data, &sol.x);
         assert!(
-            sol.diagnostics.spectral_radius < 1.0 && sol.diagnostics.relative_residual < 1e-13,
-            "{:?}",
+            sol.diagnostics.spectral_radius < 1.0 && sol.diagnostics.relative_residual < floor.max(1e-13),
+            "seed {seed} (n {n}): the residual is above 1e-13 and the rounding floor {floor:e}: {:?}",
             sol.diagnostics
         );
     }
@@ -104,10 +106,10 @@ fn h2_problems_agree_with_the_schur_method() {
 /// formula, not through the dual), and A − M̄S̄⁻¹C is stable.
 #[test]
 fn filtering_dares_satisfy_6_74() {
-    let mut rng = Rng::new(11);
+    let mut rng = SplitMix64::new(11);
     for seed in 0..100 {
         let (n, q, lw) = (rng.int(1, 6), rng.int(1, 3), rng.int(1, 4));
-        let a = with_spectral_radius(rng.matrix(n, n), 0.3 + 1.2 * 0.5 * (rng.uniform() + 1.0));
+        let a = with_spectral_radius(rng.matrix(n, n), 0.3 + 1.2 * 0.5 * (rng.uniform(-1.0, 1.0) + 1.0));
         let c = rng.matrix(q, n);
         let b1 = rng.matrix(n, lw);
         let d21 = crate::linalg::hstack(&[&eye(q), &rng.matrix(q, lw)]);
