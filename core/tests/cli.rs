@@ -5,9 +5,9 @@
 use serde_json::{Value, json};
 use std::process::Output;
 
-mod cli_support;
+mod support;
 
-use cli_support::{run, synth};
+use support::cli::{run, synth};
 
 /// The §1.2 example (G = (Z − 1.05)/(Z − 0.5), e = Φr − G·u, control weight 1e-5) with
 /// N = 3, brute force.

@@ -5,12 +5,12 @@
 //! (float build, whose K is in modal form where that is well defined), each sample's
 //! error relative to the largest |u| of its channel so far.
 
-mod export_support;
+mod support;
 
-use export_support::*;
 use preview_core::export::{Language, Runnable};
 use std::path::Path;
 use std::process::Command;
+use support::export::*;
 
 /// A main that plays NAME_vectors.txt through NAME_step and prints u, one line a sample.
 fn harness(name: &str) -> String {

@@ -3,11 +3,11 @@
 //! cannot be written, a bad name) exits with status 2, one stderr line naming the
 //! option or field, and nothing written.
 
-mod export_support;
+mod support;
 
-use export_support::scratch;
 use std::path::Path;
 use std::process::{Command, Output};
+use support::export::scratch;
 
 const BIN: &str = env!("CARGO_BIN_EXE_preview");
 

@@ -9,9 +9,8 @@
 //! C x(k) (no feed-through), the controller reads [xl, xr, Ftl, Ftr, θd(k)] and the
 //! demand N samples ahead, and its currents drive Gc with θd(k) over the sample.
 
-mod export_support;
+mod support;
 
-use export_support::*;
 use preview_core::export::{Language, Runnable};
 use preview_core::rig::SAMPLE_TIME;
 use preview_core::rig::TestData;
@@ -19,6 +18,7 @@ use preview_core::rig::force_control::force_closed_loop;
 use serde_json::Value;
 use std::io::{Read, Write};
 use std::process::{Command, Stdio};
+use support::export::*;
 
 /// Steps the controller on NY + NR doubles per sample from stdin, writes NU doubles.
 const PIPE_MAIN: &str = r#"#include <stdio.h>

@@ -3,11 +3,11 @@
 //! realisation of `matrices` gives the same u, and `ss` (with Octave's control package)
 //! returns those matrices with the sample time.
 
-mod export_support;
+mod support;
 
-use export_support::*;
 use preview_core::export::Language;
 use std::process::Command;
+use support::export::*;
 
 /// Plays the vectors through NAME('step'), then (after "---") through the `full`
 /// realisation, then checks NAME('ss') once.

@@ -3,11 +3,11 @@
 //! reproduces the Rust controller's u, `reset()` returns it to rest, and the `full`
 //! realisation of `state_space()` simulated by numpy gives the same u.
 
-mod export_support;
+mod support;
 
-use export_support::*;
 use preview_core::export::Language;
 use std::process::Command;
+use support::export::*;
 
 /// Plays the vectors through Controller.step, then (after "---") through the `full`
 /// realisation; checks reset() on the way.

@@ -3,14 +3,14 @@
 //! N reaching a target. Checked against brute force, the §1.2 closed form, Table 8.1
 //! (docs/formulation.md) and the toolbox demo of App. B.1.
 
-mod h2_support;
+mod support;
 
-use h2_support::*;
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, eye};
 use preview_core::lti::StateSpace;
 use preview_core::preview::{PreviewProblem, Weights};
 use preview_core::random::SplitMix64;
+use support::h2::*;
 
 #[test]
 fn norm_for_every_n_from_one_pass_matches_brute_force() {

@@ -1,13 +1,13 @@
 //! Bad input to the efficient H2 synthesis gives an error naming the cause, never a
 //! panic.
 
-mod h2_support;
+mod support;
 
-use h2_support::*;
 use preview_core::Error;
 use preview_core::error::Assumption;
 use preview_core::h2::{self, Information};
 use preview_core::random::SplitMix64;
+use support::h2::*;
 
 #[test]
 fn wr_that_is_not_minimum_phase_is_rejected() {

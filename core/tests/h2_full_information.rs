@@ -1,12 +1,12 @@
 //! Efficient full-information H2 preview synthesis (Lemmas 4.1–4.2, Cor. 4.3) against
 //! the brute-force DARE on the augmented plant, and against the chapter 5 recursion.
 
-mod h2_support;
+mod support;
 
-use h2_support::*;
 use preview_core::h2::{self, ControlRiccati, FullInformation, Information, OuterWeight, recursion};
 use preview_core::linalg::{hstack, sub, transpose};
 use preview_core::random::SplitMix64;
+use support::h2::*;
 
 /// Relative errors of the efficient FI gain and norm against brute force.
 fn fi_errors(seed: u64, n: usize) -> (f64, f64) {

@@ -2,13 +2,13 @@
 //! 4.12, §4.4) and the runnable low-order controller, against the brute-force
 //! generalised regulator on the augmented plant.
 
-mod h2_support;
+mod support;
 
-use h2_support::*;
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, sub, zeros};
 use preview_core::preview::PreviewProblem;
 use preview_core::random::SplitMix64;
+use support::h2::*;
 
 /// Random controller inputs: columns [y(k); r(k)].
 fn random_inputs(rng: &mut SplitMix64, q: usize, lr: usize, steps: usize) -> Matrix {

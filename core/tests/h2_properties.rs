@@ -6,13 +6,13 @@
 //! the runnable controller against the full-order brute-force controller on the same
 //! random inputs (relative 1e-9).
 
-mod h2_support;
+mod support;
 
-use h2_support::*;
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, hstack, zeros};
 use preview_core::preview::{PreviewProblem, Weights};
 use preview_core::random::SplitMix64;
+use support::h2::*;
 
 const CASES: u64 = 240;
 

@@ -3,16 +3,16 @@
 //! test (complex SVD for the projection, no pencil), and against the brute-force γ_opt
 //! it bounds.
 
-mod hinf_common;
+mod support;
 
 use faer::Mat;
-use hinf_common::{Shape, brute_plant, random_problem, response};
 use preview_core::hinf::{PreviewData, gamma_low};
 use preview_core::linalg::{c64, hstack};
 use preview_core::lti::StateSpace;
 use preview_core::preview::PreviewProblem;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::optimal_hinf_full_information;
+use support::hinf::{Shape, brute_plant, random_problem, response};
 
 /// Points of the sweep on [0, π].
 const SWEEP: usize = 4000;

@@ -1,13 +1,13 @@
 //! The efficient H∞ full-information synthesis (Algorithm 6.1) against the brute-force
 //! generalised regulator on the augmented plant.
 
-mod hinf_common;
+mod support;
 
-use hinf_common::{Shape, brute_plant, random_problem, relative_difference};
 use preview_core::hinf::{PreviewData, Recursion, existence, gain};
 use preview_core::linalg::sub;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{hinf_full_information, optimal_hinf_full_information};
+use support::hinf::{Shape, brute_plant, random_problem, relative_difference};
 
 /// Existence verdicts at (1 ± 1e-3)·γ_opt and the controller at (1 + 1e-3)·γ_opt agree
 /// with brute force, over random problems with N from 0 to 30, static and dynamic Wr.

@@ -9,9 +9,8 @@
 //! code path from the Riccati solvers), from below by the closed form, which no
 //! controller can beat.
 
-mod hinf_common;
+mod support;
 
-use hinf_common::{TS, brute_plant, with_delay_line};
 use preview_core::hinf::GAMMA_RELATIVE_TOLERANCE as EFFICIENT_TOLERANCE;
 use preview_core::linalg::{Matrix, block, eye, hstack, singular_values, vstack, zeros};
 use preview_core::lti::StateSpace;
@@ -21,6 +20,7 @@ use preview_core::regulator::{
     GAMMA_RELATIVE_TOLERANCE as BRUTE_TOLERANCE, GeneralizedPlant, closed_loop, closed_loop_full_information,
     optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
+use support::hinf::{TS, brute_plant, with_delay_line};
 
 /// Relative slack of a verdict near γ_opt. The existence tests decide from eigenvalues of
 /// Riccati solutions computed to ~1e-12 relative on these well-conditioned problems; their

@@ -1,15 +1,15 @@
 //! The efficient H∞ output-feedback synthesis (Algorithm 6.2, low-order controller
 //! (6.79)) against the brute-force central controller on the augmented plant.
 
-mod hinf_common;
+mod support;
 
-use hinf_common::{Shape, brute_plant, random_problem, response, with_delay_line};
 use preview_core::hinf::{
     PreviewData, Recursion, check_output_feedback_assumptions, low_order_controller, output_feedback_existence,
 };
 use preview_core::linalg::c64;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{hinf_output_feedback, optimal_hinf_output_feedback};
+use support::hinf::{Shape, brute_plant, random_problem, response, with_delay_line};
 
 /// Verdicts at (1 ± 1e-3)·γ_opt agree with brute force, and the low-order controller,
 /// fed by the delayed r(k−N) … r(k), has the brute-force central controller's transfer

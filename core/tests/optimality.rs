@@ -12,14 +12,14 @@
 //! H∞: the central controller at a level just above γ_opt; no perturbed controller may
 //! reach a closed-loop norm below the search's lower end γ_opt ≥ lower.
 
-mod hinf_common;
+mod support;
 
-use hinf_common::{Shape, brute_plant, random_problem, with_delay_line};
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, max_abs};
 use preview_core::lti::StateSpace;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{FullInformationGain, closed_loop, closed_loop_full_information};
+use support::hinf::{Shape, brute_plant, random_problem, with_delay_line};
 
 /// Relative perturbation size: ε·J″ ~ 1e-3·J dominates the rounding of J (~1e-13·J
 /// times the Gramian's condition) by many orders, and the O(ε³) part of the odd term

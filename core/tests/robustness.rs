@@ -7,9 +7,9 @@ use serde_json::{Value, json};
 use std::path::Path;
 use std::process::Output;
 
-mod cli_support;
+mod support;
 
-use cli_support::{run, synth, synth_text};
+use support::cli::{run, synth, synth_text};
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()

@@ -6,14 +6,14 @@
 //! independently written Kalman fixed-lag smoother (smoothing); the efficient syntheses
 //! against brute force throughout, and `preview plant` round-tripping.
 
-#[path = "../h2_support/mod.rs"]
-mod h2_support;
+#[path = "../support/mod.rs"]
+mod support;
 
+mod designs;
 mod mixed_sensitivity;
 mod plant_form;
 mod preprocessing;
 mod robust_tracking;
 mod smoothing;
-mod support;
 mod tracking_integral;
 mod uncertain_preview;

@@ -2,7 +2,7 @@
 //! [−WS·S; WKS·KS; WT·GKS] of the feedback loop u = K_y·y, computed here from G and the
 //! controller's y-part by scalar arithmetic; H2 and H∞ efficient against brute force.
 
-use crate::support::{closed_loop_with, design, rel, synth, with};
+use crate::designs::{closed_loop_with, design, rel, synth, with};
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{c64, sub};
 use preview_core::lti::StateSpace;

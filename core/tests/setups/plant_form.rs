@@ -2,7 +2,7 @@
 //! `"plant"` + `"weights"` form synthesises to the same optimum and controller, through
 //! the library and through the command line; the pre-processing preset's Gc is the rig's.
 
-use crate::support::{design, rel, synth};
+use crate::designs::{design, rel, synth};
 use preview_core::design::{Controller, Design};
 use preview_core::linalg::{sub, to_rows};
 use preview_core::rig::preprocessor::rotary_closed_loop;

@@ -3,7 +3,7 @@
 //! problem, norm, γ%,imp and controller; and as a `"preprocessing"` design JSON, the same
 //! optimum as the rig's own design.
 
-use crate::support::{design, rel, synth};
+use crate::designs::{design, rel, synth};
 use preview_core::design::Design;
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{block, from_row_slice, max_abs, sub, to_rows, zeros};

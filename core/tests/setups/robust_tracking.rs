@@ -9,7 +9,7 @@
 //! Y ≥ 0 test, relative to Y's own size, rejects it (e.g. −9e-15) at every level and
 //! reports a far too high optimum.
 
-use crate::support::{closed_loop_with, design, synth};
+use crate::designs::{closed_loop_with, design, synth};
 use preview_core::hinf::{hinf_output_feedback, optimal_hinf_output_feedback};
 use preview_core::linalg::{from_row_slice, spectral_radius, sub, vstack};
 use preview_core::lti::{StateSpace, TimeDomain, lft, stack_inputs};

@@ -3,7 +3,7 @@
 //! filter of the model augmented with the lagged states x(k−1), …, x(k−N), its Riccati
 //! equation iterated to its fixed point, and the filtered error covariance of x(k−N).
 
-use crate::support::{design, rel, synth, with};
+use crate::designs::{design, rel, synth, with};
 use preview_core::linalg::{Matrix, block, eye, from_row_slice, inverse, transpose, zeros};
 use serde_json::{Value, json};
 

@@ -2,7 +2,7 @@
 //! and constant output disturbances, with output feedback and with full information;
 //! without the integrator the same disturbance leaves an error.
 
-use crate::support::{closed_loop_with, design, rel, synth, with};
+use crate::designs::{closed_loop_with, design, rel, synth, with};
 use preview_core::h2::{self, Information};
 use preview_core::linalg::{Matrix, spectral_radius, sub, zeros};
 use preview_core::regulator::{FullInformationGain, closed_loop_full_information};

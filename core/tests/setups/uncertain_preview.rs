@@ -3,7 +3,7 @@
 //! grows less certain — through Wµ in Fig. 1.8, and through noise on the previewed signal
 //! itself (the brute-force-only problem of `noisy_preview_plant`).
 
-use crate::support::{design, rel, synth, with};
+use crate::designs::{design, rel, synth, with};
 use preview_core::h2::{self, Information};
 use preview_core::regulator::h2_output_feedback;
 use preview_core::setups::noisy_preview_plant;

@@ -3,8 +3,6 @@
 //! on the augmented plant P of docs/formulation.md (the `preview` module): the oracle the
 //! efficient results are checked against.
 
-#![allow(dead_code)]
-
 use preview_core::linalg::{Lu, Matrix, spectral_radius, sub, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::preview::{AugmentedPlant, Channels, PreviewProblem};

@@ -4,8 +4,6 @@
 //! compiler, the project's Python with numpy, octave-cli), which must be present: a
 //! missing tool fails the test with how to install it.
 
-#![allow(dead_code)]
-
 use preview_core::design::Design;
 use preview_core::export::{Language, Runnable, export_runnable, write::write_all};
 use preview_core::random::SplitMix64;

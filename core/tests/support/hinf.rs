@@ -1,6 +1,5 @@
 //! Shared helpers of the H∞ integration tests: random preview problems and the
 //! brute-force generalised regulator on their augmented plant.
-#![allow(dead_code)]
 
 use faer::Scale;
 use preview_core::linalg::{Matrix, eye, zeros};
