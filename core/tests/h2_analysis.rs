@@ -84,7 +84,7 @@ fn section_1_2_closed_form_for_long_preview() {
     }
 }
 
-// Table 8.1's norms and γ%,imp are checked in tests/tests/table_8_1.rs against the
+// Table 8.1's norms and γ%,imp are checked in core/tests/table_8_1.rs against the
 // independent reference values (scripts/reference/table_8_1.py).
 
 /// The toolbox demo (App. B.1): output feedback, w = [noise, output disturbance],

@@ -63,7 +63,7 @@ fn table_8_1_static_error_weight() {
     }
 }
 
-// Table 8.1's integrating-weight rows are checked in tests/tests/table_8_1.rs against the
+// Table 8.1's integrating-weight rows are checked in core/tests/table_8_1.rs against the
 // independent reference values (scripts/reference/table_8_1.py).
 
 /// The ch. 8 plant with We = 1000 (Fig. 8.3) as a preview problem; with `disturbance`,

@@ -6,6 +6,8 @@
 //! - [`hinf`]: random H∞ preview problems and their brute-force generalised plant.
 //! - [`export`]: the designs exported, the export, the test-vector reader and the tools.
 //! - [`cli`]: running the `preview` binary.
+//! - [`reference`]: the reference data of `tests/data/`, the thesis' example designs and
+//!   the exact Tustin discretisation of the chapter 8 plant.
 
 #![allow(dead_code)]
 
@@ -13,3 +15,4 @@ pub mod cli;
 pub mod export;
 pub mod h2;
 pub mod hinf;
+pub mod reference;

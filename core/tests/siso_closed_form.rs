@@ -1,6 +1,6 @@
 //! The thesis §1.2 example by brute force against its closed forms (App. A.1):
 //! ‖E‖₂ = √(cz² − 1)/cz^(N+1) and γ_opt = cz^(−N), reference values in
-//! `data/siso_closed_form.json`.
+//! `tests/data/siso_closed_form.json`.
 //!
 //! Tolerances. The design adds a control weight ε = 1e-5 to z = [e; ε·u], which the closed
 //! forms do not have. The optimal cost with it is bracketed: min(‖E‖² + ε²‖K‖²) ≥ min‖E‖²,
@@ -11,9 +11,11 @@
 //! relative 1e-4 of the infeasible one below it: checked to −1e-9 / +1.1e-4. Independently
 //! of the bisection, γ = γ_opt·(1 ± 1e-3) must be feasible / infeasible.
 
+mod support;
+
 use preview_core::Error;
 use preview_core::design::{Design, synthesize};
-use preview_tests::{clock, data, full_information_closed_loop_norm, siso_design};
+use support::reference::{clock, data, full_information_closed_loop_norm, siso_design};
 
 struct Case {
     preview: usize,

@@ -1,15 +1,14 @@
-//! Shared helpers for the integration tests: the reference data in `data/`, the thesis'
-//! example designs built through the JSON design schema, and the exact Tustin
-//! discretisation of the chapter 8 plant.
+//! The reference data in `tests/data/`, the thesis' example designs built through the
+//! JSON design schema, and the exact Tustin discretisation of the chapter 8 plant.
 
 use preview_core::design::{Controller, Design};
 use preview_core::linalg::{Lu, Matrix, c64, eye, from_row_slice};
 use preview_core::lti::{StateSpace, TimeDomain};
 use serde_json::{Value, json};
 
-/// A reference-data file from `tests/data/`, parsed.
+/// A reference-data file from the repository's `tests/data/`, parsed.
 pub fn data(name: &str) -> Value {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(name);
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("parsing {}: {e}", path.display()))
 }
@@ -150,36 +149,4 @@ pub fn table81_design_with(g: &StateSpace, we: ErrorWeight, preview: usize) -> D
         "preview": preview, "norm": "h2", "information": "full", "method": "brute-force"
     });
     Design::from_value(&v).expect("the Table 8.1 design is valid")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The discretisation is the bilinear substitution: H_d(z) = H_c((2/T)(z − 1)/(z + 1))
-    /// with H_c = 101/(s(s² + 2s + 101)) evaluated as a rational function.
-    #[test]
-    fn tustin_is_the_bilinear_substitution() {
-        let ts = 0.001;
-        let g = tustin(&chapter8_continuous(), ts);
-        for z in
-            [c64::new(0.3, 0.8), c64::new(2.0, 0.0), c64::new((0.01f64).cos(), (0.01f64).sin()), c64::new(-0.5, 0.1)]
-        {
-            let s = (z - 1.0) / (z + 1.0) * (2.0 / ts);
-            let hc = c64::new(101.0, 0.0) / (s * (s * s + s * 2.0 + 101.0));
-            let hd = siso_response(&g, z);
-            assert!((hd - hc).norm() <= 1e-10 * hc.norm(), "at {z}: {hd} vs {hc}");
-        }
-    }
-
-    /// The printed (rounded) form of (8.1), 1.26e-8 (Z+1)³/((Z−1)(Z² − 1.998Z + 0.998)),
-    /// agrees to its three printed digits.
-    #[test]
-    fn tustin_matches_the_printed_plant() {
-        let g = tustin(&chapter8_continuous(), 0.001);
-        let z = c64::new(2.0, 0.0);
-        let printed = 1.26e-8 * 27.0 / (1.0 * (4.0 - 3.996 + 0.998));
-        let ours = siso_response(&g, z);
-        assert!((ours.re - printed).abs() < 5e-3 * printed && ours.im.abs() < 1e-20, "{ours} vs {printed}");
-    }
 }

@@ -6,12 +6,14 @@
 //! gain acts on [x_g; x_p; x_r; η_r; w], the output-feedback controller on [y; r(k)],
 //! u = K·v — on a problem with every channel present and dynamic Wr and Wz.
 
+mod support;
+
 use preview_core::design::{Controller, Design, SynthesisResult, synthesize};
 use preview_core::linalg::{Matrix, c64, from_rows, spectral_radius, sub};
 use preview_core::lti::{StateSpace, lft};
 use preview_core::riccati::solve_stein;
-use preview_tests::{clock, response_matrix};
 use serde_json::json;
+use support::reference::{clock, response_matrix};
 
 /// ng = 2 (unstable), lr = 1, lw = 2, m = 1, z = 2, y = 1; Wr = (z − 0.2)/(z − 0.6)-like
 /// outer weight, Wz = diag(1/(1 − 0.9z⁻¹)-like low-pass, 1); N = 4.

@@ -2,14 +2,16 @@
 //! full information, We = 1000 and We = 100/(1 − Z), N = 30, 50, 200.
 //!
 //! Two data files:
-//! - `data/table_8_1_reference.json`, written by `scripts/reference/table_8_1.py` (scipy's
+//! - `tests/data/table_8_1_reference.json`, written by `scripts/reference/table_8_1.py` (scipy's
 //!   DARE and Lyapunov solvers on the augmented plant, mpmath for the non-causal limit and
 //!   γ_low; tool versions inside): the H2 norms, γ%,imp and γ_low in full precision;
-//! - `data/table_8_1.json`: the thesis' printed values (one decimal) and the printed values
+//! - `tests/data/table_8_1.json`: the thesis' printed values (one decimal) and the printed values
 //!   an independent computation contradicts, each with its reason.
 //!
 //! The Rust routes are checked against the reference to a tolerance derived from the
 //! conditioning of the problem; the printed values are checked at their printed precision.
+
+mod support;
 
 use preview_core::h2::{self, Information};
 use preview_core::hinf::optimal_hinf_full_information as efficient_hinf;
@@ -17,8 +19,8 @@ use preview_core::linalg::{Matrix, eye, from_row_slice, hstack, inverse, solve};
 use preview_core::lti::StateSpace;
 use preview_core::preview::PreviewProblem;
 use preview_core::regulator::{h2_full_information, optimal_hinf_full_information};
-use preview_tests::{ErrorWeight, chapter8_continuous, data, table81_design, table81_design_with, tustin};
 use serde_json::Value;
+use support::reference::{ErrorWeight, chapter8_continuous, data, table81_design, table81_design_with, tustin};
 
 /// Relative agreement with the scipy reference. Both sides solve DAREs by backward-stable
 /// methods, so each cost carries a relative error of about κ·ε, where κ, the condition
