@@ -5,7 +5,8 @@
 mod support;
 
 use preview_core::linalg::c64;
-use support::reference::{chapter8_continuous, siso_response, tustin};
+use support::plants::{chapter8_continuous, tustin};
+use support::reference::siso_response;
 
 /// The discretisation is the bilinear substitution: H_d(z) = H_c((2/T)(z − 1)/(z + 1))
 /// with H_c = 101/(s(s² + 2s + 101)) evaluated as a rational function.

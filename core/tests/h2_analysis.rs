@@ -11,6 +11,7 @@ use preview_core::lti::StateSpace;
 use preview_core::preview::{PreviewProblem, Weights};
 use preview_core::random::SplitMix64;
 use support::h2::*;
+use support::plants::{first_order, toolbox_demo_plant, tracking_plant, with_unit};
 
 #[test]
 fn norm_for_every_n_from_one_pass_matches_brute_force() {

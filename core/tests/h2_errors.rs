@@ -8,6 +8,7 @@ use preview_core::error::Assumption;
 use preview_core::h2::{self, Information};
 use preview_core::random::SplitMix64;
 use support::h2::*;
+use support::plants::first_order;
 
 #[test]
 fn wr_that_is_not_minimum_phase_is_rejected() {

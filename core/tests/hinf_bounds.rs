@@ -12,7 +12,8 @@ use preview_core::lti::StateSpace;
 use preview_core::preview::PreviewProblem;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::optimal_hinf_full_information;
-use support::hinf::{Shape, brute_plant, random_problem, response};
+use support::hinf::{Shape, brute_plant, random_problem};
+use support::reference::response_matrix;
 
 /// Points of the sweep on [0, π].
 const SWEEP: usize = 4000;
@@ -47,8 +48,8 @@ impl ResidualGain {
 
     fn at(&self, theta: f64) -> f64 {
         let z = c64::new(theta.cos(), theta.sin());
-        let g = response(&self.gz, z);
-        let wr = response(&self.wr, z);
+        let g = response_matrix(&self.gz, z);
+        let wr = response_matrix(&self.wr, z);
         let (p, l) = (g.nrows(), self.lr + self.lw);
         let gr = g.as_ref().submatrix(0, 0, p, self.lr) * &wr;
         let gd = Mat::from_fn(p, l, |i, j| if j < self.lr { gr[(i, j)] } else { g[(i, j)] });

@@ -2,10 +2,13 @@
 //! synthesis: §1.2 (γ_opt = cz^−N), Table 8.1's H∞ column, and the §8.2 observation
 //! that H∞ and H2 preview controllers converge as N grows when there is no w.
 
+mod support;
+
 use preview_core::hinf::optimal_hinf_full_information;
-use preview_core::linalg::{Lu, Matrix, eye, from_row_slice, hstack, max_abs, sub, vstack, zeros};
+use preview_core::linalg::{Matrix, eye, from_row_slice, hstack, max_abs, sub, vstack, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::preview::{Channels, PreviewProblem};
+use support::plants::chapter8_plant;
 
 /// The plant `[r, u] → z` as a preview problem with Wr = 1 and no w, y.
 fn problem(a: Matrix, b: Matrix, c: Matrix, d: Matrix, ts: f64, n: usize) -> PreviewProblem {
@@ -34,22 +37,6 @@ fn siso_example_gamma_is_cz_to_the_minus_n() {
     }
 }
 
-/// The exact Tustin discretisation at `ts` of 101/(s(s² + 2s + 101)) (thesis (8.1)),
-/// realised as an integrator after the second-order lag: state (position, velocity,
-/// acceleration).
-fn example_plant(ts: f64) -> (Matrix, Matrix, Matrix, Matrix) {
-    let a = from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -101.0, -2.0]);
-    let b = from_row_slice(3, 1, &[0.0, 0.0, 101.0]);
-    let c = from_row_slice(1, 3, &[1.0, 0.0, 0.0]);
-    let half = faer::Scale(0.5 * ts) * &a;
-    let lu = Lu::new(&(eye(3) - &half), "I − A·Ts/2").unwrap();
-    let ad = lu.solve(&(eye(3) + &half));
-    let bd = faer::Scale(ts) * lu.solve(&b);
-    let cd = lu.solve_right(&c);
-    let dd = faer::Scale(0.5 * ts) * (&cd * &b);
-    (ad, bd, cd, dd)
-}
-
 /// Table 8.1, We = 1000: z = [We(Φr − zg); u]; γ_opt = 1000.0 for N = 30, 50, 200.
 /// N = 3000 (3 s of preview, far beyond the brute force) checks the long recursion,
 /// with its flushing of decayed head entries, against the same published value.
@@ -69,7 +56,8 @@ fn table_8_1_static_error_weight() {
 /// The ch. 8 plant with We = 1000 (Fig. 8.3) as a preview problem; with `disturbance`,
 /// w is added to zg before the error is formed (Fig. 8.7).
 fn static_weight_problem(n: usize, disturbance: bool) -> PreviewProblem {
-    let (ad, bd, cd, dd) = example_plant(0.001);
+    let plant = chapter8_plant();
+    let (ad, bd, cd, dd) = (plant.a, plant.b, plant.c, plant.d);
     let we = 1000.0;
     let lw = usize::from(disturbance);
     let b = hstack(&[&zeros(3, 1 + lw), &bd]);

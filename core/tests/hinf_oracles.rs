@@ -20,7 +20,8 @@ use preview_core::regulator::{
     GAMMA_RELATIVE_TOLERANCE as BRUTE_TOLERANCE, GeneralizedPlant, closed_loop, closed_loop_full_information,
     optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
-use support::hinf::{TS, brute_plant, with_delay_line};
+use support::hinf::{TS, brute_plant};
+use support::reference::with_shift_register;
 
 /// Relative slack of a verdict near γ_opt. The existence tests decide from eigenvalues of
 /// Riccati solutions computed to ~1e-12 relative on these well-conditioned problems; their
@@ -223,7 +224,7 @@ fn check_efficient_output_feedback(what: &str, problem: &PreviewProblem, exact: 
     let n = problem.preview;
     let opt = preview_core::hinf::optimal_hinf_output_feedback(problem).unwrap();
     assert_brackets(what, opt.lower, opt.design.gamma, exact, EFFICIENT_TOLERANCE);
-    let k = with_delay_line(&opt.design.controller, 1, 1, n);
+    let k = with_shift_register(&opt.design.controller, 1, 1, n);
     let achieved = hinf_norm(&closed_loop(&brute_plant(problem), &k).unwrap(), what);
     assert_achieves(what, achieved, opt.design.gamma, exact);
 }
@@ -375,7 +376,7 @@ fn static_problems_reach_parrotts_value() {
 
         let eff = preview_core::hinf::optimal_hinf_output_feedback(&s.problem).unwrap();
         assert_brackets(&format!("{what}, efficient OF"), eff.lower, eff.design.gamma, exact, EFFICIENT_TOLERANCE);
-        let k = with_delay_line(&eff.design.controller, q, lr, n);
+        let k = with_shift_register(&eff.design.controller, q, lr, n);
         let achieved = hinf_norm(&closed_loop(&gp, &k).unwrap(), &what);
         assert_achieves(&format!("{what}, efficient OF"), achieved, eff.design.gamma, exact);
 

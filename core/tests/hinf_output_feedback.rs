@@ -9,7 +9,8 @@ use preview_core::hinf::{
 use preview_core::linalg::c64;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{hinf_output_feedback, optimal_hinf_output_feedback};
-use support::hinf::{Shape, brute_plant, random_problem, response, with_delay_line};
+use support::hinf::{Shape, brute_plant, random_problem};
+use support::reference::{response_matrix, with_shift_register};
 
 /// Verdicts at (1 ± 1e-3)·γ_opt agree with brute force, and the low-order controller,
 /// fed by the delayed r(k−N) … r(k), has the brute-force central controller's transfer
@@ -36,8 +37,8 @@ fn output_feedback_matches_brute_force_on_random_problems() {
         let (q, lr) = (shape.q, shape.lr);
         for &(re, im) in &[(0.6, 0.8), (-0.28, 0.96), (1.5, 0.3), (0.0, -1.0)] {
             let z = c64::new(re, im);
-            let kb = response(&kbar, z);
-            let kf = response(&brute.controller, z);
+            let kb = response_matrix(&kbar, z);
+            let kf = response_matrix(&brute.controller, z);
             let scale = 1.0 + kf.norm_max();
             for u in 0..shape.m {
                 for j in 0..q {
@@ -113,7 +114,7 @@ fn feedforward_matches_brute_force() {
         let kf = hinf_output_feedback(&gp, g * (1.0 + 1e-3)).unwrap().unwrap().controller;
         let kb = preview_core::hinf::hinf_output_feedback(&problem, g * (1.0 + 1e-3)).unwrap().controller;
         let z = c64::new(0.6, 0.8);
-        let (rb, rf) = (response(&kb, z), response(&kf, z));
+        let (rb, rf) = (response_matrix(&kb, z), response_matrix(&kf, z));
         for u in 0..shape.m {
             for j in 0..shape.lr {
                 let mut sum = rb[(u, n * shape.lr + j)];
@@ -141,7 +142,7 @@ fn optimal_controller_closed_loop_is_below_gamma() {
         let problem = random_problem(&mut rng, shape, n);
         let gp = brute_plant(&problem);
         let opt = preview_core::hinf::optimal_hinf_output_feedback(&problem).unwrap();
-        let k = with_delay_line(&opt.design.controller, shape.q, shape.lr, n);
+        let k = with_shift_register(&opt.design.controller, shape.q, shape.lr, n);
         let cl = preview_core::regulator::closed_loop(&gp, &k).unwrap();
         let rho = preview_core::linalg::spectral_radius(&cl.a).unwrap();
         assert!(rho < 1.0, "case {case}: closed loop unstable (ρ = {rho})");

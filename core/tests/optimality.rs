@@ -19,7 +19,8 @@ use preview_core::linalg::{Matrix, max_abs};
 use preview_core::lti::StateSpace;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{FullInformationGain, closed_loop, closed_loop_full_information};
-use support::hinf::{Shape, brute_plant, random_problem, with_delay_line};
+use support::hinf::{Shape, brute_plant, random_problem};
+use support::reference::with_shift_register;
 
 /// Relative perturbation size: ε·J″ ~ 1e-3·J dominates the rounding of J (~1e-13·J
 /// times the Gramian's condition) by many orders, and the O(ε³) part of the odd term
@@ -83,7 +84,7 @@ fn efficient_h2_output_feedback_is_stationary() {
         let problem = random_problem(&mut rng, shape, n);
         let design = h2::synthesize(&problem, Information::Output).unwrap();
         let kbar = design.output_feedback.as_ref().unwrap().controller.state_space();
-        let k = with_delay_line(&kbar, shape.q, shape.lr, n);
+        let k = with_shift_register(&kbar, shape.q, shape.lr, n);
         let gp = brute_plant(&problem);
         let what = format!("case {case} {shape:?} N = {n}");
         let cost = |k: &StateSpace| h2_cost(&closed_loop(&gp, k).unwrap());

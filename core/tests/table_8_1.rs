@@ -20,7 +20,8 @@ use preview_core::lti::StateSpace;
 use preview_core::preview::PreviewProblem;
 use preview_core::regulator::{h2_full_information, optimal_hinf_full_information};
 use serde_json::Value;
-use support::reference::{ErrorWeight, chapter8_continuous, data, table81_design, table81_design_with, tustin};
+use support::plants::{chapter8_continuous, tustin};
+use support::reference::{ErrorWeight, data, table81_design, table81_design_with};
 
 /// Relative agreement with the scipy reference. Both sides solve DAREs by backward-stable
 /// methods, so each cost carries a relative error of about κ·ε, where κ, the condition

@@ -8,19 +8,8 @@ use preview_core::linalg::{
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::random::SplitMix64;
 use preview_core::regulator::GeneralizedPlant;
-use preview_core::riccati::solve_stein;
 
 pub const TS: TimeDomain = TimeDomain::Discrete { ts: 1.0 };
-
-/// ‖G‖₂ from the observability Gramian: X = A'XA + C'C, ‖G‖₂² = Tr{B'XB + D'D}
-/// (thesis, Preliminaries eq. (2)). Panics unless A is stable.
-pub fn h2_norm(g: &StateSpace) -> f64 {
-    let rho = spectral_radius(&g.a).unwrap();
-    assert!(rho < 1.0, "closed loop is not stable (ρ = {rho})");
-    let x = solve_stein(&g.a, &(g.c.transpose() * &g.c), "test Gramian").unwrap().x;
-    let m = g.b.transpose() * &x * &g.b + g.d.transpose() * &g.d;
-    (0..m.nrows()).map(|i| m[(i, i)]).sum::<f64>().sqrt()
-}
 
 /// σ̄(G(e^{jθ})), with the complex solve done in real form:
 /// `[cI − A, −sI; sI, cI − A]·[Xr; Xi] = [B; 0]`, G = C Xr + D + j C Xi.

@@ -1,6 +1,7 @@
 //! H2 full information (thesis §4.2.1) and output feedback (§4.3.1).
 
-use crate::common::{Dims, TS, h2_norm, random_plant, siso_preview};
+use crate::common::{Dims, TS, random_plant, siso_preview};
+use crate::support::reference::h2_norm;
 use faer::Scale;
 use preview_core::linalg::{from_row_slice, zeros};
 use preview_core::lti::StateSpace;

@@ -3,6 +3,9 @@
 //! loop by a Stein equation, local optimality under perturbation, frequency sweeps of
 //! the closed loop, and the thesis' §1.2 closed forms.
 
+#[path = "../support/mod.rs"]
+mod support;
+
 mod common;
 mod coordinates;
 mod h2;

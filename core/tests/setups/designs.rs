@@ -1,6 +1,6 @@
 //! Shared helpers: designs from JSON, their problems and closed loops.
 
-use crate::support::h2::with_shift_register;
+use crate::support::reference::with_shift_register;
 use preview_core::design::{Design, SynthesisResult, synthesize};
 use preview_core::lti::StateSpace;
 use preview_core::preview::PreviewProblem;

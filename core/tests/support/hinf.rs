@@ -95,28 +95,3 @@ pub fn relative_difference(a: &Matrix, b: &Matrix) -> f64 {
 pub fn zero(r: usize, c: usize) -> Matrix {
     zeros(r, c)
 }
-
-/// C(zI − A)⁻¹B + D at the complex point `z`.
-pub fn response(s: &StateSpace, z: preview_core::linalg::c64) -> faer::Mat<preview_core::linalg::c64> {
-    use faer::linalg::solvers::Solve;
-    use preview_core::linalg::c64;
-    let cplx = |m: &Matrix| faer::Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
-    let n = s.order();
-    let pencil = faer::Mat::from_fn(n, n, |i, j| if i == j { z } else { c64::new(0.0, 0.0) }) - cplx(&s.a);
-    let x = pencil.partial_piv_lu().solve(cplx(&s.b));
-    cplx(&s.c) * x + cplx(&s.d)
-}
-
-/// The efficient output-feedback controller, whose inputs are [y; r(k−N); …; r(k)],
-/// fed from [y; r(k)] through an N-step delay line x_p = [r(k−N); …; r(k−1)]: a
-/// controller for the augmented plant's measurement [y; r(k)].
-pub fn with_delay_line(k: &StateSpace, q: usize, lr: usize, n: usize) -> StateSpace {
-    let np = n * lr;
-    let ap = Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
-    let bp = Matrix::from_fn(np, lr, |i, j| if i + lr == np + j { 1.0 } else { 0.0 });
-    let c = preview_core::linalg::vstack(&[&eye(np), &zeros(lr, np)]);
-    let d = preview_core::linalg::vstack(&[&zeros(np, lr), &eye(lr)]);
-    let line = StateSpace::new(ap, bp, c, d, k.domain).unwrap();
-    let measured = preview_core::lti::append(&[&StateSpace::gain(eye(q), k.domain), &line]).unwrap();
-    preview_core::lti::series(&measured, k).unwrap()
-}

@@ -1,10 +1,15 @@
 //! The reference data in `tests/data/`, the thesis' example designs built through the
-//! JSON design schema, and the exact Tustin discretisation of the chapter 8 plant.
+//! JSON design schema, and the independent evaluations the tests compare against:
+//! frequency responses by a direct complex solve, the H2 norm from a Gramian, the
+//! closed-loop norm of a full-information gain, and the efficient controller K̄ with its
+//! shift register as states.
 
 use preview_core::design::{Controller, Design};
-use preview_core::linalg::{Lu, Matrix, c64, eye, from_row_slice};
-use preview_core::lti::{StateSpace, TimeDomain};
+use preview_core::linalg::{Matrix, c64, from_row_slice, spectral_radius, sub, zeros};
+use preview_core::lti::StateSpace;
 use serde_json::{Value, json};
+
+use super::plants::chapter8_plant;
 
 /// A reference-data file from the repository's `tests/data/`, parsed.
 pub fn data(name: &str) -> Value {
@@ -53,33 +58,6 @@ pub fn full_information_closed_loop_norm(design: &Design, k: &Controller) -> f64
         StateSpace::new(&p.a + &p.b2 * &fx, &p.b1 + &p.b2 * &fw, &p.c1 + &p.d12 * &fx, &p.d11 + &p.d12 * &fw, p.domain)
             .unwrap();
     closed.hinf_norm(1e-9).unwrap().value
-}
-
-/// The continuous plant 101/(s(s² + 2s + 101)) of (8.1) in controllable canonical form.
-pub fn chapter8_continuous() -> StateSpace {
-    StateSpace::new(
-        from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -101.0, -2.0]),
-        from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-        from_row_slice(1, 3, &[101.0, 0.0, 0.0]),
-        from_row_slice(1, 1, &[0.0]),
-        TimeDomain::Continuous,
-    )
-    .expect("valid plant")
-}
-
-/// The bilinear (Tustin) discretisation, s = (2/T)(z − 1)/(z + 1), of a continuous state
-/// space, exactly: with M = (I − A·T/2)⁻¹,
-/// `Ad = M(I + A·T/2)`, `Bd = M·B·T`, `Cd = C·M`, `Dd = D + C·M·B·T/2`,
-/// whose transfer function is H_c((2/T)(z − 1)/(z + 1)) identically.
-pub fn tustin(s: &StateSpace, ts: f64) -> StateSpace {
-    let n = s.order();
-    let half = faer::Scale(ts / 2.0) * &s.a;
-    let m = Lu::new(&(eye(n) - &half), "I − A·T/2").expect("no pole at s = 2/T").inverse();
-    let a = &m * (eye(n) + &half);
-    let b = faer::Scale(ts) * (&m * &s.b);
-    let c = &s.c * &m;
-    let d = &s.d + faer::Scale(ts / 2.0) * (&c * &s.b);
-    StateSpace::new(a, b, c, d, TimeDomain::Discrete { ts }).expect("finite discretisation")
 }
 
 /// C(xI − A)⁻¹B + D at the complex point x.
@@ -132,7 +110,7 @@ impl ErrorWeight {
 /// plant inputs `[r, u]`, outputs z = [e; u] with e = Φr − Ĝu, Wz = diag(We, 1),
 /// Wr = 1, full information, H2, brute force.
 pub fn table81_design(we: ErrorWeight, preview: usize) -> Design {
-    table81_design_with(&tustin(&chapter8_continuous(), 0.001), we, preview)
+    table81_design_with(&chapter8_plant(), we, preview)
 }
 
 /// [`table81_design`] with G given in any state coordinates (same transfer function).
@@ -149,4 +127,31 @@ pub fn table81_design_with(g: &StateSpace, we: ErrorWeight, preview: usize) -> D
         "preview": preview, "norm": "h2", "information": "full", "method": "brute-force"
     });
     Design::from_value(&v).expect("the Table 8.1 design is valid")
+}
+
+/// K̄ of (4.42) (inputs [y; r(k−N); …; r(k)]) as a controller on [y; r(k)]: its shift
+/// register r(k−N) … r(k−1) becomes N·lr extra states.
+pub fn with_shift_register(kbar: &StateSpace, q: usize, lr: usize, n: usize) -> StateSpace {
+    let (nk, np) = (kbar.order(), n * lr);
+    let col = |mat: &Matrix, c0: usize, w: usize| sub(mat, 0, c0, mat.nrows(), w);
+    let (by, bp, bnew) = (col(&kbar.b, 0, q), col(&kbar.b, q, np), col(&kbar.b, q + np, lr));
+    let (dy, dp, dnew) = (col(&kbar.d, 0, q), col(&kbar.d, q, np), col(&kbar.d, q + np, lr));
+    let ap = Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
+    let bpr = Matrix::from_fn(np, lr, |i, j| if i + lr == np + j { 1.0 } else { 0.0 });
+    use preview_core::linalg::{block, hstack};
+    let a = block(&[&[&kbar.a, &bp], &[&zeros(np, nk), &ap]]);
+    let b = block(&[&[&by, &bnew], &[&zeros(np, q), &bpr]]);
+    let c = hstack(&[&kbar.c, &dp]);
+    let d = hstack(&[&dy, &dnew]);
+    StateSpace::new(a, b, c, d, kbar.domain).unwrap()
+}
+
+/// ‖G‖₂ of a stable discrete system from the observability Gramian: Wo = A'WoA + C'C,
+/// ‖G‖₂² = Tr{B'WoB + D'D} (thesis, Preliminaries eq. (2)). Panics unless A is stable.
+pub fn h2_norm(sys: &StateSpace) -> f64 {
+    use preview_core::linalg::transpose;
+    assert!(spectral_radius(&sys.a).unwrap() < 1.0, "closed loop unstable");
+    let wo = preview_core::riccati::solve_stein(&sys.a, &(transpose(&sys.c) * &sys.c), "Wo").unwrap().x;
+    let t = transpose(&sys.d) * &sys.d + transpose(&sys.b) * wo * &sys.b;
+    (0..t.nrows()).map(|i| t[(i, i)]).sum::<f64>().sqrt()
 }
