@@ -1,4 +1,4 @@
-//! `preview bicycle linearize` and `preview scenario` (the bicycle scenarios).
+//! `preview bicycle linearise` and `preview scenario` (the bicycle scenarios).
 
 use std::process::Command;
 
@@ -14,8 +14,8 @@ fn run(args: &[&str]) -> (i32, String, String) {
 }
 
 #[test]
-fn bicycle_cli_linearize_prints_the_benchmark() {
-    let (code, out, err) = run(&["bicycle", "linearize", "--speed", "5"]);
+fn bicycle_cli_linearise_prints_the_benchmark() {
+    let (code, out, err) = run(&["bicycle", "linearise", "--speed", "5"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!((v["M"][0][1].as_f64().unwrap() - 2.31941332208709).abs() < 1e-12);
@@ -24,17 +24,19 @@ fn bicycle_cli_linearize_prints_the_benchmark() {
     assert_eq!(rigid.len(), 4);
     assert!((rigid[0][0].as_f64().unwrap() + 14.07838969279822).abs() < 1e-10);
     assert_eq!(v["eigenvalues_relaxed"].as_array().unwrap().len(), 9);
-    let (code, out, _) = run(&["bicycle", "linearize", "--speed", "5", "--parameters", "thesis"]);
+    let (code, out, _) = run(&["bicycle", "linearise", "--speed", "5", "--parameters", "thesis"]);
     assert_eq!(code, 0);
     assert!(out.contains("\"parameters\":\"thesis\""));
+    let (code, american, _) = run(&["bicycle", "linearize", "--speed", "5", "--parameters", "thesis"]);
+    assert_eq!((code, american), (0, out), "`linearize` is the same command");
 }
 
 #[test]
 fn bicycle_cli_bad_input_names_the_fix() {
     for (args, needle) in [
-        (vec!["bicycle", "linearize", "--speed", "-2"], "not a forward speed"),
-        (vec!["bicycle", "linearize", "--speed", "fast"], "not a number"),
-        (vec!["bicycle", "linearize", "--speed", "3", "--parameters", "x"], "benchmark"),
+        (vec!["bicycle", "linearise", "--speed", "-2"], "not a forward speed"),
+        (vec!["bicycle", "linearise", "--speed", "fast"], "not a number"),
+        (vec!["bicycle", "linearise", "--speed", "3", "--parameters", "x"], "benchmark"),
         (vec!["bicycle"], "--speed V"),
         (vec!["scenario", "bicycle-loop"], "bicycle-chicane, bicycle-curvature, bicycle-tight-chicane"),
     ] {

@@ -122,7 +122,7 @@ fn bicycle_chicane_preset_is_current() {
     );
     // Its design block is a valid `preview synth` input whose H2 norm is the schedule's.
     let design = preview_core::design::Design::from_json(&committed["design"].to_string()).unwrap();
-    let result = serde_json::to_value(preview_core::design::synthesize(&design, &|| 0.0).unwrap()).unwrap();
+    let result = serde_json::to_value(preview_core::design::synthesise(&design, &|| 0.0).unwrap()).unwrap();
     let norm = result["closed_loop_norm"].as_f64().unwrap();
     let six = schedule.points.iter().find(|p| p.speed == 6.0).unwrap();
     assert!((norm - six.norm).abs() < 1e-9 * six.norm, "{norm} vs {}", six.norm);

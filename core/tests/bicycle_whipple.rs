@@ -2,7 +2,7 @@
 //! against the published benchmark (Meijaard et al. 2007; tests/data/meijaard_2007.json).
 
 use faer::c64;
-use preview_core::bicycle::{BicycleParameters, ParameterSet, WhippleMatrices, WhippleParameters, linearize};
+use preview_core::bicycle::{BicycleParameters, ParameterSet, WhippleMatrices, WhippleParameters, linearisation};
 use serde_json::Value;
 
 fn published() -> Value {
@@ -157,17 +157,17 @@ fn bicycle_bad_parameters_and_speeds_are_errors_naming_the_fix() {
     let e = WhippleMatrices::new(&p).unwrap_err().to_string();
     assert!(e.contains("Iyy ≤ 2Ixx"), "{e}");
     for speed in [-1.0, f64::NAN, f64::INFINITY] {
-        let e = linearize(speed, ParameterSet::Benchmark).unwrap_err().to_string();
+        let e = linearisation(speed, ParameterSet::Benchmark).unwrap_err().to_string();
         assert!(e.contains("not a forward speed") && e.contains("--speed"), "{e}");
     }
     // Standing still is allowed: Table 2's v = 0 row.
-    let still = linearize(0.0, ParameterSet::Benchmark).unwrap();
+    let still = linearisation(0.0, ParameterSet::Benchmark).unwrap();
     assert!((still.eigenvalues_rigid[3][0] - 5.53094371765393).abs() < 1e-10);
 }
 
 #[test]
-fn bicycle_linearize_reports_both_models() {
-    let l = linearize(5.0, ParameterSet::Benchmark).unwrap();
+fn bicycle_linearise_reports_both_models() {
+    let l = linearisation(5.0, ParameterSet::Benchmark).unwrap();
     assert_eq!(l.M[0][1], l.M[1][0]);
     assert_eq!(l.eigenvalues_rigid.len(), 4);
     assert_eq!(l.eigenvalues_relaxed.len(), 9);

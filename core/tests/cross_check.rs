@@ -22,7 +22,7 @@
 //! `PREVIEW_CROSS_CHECK=long` runs 4000 designs instead of 500, `PREVIEW_CROSS_CHECK=K`
 //! the first K, `PREVIEW_CROSS_CHECK_ONLY=K` design K alone, printed (docs/numerics.md).
 
-use preview_core::design::{Controller, Design, SynthesisResult, synthesize};
+use preview_core::design::{Controller, Design, SynthesisResult, synthesise};
 use preview_core::linalg::{Matrix, eye, from_rows, hstack, inverse, spectral_radius, vstack, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::random::SplitMix64;
@@ -179,13 +179,13 @@ fn synth(
     gamma: Option<f64>,
 ) -> preview_core::Result<(Design, SynthesisResult)> {
     let d = with(v, norm, information, method, gamma);
-    synthesize(&d, &|| 0.0).map(|r| (d, r))
+    synthesise(&d, &|| 0.0).map(|r| (d, r))
 }
 
 /// The brute-force controller closed around the augmented plant P of the design, by the
 /// LFT written out: u = (I − D_K D22)⁻¹(C_K ξ + D_K(C2 x + D21 w)).
 fn closed_loop(design: &Design, controller: &Controller) -> StateSpace {
-    let p = design.to_problem().unwrap().augmented().unwrap().generalized_plant().unwrap();
+    let p = design.to_problem().unwrap().augmented().unwrap().generalised_plant().unwrap();
     let p = match design.information {
         preview_core::design::Information::Full => p.full_information(),
         preview_core::design::Information::Output => p,

@@ -3,7 +3,7 @@
 //! keys, wrong types, ragged and empty matrices, extreme and subnormal numbers, NaN and
 //! Infinity as text, odd preview lengths and levels γ, unstable plants, damaged text,
 //! repeated keys, deep nesting, long strings) and run through `Design::from_json` and
-//! `synthesize` in this process. Every case must end in a finite answer or an error;
+//! `synthesise` in this process. Every case must end in a finite answer or an error;
 //! a panic, a NaN in an answer, an error message that echoes more than a short quote of
 //! the input, or a case far slower than the resource estimate fails the test.
 //!
@@ -13,7 +13,7 @@
 //! mutation class and outcome.
 
 use preview_core::Error;
-use preview_core::design::{Budget, Controller, Design, SynthesisResult, estimate, synthesize};
+use preview_core::design::{Budget, Controller, Design, SynthesisResult, estimate, synthesise};
 use preview_core::random::SplitMix64;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -278,7 +278,7 @@ fn outcome(text: &str) -> Result<String, String> {
     let run = catch_unwind(AssertUnwindSafe(|| -> Result<Option<SynthesisResult>, Error> {
         let design = Design::from_json(text)?;
         estimate(&design).within(&CASE_BUDGET)?;
-        synthesize(&design, &|| 0.0).map(Some)
+        synthesise(&design, &|| 0.0).map(Some)
     }));
     let seconds = started.elapsed().as_secs_f64();
     if seconds > HANG_SECONDS {

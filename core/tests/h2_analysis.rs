@@ -21,7 +21,7 @@ fn norm_for_every_n_from_one_pass_matches_brute_force() {
         let shape = Shape::random(&mut rng, measured);
         let pr = random_problem(&mut rng, shape, 0);
         let info = if measured { Information::Output } else { Information::Full };
-        let analysis = h2::synthesize(&pr, info).unwrap().analysis;
+        let analysis = h2::synthesise(&pr, info).unwrap().analysis;
         for n in [0, 1, 3, 8] {
             let aug = augmented(&PreviewProblem { preview: n, ..pr.clone() });
             let brute = if measured { brute_of(&aug).norm } else { brute_fi(&aug).norm };
@@ -38,7 +38,7 @@ fn infinite_preview_limit_and_gamma_imp_are_consistent() {
     let mut shape = Shape::random(&mut rng, false);
     shape.nr = 1;
     let pr = random_problem(&mut rng, shape, 0);
-    let a = h2::synthesize(&pr, Information::Full).unwrap().analysis;
+    let a = h2::synthesise(&pr, Information::Full).unwrap().analysis;
     // The reductions are non-negative and sum to Tr{Ŝ'ΓŜ}: at large N the norm reaches
     // the limit computed from the one Lyapunov equation for Γ.
     let d = a.reductions(400);
@@ -74,7 +74,7 @@ fn section_1_2_closed_form_for_long_preview() {
     let wr = StateSpace::gain(eye(1), g.domain);
     for n in [0, 2, 6, 12] {
         let pr = PreviewProblem::new(g.clone(), ch, wr.clone(), n).unwrap();
-        let norm = h2::synthesize(&pr, Information::Output).unwrap().norm;
+        let norm = h2::synthesise(&pr, Information::Output).unwrap().norm;
         let exact = (cz * cz - 1.0).sqrt() / cz.powi(n as i32 + 1);
         // The control weight only adds cost: ‖E‖₂ ≤ norm ≤ √(‖E₀‖² + ρ²‖K₀‖²) for the
         // unweighted optimum K₀, a relative excess of ρ²‖K₀‖²/(2‖E₀‖²). Below the closed
@@ -100,7 +100,7 @@ fn toolbox_demo(n: usize) -> PreviewProblem {
 fn toolbox_demo_reaches_its_limit_by_n_1000() {
     // γ%,imp depends only on the full-information quantities (§4.5), so it is the same
     // for the demo's output-feedback design.
-    let design = h2::synthesize(&toolbox_demo(200), Information::Full).unwrap();
+    let design = h2::synthesise(&toolbox_demo(200), Information::Full).unwrap();
     let a = &design.analysis;
     let pct = a.gamma_imp_percent(1000);
     assert!(pct > 99.0 && pct <= 100.0, "γ%,imp(1000) = {pct}");
@@ -118,7 +118,7 @@ fn toolbox_demo_output_feedback_norm_equals_its_closed_loop_norm() {
     // efficient N = 200 design is checked on the closed loop of the augmented plant with
     // K̄ (plus its shift register): stable, and with the predicted H2 norm.
     let pr = toolbox_demo(200);
-    let design = h2::synthesize(&pr, Information::Output).unwrap();
+    let design = h2::synthesise(&pr, Information::Output).unwrap();
     let kbar = design.output_feedback.as_ref().unwrap().controller.state_space();
     let cl = closed_loop_norm(&pr, &kbar);
     assert!(rel_f(design.norm, cl) < 1e-8, "{} vs {cl}", design.norm);

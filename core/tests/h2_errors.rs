@@ -18,7 +18,7 @@ fn wr_that_is_not_minimum_phase_is_rejected() {
     let mut pr = random_problem(&mut rng, shape, 4);
     // Wr = (z − 2)/(z − 0.5): a zero outside the unit circle.
     pr.wr = first_order(0.5, 1.0, -1.5, 1.0, 0.01);
-    let err = h2::synthesize(&pr, Information::Full).unwrap_err();
+    let err = h2::synthesise(&pr, Information::Full).unwrap_err();
     assert!(matches!(err, Error::NotOuter { .. }), "{err}");
 }
 
@@ -33,7 +33,7 @@ fn missing_measurement_noise_names_a5() {
             pr.g.d[(i, j)] = 0.0;
         }
     }
-    let err = h2::synthesize(&pr, Information::Output).unwrap_err();
+    let err = h2::synthesise(&pr, Information::Output).unwrap_err();
     assert!(matches!(err, Error::Assumption { assumption: Assumption::A5, .. }), "{err}");
 }
 
@@ -48,7 +48,7 @@ fn unweighted_control_names_a2() {
             pr.g.d[(i, j)] = 0.0;
         }
     }
-    let err = h2::synthesize(&pr, Information::Full).unwrap_err();
+    let err = h2::synthesise(&pr, Information::Full).unwrap_err();
     assert!(matches!(err, Error::Assumption { assumption: Assumption::A2, .. }), "{err}");
 }
 
@@ -58,7 +58,7 @@ fn wrong_channel_counts_are_a_dimension_error() {
     let shape = Shape::random(&mut rng, false);
     let mut pr = random_problem(&mut rng, shape, 2);
     pr.channels.u += 1;
-    let err = h2::synthesize(&pr, Information::Full).unwrap_err();
+    let err = h2::synthesise(&pr, Information::Full).unwrap_err();
     assert!(matches!(err, Error::Dimension { .. }), "{err}");
 }
 
@@ -67,7 +67,7 @@ fn controller_step_checks_its_buffers() {
     let mut rng = SplitMix64::new(5);
     let shape = Shape::random(&mut rng, true);
     let pr = random_problem(&mut rng, shape, 3);
-    let design = h2::synthesize(&pr, Information::Output).unwrap();
+    let design = h2::synthesise(&pr, Information::Output).unwrap();
     let mut rt = design.output_feedback.unwrap().controller.runtime();
     let mut u = vec![0.0; shape.ch.u];
     let err = rt.step(&vec![0.0; shape.ch.y + 1], &vec![0.0; shape.ch.r], &mut u).unwrap_err();

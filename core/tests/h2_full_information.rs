@@ -13,7 +13,7 @@ fn fi_errors(seed: u64, n: usize) -> (f64, f64) {
     let mut rng = SplitMix64::new(seed);
     let shape = Shape::random(&mut rng, false);
     let pr = random_problem(&mut rng, shape, n);
-    let design = h2::synthesize(&pr, Information::Full).unwrap();
+    let design = h2::synthesise(&pr, Information::Full).unwrap();
     let brute = brute_fi(&augmented(&pr));
     let gain = design.full_information.gain();
     (rel(&gain, &hstack(&[&brute.f2, &brute.f0])), rel_f(design.norm, brute.norm))

@@ -52,7 +52,7 @@ struct OfCheck {
 }
 
 fn of_errors(pr: &PreviewProblem, rng: &mut SplitMix64) -> OfCheck {
-    let design = h2::synthesize(pr, Information::Output).unwrap();
+    let design = h2::synthesise(pr, Information::Output).unwrap();
     let aug = augmented(pr);
     let of = brute_of(&aug);
     let (q, lr, n) = (pr.channels.y, pr.channels.r, pr.preview);
@@ -89,7 +89,7 @@ fn estimation_riccati_solution_is_block_diagonal() {
     let pr = random_problem(&mut rng, shape, 5);
     let aug = augmented(&pr);
     let of = brute_of(&aug);
-    let design = h2::synthesize(&pr, Information::Output).unwrap();
+    let design = h2::synthesise(&pr, Information::Output).unwrap();
     let yg = &design.output_feedback.unwrap().estimator.yg;
     let ng = yg.nrows();
     let mut want = zeros(of.y.nrows(), of.y.ncols());
@@ -113,7 +113,7 @@ fn feedforward_matches_brute_force_and_open_loop_w_cost() {
         );
         // §4.4: a feedforward controller does not alter Tw→z, so the w part of the cost
         // is the open-loop ‖Gzw‖²₂ = Tr{D11gw'D11gw + B1gw' Wo B1gw}.
-        let design = h2::synthesize(&pr, Information::Output).unwrap();
+        let design = h2::synthesise(&pr, Information::Output).unwrap();
         let p = pr.partitions();
         let q = preview_core::linalg::transpose(&p.c1g) * &p.c1g;
         let wo = preview_core::riccati::solve_stein(&p.ag, &q, "Wo").unwrap().x;
@@ -134,7 +134,7 @@ fn feedforward_of_an_unstable_plant_names_the_assumption() {
     let mut shape = Shape::random(&mut rng, false);
     shape.unstable = true;
     let pr = random_problem(&mut rng, shape, 3);
-    let err = h2::synthesize(&pr, Information::Output).unwrap_err();
+    let err = h2::synthesise(&pr, Information::Output).unwrap_err();
     assert!(err.to_string().contains("(A4)") && err.to_string().contains("stable"), "{err}");
 }
 
@@ -151,7 +151,7 @@ fn closed_loop_response_equals_brute_force() {
     let pr = random_problem(&mut rng, shape, 6);
     let aug = augmented(&pr);
     let brute = brute_of(&aug);
-    let design = h2::synthesize(&pr, Information::Output).unwrap();
+    let design = h2::synthesise(&pr, Information::Output).unwrap();
     let mut rt = design.output_feedback.as_ref().unwrap().controller.runtime();
     let (ch, steps) = (pr.channels, 80);
     let exo = rng.matrix(ch.r + ch.w, steps);

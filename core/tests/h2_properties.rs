@@ -84,7 +84,7 @@ fn efficient_equals_brute_force_on_random_problems() {
         }
         let info = if kind == 0 { Information::Full } else { Information::Output };
         let label = format!("seed {seed}, kind {kind}, N = {n}, {shape:?}");
-        let design = h2::synthesize(&pr, info).unwrap_or_else(|e| panic!("{label}: efficient: {e}"));
+        let design = h2::synthesise(&pr, info).unwrap_or_else(|e| panic!("{label}: efficient: {e}"));
         let aug = augmented(&pr);
         worst.cases[kind] += 1;
         if kind == 0 {

@@ -80,7 +80,7 @@ fn static_weight_problem(n: usize, disturbance: bool) -> PreviewProblem {
 fn hinf_to_h2_distance(problem: &PreviewProblem) -> f64 {
     let rel = |a: &Matrix, b: &Matrix| max_abs(&(a - b)) / max_abs(b);
     let ng = problem.g.order();
-    let h2 = preview_core::h2::synthesize(problem, preview_core::h2::Information::Full).unwrap();
+    let h2 = preview_core::h2::synthesise(problem, preview_core::h2::Information::Full).unwrap();
     let x2 = preview_core::h2::ControlRiccati::solve(&problem.partitions()).unwrap().xgg;
     let hinf = optimal_hinf_full_information(problem).unwrap().design;
     let (k2, ki) = (h2.full_information.gain(), &hinf.gain.fx);

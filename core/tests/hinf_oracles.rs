@@ -17,7 +17,7 @@ use preview_core::lti::StateSpace;
 use preview_core::preview::{Channels, PreviewProblem};
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{
-    GAMMA_RELATIVE_TOLERANCE as BRUTE_TOLERANCE, GeneralizedPlant, closed_loop, closed_loop_full_information,
+    GAMMA_RELATIVE_TOLERANCE as BRUTE_TOLERANCE, GeneralisedPlant, closed_loop, closed_loop_full_information,
     optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 use support::hinf::{TS, brute_plant};
@@ -90,10 +90,10 @@ impl PickProblem {
     }
 
     /// The generalised plant, inputs [w, u], outputs [z, y], state [x1; x2; x3].
-    fn plant(&self) -> GeneralizedPlant {
+    fn plant(&self) -> GeneralisedPlant {
         let (t1, t2, t3) = (self.t1, self.t2, self.t3);
         let m = |r: usize, c: usize, v: &[f64]| Matrix::from_fn(r, c, |i, j| v[i * c + j]);
-        GeneralizedPlant::from_blocks(
+        GeneralisedPlant::from_blocks(
             m(3, 3, &[t1.pole, 0.0, 0.0, 0.0, t2.pole, 0.0, 0.0, 0.0, t3.pole]),
             m(3, 1, &[1.0, 0.0, 1.0]),
             m(3, 1, &[0.0, 1.0, 0.0]),

@@ -82,7 +82,7 @@ fn efficient_h2_output_feedback_is_stationary() {
     for (case, n) in [0usize, 2, 5, 1].into_iter().enumerate() {
         let shape = Shape::random(&mut rng, true);
         let problem = random_problem(&mut rng, shape, n);
-        let design = h2::synthesize(&problem, Information::Output).unwrap();
+        let design = h2::synthesise(&problem, Information::Output).unwrap();
         let kbar = design.output_feedback.as_ref().unwrap().controller.state_space();
         let k = with_shift_register(&kbar, shape.q, shape.lr, n);
         let gp = brute_plant(&problem);
@@ -101,7 +101,7 @@ fn efficient_h2_full_information_is_stationary() {
     for (case, n) in [0usize, 3, 6].into_iter().enumerate() {
         let shape = Shape::random(&mut rng, false);
         let problem = random_problem(&mut rng, shape, n);
-        let design = h2::synthesize(&problem, Information::Full).unwrap();
+        let design = h2::synthesise(&problem, Information::Full).unwrap();
         let gp = brute_plant(&problem);
         let gain = design.full_information.gain();
         let k = StateSpace::gain(gain, problem.g.domain);

@@ -8,7 +8,7 @@
 
 mod support;
 
-use preview_core::design::{Controller, Design, SynthesisResult, synthesize};
+use preview_core::design::{Controller, Design, SynthesisResult, synthesise};
 use preview_core::linalg::{Matrix, c64, from_rows, spectral_radius, sub};
 use preview_core::lti::{StateSpace, lft};
 use preview_core::riccati::solve_stein;
@@ -83,7 +83,7 @@ fn h2_norm(t: &StateSpace) -> f64 {
 }
 
 fn synth(design: &Design) -> SynthesisResult {
-    synthesize(design, &clock()).unwrap()
+    synthesise(design, &clock()).unwrap()
 }
 
 #[test]
@@ -120,6 +120,6 @@ fn hinf_controllers_stay_below_the_printed_level() {
         // The optimum is not far below: a level 1% lower is refused by brute force.
         let mut lower = d.clone();
         lower.gamma = Some(gamma * 0.99);
-        assert!(synthesize(&lower, &clock()).is_err(), "{information}: γ·0.99 should be infeasible");
+        assert!(synthesise(&lower, &clock()).is_err(), "{information}: γ·0.99 should be infeasible");
     }
 }

@@ -4,7 +4,7 @@
 //! over the raw demand), the force loop stays stable with ±10 % ripple, the scenario JSON
 //! and the page presets agree with the designs.
 
-use preview_core::design::{Design, synthesize};
+use preview_core::design::{Design, synthesise};
 use preview_core::linalg::{c64, spectral_radius};
 use preview_core::lti::StateSpace;
 use preview_core::rig::force_control::{self, ForceWeights};
@@ -156,7 +156,7 @@ fn rig_presets_synthesise_through_the_cli_design_and_are_up_to_date() {
     for (file, preset) in presets().unwrap() {
         // The design JSON gives, through `preview synth`'s path, the scenario's norm.
         let design = Design::from_value(&preset["design"]).unwrap();
-        let result = synthesize(&design, &|| 0.0).unwrap();
+        let result = synthesise(&design, &|| 0.0).unwrap();
         let expected = if file == "rig-force.json" { force() } else { preprocessing() };
         let norm = expected.synthesised.h2_norm;
         assert!((result.closed_loop_norm - norm).abs() <= 1e-9 * norm, "{file}");
@@ -196,7 +196,7 @@ fn rig_designs_match_brute_force_on_the_augmented_plant() {
     for s in [force(), preprocessing()] {
         let mut design = s.design.design.clone();
         design.method = preview_core::design::Method::BruteForce;
-        let brute = synthesize(&design, &|| 0.0).unwrap().closed_loop_norm;
+        let brute = synthesise(&design, &|| 0.0).unwrap().closed_loop_norm;
         let efficient = s.synthesised.h2_norm;
         assert!(
             (brute - efficient).abs() <= 1e-6 * efficient,

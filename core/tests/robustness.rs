@@ -207,7 +207,7 @@ fn messages_say_in_plain_words_before_internal_names() {
 #[test]
 fn bicycle_speed_out_of_range_names_the_option() {
     for speed in ["1e154", "1e300", "-1", "NaN", "inf"] {
-        let out = run(&["bicycle", "linearize", "--speed", speed], b"");
+        let out = run(&["bicycle", "linearise", "--speed", speed], b"");
         assert_refused(&out, &["--speed"]);
     }
 }

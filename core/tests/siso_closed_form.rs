@@ -14,7 +14,7 @@
 mod support;
 
 use preview_core::Error;
-use preview_core::design::{Design, synthesize};
+use preview_core::design::{Design, synthesise};
 use support::reference::{clock, data, full_information_closed_loop_norm, siso_design};
 
 struct Case {
@@ -41,7 +41,7 @@ fn cases() -> (f64, f64, f64, Vec<Case>) {
 }
 
 fn solve(design: &Design) -> f64 {
-    synthesize(design, &clock()).unwrap_or_else(|e| panic!("N = {}: {e}", design.preview)).closed_loop_norm
+    synthesise(design, &clock()).unwrap_or_else(|e| panic!("N = {}: {e}", design.preview)).closed_loop_norm
 }
 
 /// The data file agrees with the formula it quotes (guards against a mistyped value).
@@ -99,7 +99,7 @@ fn hinf_existence_test_brackets_the_closed_form() {
     for c in &cases {
         let mut design = siso_design(cz, cp, eps, c.preview, "hinf", "full");
         design.gamma = Some(c.hinf_gamma * (1.0 + 1e-3));
-        let above = synthesize(&design, &clock()).unwrap_or_else(|e| panic!("N = {}: above γ_opt: {e}", c.preview));
+        let above = synthesise(&design, &clock()).unwrap_or_else(|e| panic!("N = {}: above γ_opt: {e}", c.preview));
         // The controller achieves the level it was designed for, and nothing beats γ_opt.
         let achieved = full_information_closed_loop_norm(&design, &above.controller);
         assert!(
@@ -109,7 +109,7 @@ fn hinf_existence_test_brackets_the_closed_form() {
             c.hinf_gamma * (1.0 + 1e-3)
         );
         design.gamma = Some(c.hinf_gamma * (1.0 - 1e-3));
-        match synthesize(&design, &clock()) {
+        match synthesise(&design, &clock()) {
             Err(Error::GammaTooLow { .. }) => {}
             other => panic!("N = {}: below γ_opt should be infeasible, got {other:?}", c.preview),
         }

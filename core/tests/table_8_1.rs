@@ -92,7 +92,7 @@ fn relative(a: f64, b: f64) -> f64 {
 #[test]
 fn h2_column_by_brute_force() {
     for r in references() {
-        let gp = problem(r.we, r.preview).augmented().unwrap().generalized_plant().unwrap();
+        let gp = problem(r.we, r.preview).augmented().unwrap().generalised_plant().unwrap();
         let norm = h2_full_information(&gp).unwrap().norm;
         let e = relative(norm, r.h2_norm);
         assert!(e <= REFERENCE_RTOL, "{:?}, N = {}: {norm} vs {} (rel {e:.1e})", r.we, r.preview, r.h2_norm);
@@ -102,7 +102,7 @@ fn h2_column_by_brute_force() {
 #[test]
 fn h2_column_and_gamma_imp_efficiently() {
     for r in references() {
-        let design = h2::synthesize(&problem(r.we, r.preview), Information::Full).unwrap();
+        let design = h2::synthesise(&problem(r.we, r.preview), Information::Full).unwrap();
         let (a, n) = (&design.analysis, r.preview);
         let what = format!("{:?}, N = {n}", r.we);
         assert!(relative(design.norm, r.h2_norm) <= REFERENCE_RTOL, "{what}: {} vs {}", design.norm, r.h2_norm);
@@ -200,7 +200,7 @@ fn hinf_column() {
             r.gamma_low
         );
         if n <= 50 {
-            let gp = pr.augmented().unwrap().generalized_plant().unwrap();
+            let gp = pr.augmented().unwrap().generalised_plant().unwrap();
             let brute = optimal_hinf_full_information(&gp).unwrap();
             assert!(
                 lo <= brute.gamma && brute.lower <= hi,
@@ -275,7 +275,7 @@ fn hinf_column_in_other_realisations() {
             eprintln!("{name}, {we:?}, N = {n}: efficient γ_opt = {gamma:.6}");
             assert!(relative(gamma, expected) < 2e-4, "{name}, {we:?}, N = {n}: γ_opt = {gamma}, expected {expected}");
             if n == 30 {
-                let gp = pr.augmented().unwrap().generalized_plant().unwrap();
+                let gp = pr.augmented().unwrap().generalised_plant().unwrap();
                 let brute = optimal_hinf_full_information(&gp).unwrap().gamma;
                 eprintln!("{name}, {we:?}, N = {n}: brute-force γ_opt = {brute:.6}");
                 assert!(

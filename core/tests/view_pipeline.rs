@@ -7,7 +7,7 @@
 //! (z^−(N−j) as powers), its poles by eigenvalues. Every preset of the page, to 1e-12
 //! relative (the frequency responses to 1e-10, see `check_view`); plus: the controller `preview synth` exports is the one the view draws.
 
-use preview_core::design::{Design, Information, Levels, Norm, Synthesis, synthesize};
+use preview_core::design::{Design, Information, Levels, Norm, Synthesis, synthesise};
 use preview_core::error::{Error, Result};
 use preview_core::h2;
 use preview_core::hinf;
@@ -66,7 +66,7 @@ fn old_controller(design: &Design, n: usize) -> Result<(StateSpace, f64)> {
         Norm::H2 => {
             let info =
                 if design.information == Information::Full { h2::Information::Full } else { h2::Information::Output };
-            let d = h2::synthesize(&problem, info)?;
+            let d = h2::synthesise(&problem, info)?;
             let k = match &d.output_feedback {
                 Some(of) => of.controller.state_space(),
                 None => full_information_controller(&problem, &d.full_information.gain()),
@@ -351,7 +351,7 @@ fn check_view(name: &str, design: &Design, steps: &[usize], view: &View) {
     } else {
         h2::Information::Full
     };
-    let analysis = h2::synthesize(&problem, info).unwrap().analysis;
+    let analysis = h2::synthesise(&problem, info).unwrap().analysis;
     let curve = analysis.gamma_imp_curve(view.gamma_imp_curve.preview.as_slice().last().copied().unwrap() as usize);
     close(view.gamma_imp_curve.percent.as_slice(), &thin(&curve), 1e-12, &format!("{name}: γ%,imp curve"));
 }
@@ -393,7 +393,7 @@ fn a_session_reuses_only_what_an_edit_leaves() {
 fn the_exported_controller_is_the_one_drawn() {
     for (name, p) in presets() {
         let (design, _) = design_of(&p);
-        let exported = serde_json::to_value(synthesize(&design, &|| 0.0).unwrap().controller).unwrap();
+        let exported = serde_json::to_value(synthesise(&design, &|| 0.0).unwrap().controller).unwrap();
         let drawn = Session::default().synthesis(&design, design.preview, Levels::WithOptimum).unwrap();
         let rows = |m: &Matrix| serde_json::to_value(preview_core::linalg::to_rows(m.as_ref())).unwrap();
         match &drawn.full_information_gain {

@@ -39,7 +39,7 @@ pub mod tuning;
 pub use preview_core::view::{self, reference, simulation};
 
 use preview_core::Error;
-use preview_core::design::{Design, MAX_PREVIEW, synthesize};
+use preview_core::design::{Design, MAX_PREVIEW, synthesise};
 use preview_core::linalg::c64;
 use preview_core::lti::{TimeDomain, TransferFunction};
 use serde::Serialize;
@@ -334,7 +334,7 @@ impl Simulator {
 pub fn controller_json(design: JsValue) -> Result<String, JsValue> {
     let (design, _) = design_arg(design)?;
     let seconds = || now_ms() / 1000.0;
-    let result = synthesize(&design, &seconds).map_err(|e| js_error(&e, design.setup.is_some()))?;
+    let result = synthesise(&design, &seconds).map_err(|e| js_error(&e, design.setup.is_some()))?;
     serde_json::to_string_pretty(&result).map_err(|e| js_sys::Error::new(&e.to_string()).into())
 }
 

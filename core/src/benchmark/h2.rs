@@ -1,5 +1,5 @@
 //! The H2 benchmark: the efficient output-feedback synthesis
-//! ([`crate::h2::synthesize`], thesis §4.3) against N, the brute-force H2 regulator on
+//! ([`crate::h2::synthesise`], thesis §4.3) against N, the brute-force H2 regulator on
 //! the augmented plant ([`crate::regulator::h2_output_feedback`] on
 //! [`PreviewProblem::augmented`](crate::preview::PreviewProblem::augmented)) beside it in
 //! the same run, and the runnable controller's step time
@@ -40,12 +40,12 @@ struct Row {
 
 /// The efficient output-feedback synthesis of `pr`.
 fn efficient(pr: &PreviewProblem) -> Result<h2::H2Design> {
-    h2::synthesize(pr, Information::Output)
+    h2::synthesise(pr, Information::Output)
 }
 
 /// The brute-force H2 norm: the generalised regulator on the augmented plant.
 fn brute_force(pr: &PreviewProblem) -> Result<f64> {
-    Ok(h2_output_feedback(&pr.augmented()?.generalized_plant()?)?.norm)
+    Ok(h2_output_feedback(&pr.augmented()?.generalised_plant()?)?.norm)
 }
 
 /// Time per [`ControllerRuntime::step`], over [`STEPS_PER_CALL`] steps on random inputs

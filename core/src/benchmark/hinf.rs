@@ -67,7 +67,7 @@ fn output_feedback_test(data: &PreviewData, gamma: f64) -> Result<()> {
 
 /// The brute-force central controller at `gamma` on the augmented plant.
 fn brute_force(pr: &PreviewProblem, gamma: f64) -> Result<()> {
-    let p = pr.augmented()?.generalized_plant()?;
+    let p = pr.augmented()?.generalised_plant()?;
     regulator::hinf_output_feedback(&p, gamma)?.map(|_| ()).map_err(|why| rejected("brute force", gamma, why))
 }
 

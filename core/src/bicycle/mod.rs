@@ -40,10 +40,10 @@ use crate::linalg::convert::from_nalgebra;
 use crate::linalg::eigenvalues;
 use serde::Serialize;
 
-/// The output of `preview bicycle linearize --speed V`.
+/// The output of `preview bicycle linearise --speed V`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[allow(non_snake_case)]
-pub struct Linearization {
+pub struct Linearisation {
     /// The forward speed v (m/s).
     pub speed: f64,
     /// Which parameter set: "benchmark" or "thesis".
@@ -89,7 +89,7 @@ impl ParameterSet {
 
 /// The rigid and relaxed linearisations at forward speed `speed` (≥ 0; at 0 the
 /// bicycle is an inverted double pendulum and the tyres are pure stiffness).
-pub fn linearize(speed: f64, set: ParameterSet) -> Result<Linearization> {
+pub fn linearisation(speed: f64, set: ParameterSet) -> Result<Linearisation> {
     if !(speed.is_finite() && speed >= 0.0) {
         return Err(crate::error::Error::input(
             "speed",
@@ -102,7 +102,7 @@ pub fn linearize(speed: f64, set: ParameterSet) -> Result<Linearization> {
     let rows = |m: &nalgebra::Matrix2<f64>| [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]];
     let pairs = |v: Vec<faer::c64>| v.iter().map(|e| [e.re, e.im]).collect();
     let (a, _) = TyreModel::new(&p)?.linearise(speed)?;
-    Ok(Linearization {
+    Ok(Linearisation {
         speed,
         parameters: set.name().into(),
         M: rows(&rigid.m),

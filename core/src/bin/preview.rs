@@ -2,7 +2,7 @@
 //! object with the synthesised controller and its norms. Bad input gives one line on
 //! stderr naming the field and the fix, and exit status 2.
 
-use preview_core::design::{Design, synthesize};
+use preview_core::design::{Design, synthesise};
 use std::io::Read;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -26,7 +26,7 @@ Usage:
                               synthesise the design and write its controller as C (NAME.h, NAME.c), Python
                               (NAME.py) or Octave/MATLAB (NAME.m) code, with NAME_vectors.txt, into DIR
                               (default: the current directory; NAME default preview_controller)
-  preview bicycle linearize --speed V [--parameters benchmark|thesis]
+  preview bicycle linearise --speed V [--parameters benchmark|thesis]
                               the bicycle's rigid (M, C1, K0, K2) and relaxed-tyre linearisations at V m/s
   preview bicycle basu-mandal the nonlinear benchmark bicycle's accelerations at the state of Basu-Mandal et al. (2007) Table 1
   preview bicycle coast --speed V --roll DEG [--steer DEG] [--duration S] [--parameters benchmark|thesis]
@@ -98,12 +98,13 @@ fn run(args: &[String]) -> Result<String, String> {
             "scenario: missing the scenario name; run `preview scenario NAME` with NAME one of {}",
             preview_core::scenario::NAMES.join(", ")
         )),
-        ["bicycle", "linearize", "--speed", speed] => bicycle_linearize(speed, "benchmark"),
-        ["bicycle", "linearize", "--speed", speed, "--parameters", set] => bicycle_linearize(speed, set),
+        // `linearize`, the American spelling, is accepted too.
+        ["bicycle", "linearise" | "linearize", "--speed", speed] => bicycle_linearise(speed, "benchmark"),
+        ["bicycle", "linearise" | "linearize", "--speed", speed, "--parameters", set] => bicycle_linearise(speed, set),
         ["bicycle", "basu-mandal"] => bicycle_basu_mandal(),
         ["bicycle", "coast", flags @ ..] => bicycle_coast(flags),
         ["bicycle", ..] => Err(
-            "bicycle: run `preview bicycle linearize --speed V`, `preview bicycle basu-mandal` or `preview bicycle coast --speed V --roll DEG`"
+            "bicycle: run `preview bicycle linearise --speed V`, `preview bicycle basu-mandal` or `preview bicycle coast --speed V --roll DEG`"
                 .into(),
         ),
         ["synth"] => Err("synth: missing the design file; run `preview synth design.json` (or `-` for stdin)".into()),
@@ -120,7 +121,7 @@ fn synth(path: &str) -> Result<String, String> {
     let design = Design::from_json(&text).map_err(|e| e.to_string())?;
     let origin = Instant::now();
     let clock = || origin.elapsed().as_secs_f64();
-    let result = synthesize(&design, &clock).map_err(|e| e.to_string())?;
+    let result = synthesise(&design, &clock).map_err(|e| e.to_string())?;
     serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))
 }
 
@@ -163,14 +164,15 @@ fn scenario(name: &str) -> Result<String, String> {
     serde_json::to_string_pretty(&value).map_err(|e| format!("could not write the result as JSON ({e})"))
 }
 
-/// `preview bicycle linearize --speed V`: the rigid and relaxed-tyre linearisations.
-fn bicycle_linearize(speed: &str, set: &str) -> Result<String, String> {
-    use preview_core::bicycle::linearize;
+/// `preview bicycle linearise --speed V`: the rigid and relaxed-tyre linearisations.
+fn bicycle_linearise(speed: &str, set: &str) -> Result<String, String> {
+    use preview_core::bicycle::linearisation;
     let v: f64 = speed
         .parse()
         .map_err(|_| format!("--speed: \"{speed}\" is not a number; give the forward speed in m/s, e.g. --speed 5"))?;
     let at = || format!("--speed: at {} m/s", preview_core::error::short(v));
-    let result = linearize(v, parameter_set(set)?).map_err(|e| format!("{} the linearisation fails ({e})", at()))?;
+    let result =
+        linearisation(v, parameter_set(set)?).map_err(|e| format!("{} the linearisation fails ({e})", at()))?;
     let text = serde_json::to_string(&result).map_err(|e| format!("could not write the result as JSON ({e})"))?;
     // serde_json writes a NaN or infinite number as null: an overflow in the v² terms.
     if text.contains("null") {

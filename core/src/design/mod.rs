@@ -27,7 +27,7 @@ pub use budget::{Budget, Cost, estimate};
 pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, RiccatiSummary, SignalBlock, SynthesisResult};
 pub(crate) use pipeline::h2_information;
 pub use pipeline::{HinfLevels, Levels, Synthesis};
-pub use synth::{full_information_blocks, synthesize};
+pub use synth::{full_information_blocks, synthesise};
 
 use crate::error::{Error, Result, short};
 use crate::linalg::{Matrix, zeros};

@@ -1,6 +1,6 @@
 //! The one synthesis pipeline: from a [`Design`] to its [`Synthesis`], the runnable
 //! low-order controller K̄ (with its shift register, [`PreviewController`]), the norms,
-//! the H∞ levels and the H2 analysis. The command line's JSON ([`super::synthesize`]),
+//! the H∞ levels and the H2 analysis. The command line's JSON ([`super::synthesise`]),
 //! the page's view ([`crate::view`]) and the rig's runs are projections of it.
 //!
 //! Every norm and information structure gives K̄ in the same form, with inputs

@@ -18,14 +18,14 @@ use crate::error::Result;
 use crate::hinf;
 use crate::preview::{AugmentedDims, PreviewProblem};
 use crate::regulator::{
-    GAMMA_RELATIVE_TOLERANCE, GeneralizedPlant, h2_full_information, h2_output_feedback, hinf_full_information,
+    GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, h2_full_information, h2_output_feedback, hinf_full_information,
     hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 
 /// Synthesises the controller a design asks for. `clock` returns the time in seconds
 /// from any fixed origin (e.g. `std::time::Instant` natively, `performance.now()/1000`
 /// in a browser); the result's `seconds` is the time the synthesis took by it.
-pub fn synthesize(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisResult> {
+pub fn synthesise(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisResult> {
     let start = clock();
     let problem = design.to_problem()?;
     // The method-specific routes leave `seconds` at 0; it is set here, once, for all.
@@ -39,9 +39,9 @@ pub fn synthesize(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisR
 }
 
 /// The regulator's plant for `problem` (full-information variant when asked).
-fn regulator_plant(problem: &PreviewProblem) -> Result<(GeneralizedPlant, AugmentedDims)> {
+fn regulator_plant(problem: &PreviewProblem) -> Result<(GeneralisedPlant, AugmentedDims)> {
     let p = problem.augmented()?;
-    Ok((p.generalized_plant()?, p.dims))
+    Ok((p.generalised_plant()?, p.dims))
 }
 
 /// The block sizes of the augmented plant of `problem` (docs/formulation.md), without forming it.
@@ -169,7 +169,7 @@ fn brute_force(design: &Design, problem: &PreviewProblem) -> Result<SynthesisRes
 }
 
 /// The optimal H2 norm and controller for `p` with the design's information.
-fn h2_solve(p: &GeneralizedPlant, dims: &AugmentedDims, information: Information) -> Result<(f64, Controller)> {
+fn h2_solve(p: &GeneralisedPlant, dims: &AugmentedDims, information: Information) -> Result<(f64, Controller)> {
     Ok(match information {
         Information::Full => {
             let fi = h2_full_information(p)?;
@@ -183,7 +183,7 @@ fn h2_solve(p: &GeneralizedPlant, dims: &AugmentedDims, information: Information
 }
 
 /// H2 at N and, by a second brute-force solve, at N = 0.
-fn brute_force_h2(design: &Design, p: &GeneralizedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
+fn brute_force_h2(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
     let (norm, controller) = h2_solve(p, dims, design.information)?;
     let zero_preview = if design.preview == 0 {
         norm
@@ -205,7 +205,7 @@ fn brute_force_h2(design: &Design, p: &GeneralizedPlant, dims: &AugmentedDims) -
 }
 
 /// H∞ at the design's γ, or at the optimum found by bisection.
-fn brute_force_hinf(design: &Design, p: &GeneralizedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
+fn brute_force_hinf(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
     let (gamma, controller) = match (design.gamma, design.information) {
         (Some(g), Information::Full) => {
             let fi = hinf_full_information(p, g)?.map_err(|why| why.into_error(g))?;

@@ -16,7 +16,7 @@
 //!   delay line in its own state, so the ring buffer is empty.
 
 use crate::design::{
-    Controller, Design, Information, Levels, Method, Norm, SignalBlock, Synthesis, full_information_blocks, synthesize,
+    Controller, Design, Information, Levels, Method, Norm, SignalBlock, Synthesis, full_information_blocks, synthesise,
 };
 use crate::error::{Error, Result};
 use crate::h2::PreviewController;
@@ -141,7 +141,7 @@ impl Runnable {
     /// The brute-force controller: a full-information gain, or the full-order
     /// controller on [y; r(k)] whose own state holds the delay line.
     fn brute_force(design: &Design) -> Result<Self> {
-        let result = synthesize(design, &|| 0.0)?;
+        let result = synthesise(design, &|| 0.0)?;
         let provenance = Provenance::new(design, result.closed_loop_norm)?;
         let (lr, domain) = (design.plant.inputs.r, design.domain());
         Ok(match &result.controller {

@@ -4,7 +4,7 @@
 //! the all-or-nothing write.
 
 use super::*;
-use crate::design::{Controller, SynthesisResult, synthesize};
+use crate::design::{Controller, SynthesisResult, synthesise};
 use crate::linalg::{Matrix, from_rows, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 use serde_json::{Value, json};
@@ -66,7 +66,7 @@ fn reference(result: &SynthesisResult, runnable: &Runnable, y: &[Vec<f64>], r: &
 }
 
 fn check_against_synthesis(design: &Design) {
-    let result = synthesize(design, &|| 0.0).unwrap();
+    let result = synthesise(design, &|| 0.0).unwrap();
     let runnable = Runnable::new(design).unwrap();
     let v = vectors::run(&runnable, 7, 300).unwrap();
     assert_eq!(v.u.len(), 300);

@@ -69,7 +69,7 @@ impl H2Design {
 /// Synthesises the H2-optimal preview controller of `problem` for the given information
 /// structure without forming the augmented plant: one ng-sized control DARE (4.8), the
 /// sum (4.21), and for output feedback one ng-sized estimation DARE (4.38).
-pub fn synthesize(problem: &PreviewProblem, information: Information) -> Result<H2Design> {
+pub fn synthesise(problem: &PreviewProblem, information: Information) -> Result<H2Design> {
     PlantSolution::solve(problem, information)?.design(problem.preview)
 }
 

@@ -25,7 +25,7 @@
 use super::full_information::PreviewData;
 use super::reduction::{DareData, ZeroPreviewPlant};
 use crate::error::{Error, Result};
-use crate::linalg::{Matrix, block, c64, eye, generalized_eigenvalues, zeros};
+use crate::linalg::{Matrix, block, c64, eye, generalised_eigenvalues, zeros};
 use faer::Mat;
 
 /// Frequencies of the initial grid on (0, π].
@@ -126,7 +126,7 @@ fn crossing_angles(d: &DareData, gamma: f64) -> Result<Vec<f64>> {
         &[&zeros(n, n), &(-d.a.transpose().to_owned()), &zeros(n, k)],
         &[&zeros(k, n), &(-d.b.transpose().to_owned()), &zeros(k, k)],
     ]);
-    let eigs = generalized_eigenvalues(&m, &z)
+    let eigs = generalised_eigenvalues(&m, &z)
         .map_err(|e| Error::numerical(format!("γ_low pencil (7.13) at γ = {gamma:.6e}"), e.to_string()))?;
     Ok(eigs
         .iter()

@@ -16,7 +16,7 @@ use crate::linalg::balance::congruence_down;
 use crate::linalg::convert::{from_nalgebra, to_dmatrix};
 use crate::linalg::{Lu, Matrix, hstack, spectral_radius, sub, symmetric_eigenvalues, symmetrize, transpose};
 use crate::preview::{PlantPartitions, PreviewProblem};
-use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, FullInformationGain, GeneralizedPlant, check_assumptions};
+use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, FullInformationGain, GeneralisedPlant, check_assumptions};
 use crate::riccati::{Dare, DareSolution, SolutionReport};
 
 /// Why the efficient full-information test rejects a level γ.
@@ -143,8 +143,8 @@ impl PreviewData {
 }
 
 /// G as a generalised plant with exogenous input `[r, w]`, for the assumption checks.
-fn plant_with_previewable_disturbance(p: &PlantPartitions, problem: &PreviewProblem) -> Result<GeneralizedPlant> {
-    GeneralizedPlant::from_blocks(
+fn plant_with_previewable_disturbance(p: &PlantPartitions, problem: &PreviewProblem) -> Result<GeneralisedPlant> {
+    GeneralisedPlant::from_blocks(
         p.ag.clone(),
         hstack(&[&p.b1gr, &p.b1gw]),
         p.b2g.clone(),

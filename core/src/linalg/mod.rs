@@ -15,7 +15,7 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 
 pub use faer::c64;
-pub use pencil::{PencilEigenvalue, generalized_eigenvalues};
+pub use pencil::{PencilEigenvalue, generalised_eigenvalues};
 
 /// The crate's dense real matrix.
 pub type Matrix = Mat<f64>;

@@ -21,7 +21,7 @@ impl PencilEigenvalue {
 
 /// The generalised eigenvalues of the pencil `a − λ b` (square, same size, finite).
 ///
-/// First by the complex QZ of [`qz::GeneralizedSchur`] (eigenvalues only), checked to
+/// First by the complex QZ of [`qz::GeneralisedSchur`] (eigenvalues only), checked to
 /// have converged to triangular form, and made conjugation-symmetric
 /// ([`real_pencil_eigenvalues`]). faer 0.24.4's real QZ is not the first choice: on the
 /// extended symplectic pencil of a closed loop with a delay line it returned α = β = 0
@@ -30,7 +30,7 @@ impl PencilEigenvalue {
 /// fallback when the complex QZ does not converge, which happens on singular pencils
 /// (det(a − λb) ≡ 0: the H∞-norm pencil of a closed loop in the static-problem oracle
 /// tests is one), where the real QZ still returns eigenvalues.
-pub fn generalized_eigenvalues(a: &Matrix, b: &Matrix) -> Result<Vec<PencilEigenvalue>> {
+pub fn generalised_eigenvalues(a: &Matrix, b: &Matrix) -> Result<Vec<PencilEigenvalue>> {
     match qz::eigenvalue_pairs(a, b) {
         Ok(pairs) => Ok(real_pencil_eigenvalues(pairs)),
         Err(Error::NonFinite { what }) => Err(Error::NonFinite { what }),
@@ -145,7 +145,7 @@ mod tests {
     fn pencil_with_infinite_eigenvalue() {
         let a = eye(2);
         let b = from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
-        let ev = generalized_eigenvalues(&a, &b).unwrap();
+        let ev = generalised_eigenvalues(&a, &b).unwrap();
         let finite: Vec<_> = ev.iter().filter_map(|e| e.finite(1e-12)).collect();
         assert_eq!(finite.len(), 1);
         assert!((finite[0].re - 1.0).abs() < 1e-14);
@@ -157,7 +157,7 @@ mod tests {
         let a = from_row_slice(3, 3, &[0.0, -2.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 3.0]);
         let b = from_row_slice(3, 3, &[2.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
         let mut ev: Vec<c64> =
-            generalized_eigenvalues(&a, &b).unwrap().iter().map(|e| e.finite(1e-12).unwrap()).collect();
+            generalised_eigenvalues(&a, &b).unwrap().iter().map(|e| e.finite(1e-12).unwrap()).collect();
         ev.sort_by(|x, y| x.im.total_cmp(&y.im));
         let disc = (0.25f64 - 16.0).abs().sqrt();
         assert!((ev[0] - c64::new(-0.125, -disc / 4.0)).norm() < 1e-14, "{ev:?}");
@@ -211,12 +211,12 @@ mod tests {
 
     #[test]
     fn an_empty_pencil_has_no_eigenvalues() {
-        assert!(generalized_eigenvalues(&Matrix::zeros(0, 0), &Matrix::zeros(0, 0)).unwrap().is_empty());
+        assert!(generalised_eigenvalues(&Matrix::zeros(0, 0), &Matrix::zeros(0, 0)).unwrap().is_empty());
     }
 
     #[test]
     fn one_by_one_pencil() {
-        let ev = generalized_eigenvalues(&from_row_slice(1, 1, &[3.0]), &from_row_slice(1, 1, &[2.0])).unwrap();
+        let ev = generalised_eigenvalues(&from_row_slice(1, 1, &[3.0]), &from_row_slice(1, 1, &[2.0])).unwrap();
         assert!((ev[0].finite(1e-12).unwrap().re - 1.5).abs() < 1e-15);
     }
 }

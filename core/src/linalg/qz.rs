@@ -19,7 +19,7 @@ use faer::linalg::gevd::{gen_hessenberg, qz_cplx};
 
 /// The complex generalised Schur form `(S, T)` of a pencil with its unitary factors.
 #[derive(Debug, Clone)]
-pub struct GeneralizedSchur {
+pub struct GeneralisedSchur {
     pub s: Mat<c64>,
     pub t: Mat<c64>,
     /// Left factor: `a = Q S Zᴴ`.
@@ -29,17 +29,17 @@ pub struct GeneralizedSchur {
     pub z: Mat<c64>,
 }
 
-impl GeneralizedSchur {
+impl GeneralisedSchur {
     /// The generalised Schur form of the real pencil `a − λb` (square, same size, finite).
     ///
     /// faer's QZ runs on its unblocked sweep (the blocked sweep with aggressive early
     /// deflation can run for minutes on pencils with many infinite eigenvalues, see
-    /// [`super::generalized_eigenvalues`]); a result that is not finite and triangular is
+    /// [`super::generalised_eigenvalues`]); a result that is not finite and triangular is
     /// reported as a failure.
     pub fn new(a: &Matrix, b: &Matrix) -> Result<Self> {
         let (s, t, factors) = triangularise(a, b, true)?;
         let (q, z) = factors.expect("factors were asked for");
-        Ok(GeneralizedSchur { s, t, q, z })
+        Ok(GeneralisedSchur { s, t, q, z })
     }
 
     /// The size of the pencil.
@@ -125,7 +125,7 @@ impl GeneralizedSchur {
 }
 
 /// The eigenvalue pairs `(sᵢᵢ, tᵢᵢ)` of the real pencil `a − λb` (square, same size,
-/// finite) by the complex QZ of [`GeneralizedSchur::new`], without its unitary factors.
+/// finite) by the complex QZ of [`GeneralisedSchur::new`], without its unitary factors.
 pub fn eigenvalue_pairs(a: &Matrix, b: &Matrix) -> Result<Vec<(c64, c64)>> {
     let (s, t, _) = triangularise(a, b, false)?;
     Ok((0..s.nrows()).map(|i| (s[(i, i)], t[(i, i)])).collect())
@@ -206,7 +206,7 @@ mod tests {
     }
 
     /// max |a − Q S Zᴴ| + max |b − Q T Zᴴ| and the unitarity defects of Q and Z.
-    fn defects(a: &Matrix, b: &Matrix, g: &GeneralizedSchur) -> f64 {
+    fn defects(a: &Matrix, b: &Matrix, g: &GeneralisedSchur) -> f64 {
         let n = a.nrows();
         let zh = g.z.adjoint().to_owned();
         let ra = &to_complex(a) - &g.q * &g.s * &zh;
@@ -226,7 +226,7 @@ mod tests {
         let mut rng = SplitMix64::new(11);
         for n in [1, 2, 5, 12, 30] {
             let (a, b) = (random(&mut rng, n), random(&mut rng, n));
-            let g = GeneralizedSchur::new(&a, &b).unwrap();
+            let g = GeneralisedSchur::new(&a, &b).unwrap();
             assert!(defects(&a, &b, &g) < 1e-12 * n as f64, "n = {n}: {}", defects(&a, &b, &g));
         }
     }
@@ -244,7 +244,7 @@ mod tests {
             for i in 0..n {
                 b[(i, 0)] = 0.0;
             }
-            let mut g = GeneralizedSchur::new(&a, &b).unwrap();
+            let mut g = GeneralisedSchur::new(&a, &b).unwrap();
             let before: Vec<(c64, c64)> = (0..n).map(|i| g.pair(i)).collect();
             let count = before.iter().filter(|&&(s, t)| inside(s, t)).count();
             assert_eq!(g.reorder(inside), count);
@@ -272,7 +272,7 @@ mod tests {
         let b = eye(5);
         let q = random(&mut rng, 5).qr().compute_Q();
         let (a, b) = (&q * &a * q.transpose(), &q * &b * q.transpose());
-        let mut g = GeneralizedSchur::new(&a, &b).unwrap();
+        let mut g = GeneralisedSchur::new(&a, &b).unwrap();
         assert_eq!(g.reorder(inside), 4);
         let zh = g.z.adjoint().to_owned();
         // The last column of Z is orthogonal to the stable subspace q·[e₁..e₄].

@@ -7,7 +7,7 @@
 use super::{StateSpace, TimeDomain};
 use crate::error::{Error, Result};
 use crate::linalg::{
-    Lu, Matrix, c64, eigenvalues, eye, generalized_eigenvalues, hstack, norm_fro, sub, transpose, vstack, zeros,
+    Lu, Matrix, c64, eigenvalues, eye, generalised_eigenvalues, hstack, norm_fro, sub, transpose, vstack, zeros,
 };
 use faer::{Mat, Scale};
 
@@ -517,7 +517,7 @@ impl Quad {
         let alpha = hstack(&[&self.a, &self.b]) * &w1;
         let beta = hstack(&[&eye(n), &zeros(n, r)]) * &w1;
         let scale = norm_fro(&alpha).max(f64::MIN_POSITIVE);
-        let eigen = generalized_eigenvalues(&alpha, &beta)?;
+        let eigen = generalised_eigenvalues(&alpha, &beta)?;
         Ok(eigen.iter().filter_map(|e| e.finite(100.0 * f64::EPSILON / scale)).collect())
     }
 }

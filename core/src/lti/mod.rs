@@ -14,7 +14,7 @@ mod minimal;
 mod norms;
 mod parse;
 mod poly;
-mod realize;
+mod realise;
 mod simulate;
 #[cfg(test)]
 mod test_support;

@@ -176,7 +176,7 @@ impl StateSpace {
         let (m, n) = pencil(&scaled, 1.0);
         let infinite_below = 1e3 * f64::EPSILON * norm_fro(&n) / norm_fro(&m);
         let floor = f64::EPSILON * norm_fro(&self.a);
-        let mut frequencies: Vec<f64> = crate::linalg::generalized_eigenvalues(&m, &n)?
+        let mut frequencies: Vec<f64> = crate::linalg::generalised_eigenvalues(&m, &n)?
             .iter()
             .filter_map(|e| e.finite(infinite_below))
             .filter_map(|l| match self.domain {

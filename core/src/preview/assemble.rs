@@ -20,7 +20,7 @@ use super::PreviewProblem;
 use crate::error::{Error, Result};
 use crate::linalg::{Matrix, block, zeros};
 use crate::lti::{StateSpace, TimeDomain};
-use crate::regulator::GeneralizedPlant;
+use crate::regulator::GeneralisedPlant;
 
 /// Largest augmented order the brute-force route accepts. The dense regulator works on
 /// n×n matrices (and 2n×2n pencils) with O(n³) work per iteration: at n = 1200 that is
@@ -88,11 +88,11 @@ pub struct AugmentedPlant {
 }
 
 impl AugmentedPlant {
-    /// P as the regulator's [`GeneralizedPlant`] with exogenous input `[η_r; w]`,
+    /// P as the regulator's [`GeneralisedPlant`] with exogenous input `[η_r; w]`,
     /// control u, regulated output z and measurement `[y; r(k)]`, ready for the
     /// brute-force syntheses of [`crate::regulator`].
-    pub fn generalized_plant(&self) -> Result<GeneralizedPlant> {
-        GeneralizedPlant::from_blocks(
+    pub fn generalised_plant(&self) -> Result<GeneralisedPlant> {
+        GeneralisedPlant::from_blocks(
             self.a.clone(),
             self.b1.clone(),
             self.b2.clone(),

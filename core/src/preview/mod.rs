@@ -15,7 +15,7 @@ pub use weights::{Weights, absorb, check_outer};
 use crate::error::{Error, Result};
 use crate::linalg::{Matrix, ensure_finite, eye, sub};
 use crate::lti::{StateSpace, TimeDomain};
-use crate::regulator::GeneralizedPlant;
+use crate::regulator::GeneralisedPlant;
 
 /// Signal dimensions of the preview problem (docs/formulation.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -85,8 +85,8 @@ pub struct PlantPartitions {
 impl PlantPartitions {
     /// G as a generalised plant with `w` as its only exogenous input (inputs `[w, u]`,
     /// outputs `[z, y]`): the plant on which (A1g)–(A6g) are checked (§4.2.2, §6.3.2).
-    pub fn disturbance_plant(&self, domain: TimeDomain) -> Result<GeneralizedPlant> {
-        GeneralizedPlant::from_blocks(
+    pub fn disturbance_plant(&self, domain: TimeDomain) -> Result<GeneralisedPlant> {
+        GeneralisedPlant::from_blocks(
             self.ag.clone(),
             self.b1gw.clone(),
             self.b2g.clone(),

@@ -14,7 +14,7 @@
 //! Ranks use singular values relative to the largest ([`RANK_TOLERANCE`]); a complex
 //! matrix X = Xr + jXi has half the rank of its real form `[Xr, −Xi; Xi, Xr]`.
 
-use super::GeneralizedPlant;
+use super::GeneralisedPlant;
 use crate::error::{Assumption, Error, Result};
 use crate::linalg::balance::{osborne, scale_columns, scale_rows};
 use crate::linalg::{Lu, Matrix, block, c64, eigenvalues, eye, hstack, rank, transpose, zeros};
@@ -35,14 +35,14 @@ pub const OUTPUT_FEEDBACK_ASSUMPTIONS: [Assumption; 6] =
     [Assumption::A1, Assumption::A2, Assumption::A3, Assumption::A4, Assumption::A5, Assumption::A6];
 
 /// Checks each assumption in `list` in turn; the error names the first that fails.
-/// The tests run on P's [`GeneralizedPlant::balanced`] form, so that they do not depend
+/// The tests run on P's [`GeneralisedPlant::balanced`] form, so that they do not depend
 /// on the state coordinates P is written in.
-pub fn check_assumptions(p: &GeneralizedPlant, list: &[Assumption]) -> Result<()> {
+pub fn check_assumptions(p: &GeneralisedPlant, list: &[Assumption]) -> Result<()> {
     check_balanced_assumptions(&p.balanced().0, list)
 }
 
 /// [`check_assumptions`] on a plant already balanced.
-pub(super) fn check_balanced_assumptions(p: &GeneralizedPlant, list: &[Assumption]) -> Result<()> {
+pub(super) fn check_balanced_assumptions(p: &GeneralisedPlant, list: &[Assumption]) -> Result<()> {
     list.iter().try_for_each(|&a| check_balanced(p, a))
 }
 
@@ -50,12 +50,12 @@ pub(super) fn check_balanced_assumptions(p: &GeneralizedPlant, list: &[Assumptio
 /// eigenvalue or rank) when it fails. (A3) is tested under (A2) and (A6) under (A5):
 /// when that prerequisite fails, its error is returned. Like [`check_assumptions`], it
 /// tests P's balanced form.
-pub fn check_assumption(p: &GeneralizedPlant, assumption: Assumption) -> Result<()> {
+pub fn check_assumption(p: &GeneralisedPlant, assumption: Assumption) -> Result<()> {
     check_balanced(&p.balanced().0, assumption)
 }
 
 /// [`check_assumption`] on a plant already balanced.
-fn check_balanced(p: &GeneralizedPlant, assumption: Assumption) -> Result<()> {
+fn check_balanced(p: &GeneralisedPlant, assumption: Assumption) -> Result<()> {
     match assumption {
         Assumption::A1 => pbh(&p.a(), &p.b2(), assumption, Region::OutsideOpenDisc, "uncontrollable from u"),
         Assumption::A4 => {

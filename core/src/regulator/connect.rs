@@ -3,7 +3,7 @@
 //! toolkit's interconnections ([`crate::lti::lft`], [`crate::lti::feedback`]) applied to
 //! the regulator's partitions.
 
-use super::{FullInformationGain, GeneralizedPlant};
+use super::{FullInformationGain, GeneralisedPlant};
 use crate::error::Result;
 use crate::linalg::{Matrix, max_abs};
 use crate::lti::{FeedbackSign, StateSpace, feedback, lft};
@@ -13,14 +13,14 @@ use crate::lti::{FeedbackSign, StateSpace, feedback, lft};
 ///
 /// Fails when K's inputs and outputs do not match y and u, when K's sample time differs
 /// from P's, or when I − D_K D22 is singular (the loop is not well posed).
-pub fn closed_loop(p: &GeneralizedPlant, k: &StateSpace) -> Result<StateSpace> {
+pub fn closed_loop(p: &GeneralisedPlant, k: &StateSpace) -> Result<StateSpace> {
     lft(p.system(), k, p.ny(), p.nu())
 }
 
 /// The full-information closed loop Fl(P_FI, K) for the static law u = F_x x + F_w w
 /// (thesis §4.2.1, §6.2.1): `x⁺ = (A + B2 F_x) x + (B1 + B2 F_w) w`,
 /// `z = (C1 + D12 F_x) x + (D11 + D12 F_w) w`.
-pub fn closed_loop_full_information(p: &GeneralizedPlant, gain: &FullInformationGain) -> Result<StateSpace> {
+pub fn closed_loop_full_information(p: &GeneralisedPlant, gain: &FullInformationGain) -> Result<StateSpace> {
     closed_loop(&p.full_information(), &gain.as_controller(p.domain()))
 }
 

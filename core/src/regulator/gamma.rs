@@ -20,7 +20,7 @@ use super::assumptions::{
 };
 use super::connect::{closed_loop, closed_loop_full_information};
 use super::hinf::{full_information_at, output_feedback_at};
-use super::{GeneralizedPlant, HinfFullInformation, HinfOutputFeedback, Infeasibility};
+use super::{GeneralisedPlant, HinfFullInformation, HinfOutputFeedback, Infeasibility};
 use crate::error::{Error, Result};
 use crate::linalg::{Lu, Matrix, max_abs, norm_fro, singular_values};
 use crate::lti::StateSpace;
@@ -91,27 +91,27 @@ impl<T> GammaOptimum<T> {
 pub const CERTIFICATE_TOLERANCE: f64 = 1e-7;
 
 /// The Parrott-type lower bound σ̄((I − P12)D11) on the full-information γ_opt.
-pub fn gamma_lower_bound_full_information(p: &GeneralizedPlant) -> Result<f64> {
+pub fn gamma_lower_bound_full_information(p: &GeneralisedPlant) -> Result<f64> {
     check_assumptions(p, &FULL_INFORMATION_ASSUMPTIONS)?;
     parrott_full_information(p)
 }
 
 /// The Parrott lower bound max(σ̄((I − P12)D11), σ̄(D11(I − P21))) on the output-feedback
 /// γ_opt.
-pub fn gamma_lower_bound_output_feedback(p: &GeneralizedPlant) -> Result<f64> {
+pub fn gamma_lower_bound_output_feedback(p: &GeneralisedPlant) -> Result<f64> {
     check_assumptions(p, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
     parrott_output_feedback(p)
 }
 
 /// [`gamma_lower_bound_full_information`] once the assumptions are known to hold.
-fn parrott_full_information(p: &GeneralizedPlant) -> Result<f64> {
+fn parrott_full_information(p: &GeneralisedPlant) -> Result<f64> {
     let d11 = p.d11();
     let residual = &d11 - column_projector(&p.d12())? * &d11;
     largest_singular_value(&residual)
 }
 
 /// [`gamma_lower_bound_output_feedback`] once the assumptions are known to hold.
-fn parrott_output_feedback(p: &GeneralizedPlant) -> Result<f64> {
+fn parrott_output_feedback(p: &GeneralisedPlant) -> Result<f64> {
     let d11 = p.d11();
     let left = &d11 - column_projector(&p.d12())? * &d11;
     let d21t = p.d21().transpose().to_owned();
@@ -120,9 +120,9 @@ fn parrott_output_feedback(p: &GeneralizedPlant) -> Result<f64> {
 }
 
 /// The H∞-optimal full-information controller (thesis §6.2.1), γ_opt to a relative
-/// [`GAMMA_RELATIVE_TOLERANCE`]. The search runs on P's [`GeneralizedPlant::balanced`]
+/// [`GAMMA_RELATIVE_TOLERANCE`]. The search runs on P's [`GeneralisedPlant::balanced`]
 /// form, so that its verdicts do not depend on P's state coordinates.
-pub fn optimal_hinf_full_information(p: &GeneralizedPlant) -> Result<GammaOptimum<HinfFullInformation>> {
+pub fn optimal_hinf_full_information(p: &GeneralisedPlant) -> Result<GammaOptimum<HinfFullInformation>> {
     let (p, d) = p.balanced();
     check_balanced_assumptions(&p, &FULL_INFORMATION_ASSUMPTIONS)?;
     let lower = parrott_full_information(&p)?;
@@ -134,7 +134,7 @@ pub fn optimal_hinf_full_information(p: &GeneralizedPlant) -> Result<GammaOptimu
 /// The H∞-optimal output-feedback central controller (thesis §6.3.1), γ_opt to a
 /// relative [`GAMMA_RELATIVE_TOLERANCE`], searched like
 /// [`optimal_hinf_full_information`].
-pub fn optimal_hinf_output_feedback(p: &GeneralizedPlant) -> Result<GammaOptimum<HinfOutputFeedback>> {
+pub fn optimal_hinf_output_feedback(p: &GeneralisedPlant) -> Result<GammaOptimum<HinfOutputFeedback>> {
     let (p, d) = p.balanced();
     check_balanced_assumptions(&p, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
     let lower = parrott_output_feedback(&p)?;
@@ -144,7 +144,7 @@ pub fn optimal_hinf_output_feedback(p: &GeneralizedPlant) -> Result<GammaOptimum
 }
 
 /// The first trial level: above the lower bound, on the scale of the plant's data.
-fn start(p: &GeneralizedPlant, lower: f64) -> f64 {
+fn start(p: &GeneralisedPlant, lower: f64) -> f64 {
     let s = p.system();
     let scale = norm_fro(&s.c) + norm_fro(&s.d) + norm_fro(&s.b) + max_abs(&s.a);
     (2.0 * lower).max(scale).max(f64::MIN_POSITIVE.sqrt())

@@ -3,7 +3,7 @@
 
 use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_balanced_assumptions};
 use super::connect::absorb_d22;
-use super::{FullInformationGain, GeneralizedPlant, estimator_in_original};
+use super::{FullInformationGain, GeneralisedPlant, estimator_in_original};
 use crate::error::{Error, Result};
 use crate::linalg::balance::{congruence_down, congruence_up, unscale_rows};
 use crate::linalg::{Lu, Matrix, transpose};
@@ -33,14 +33,14 @@ pub struct H2FullInformation {
 /// F2 = −R̄⁻¹(B2'XA + D12'C1) (4.2). The feedthrough gain F0 = −R̄⁻¹(B2'XB1 + D12'D11)
 /// (4.7) minimises the w-to-z cost one step ahead, and the optimal norm is
 /// `‖Fl(P_FI, K_FI)‖₂² = Tr{(D11 + D12F0)'(D11 + D12F0) + (B1 + B2F0)'X(B1 + B2F0)}`.
-pub fn h2_full_information(p: &GeneralizedPlant) -> Result<H2FullInformation> {
+pub fn h2_full_information(p: &GeneralisedPlant) -> Result<H2FullInformation> {
     let (balanced, d) = p.balanced();
     check_balanced_assumptions(&balanced, &FULL_INFORMATION_ASSUMPTIONS)?;
     Ok(full_information_unchecked(&balanced)?.in_original(&d))
 }
 
 impl H2FullInformation {
-    /// The design for the balanced coordinates of [`GeneralizedPlant::balanced`]
+    /// The design for the balanced coordinates of [`GeneralisedPlant::balanced`]
     /// (scaling `d`) as one for P's own: F_x·D⁻¹ and D⁻¹XD⁻¹ (R̄ and the norm do not
     /// change).
     fn in_original(self, d: &[f64]) -> Self {
@@ -49,7 +49,7 @@ impl H2FullInformation {
 }
 
 /// [`h2_full_information`] once the assumptions are known to hold.
-fn full_information_unchecked(p: &GeneralizedPlant) -> Result<H2FullInformation> {
+fn full_information_unchecked(p: &GeneralisedPlant) -> Result<H2FullInformation> {
     let (a, b1, b2, c1, d11, d12) = (p.a(), p.b1(), p.b2(), p.c1(), p.d11(), p.d12());
     let q = c1.transpose() * &c1;
     let r = d12.transpose() * &d12;
@@ -101,14 +101,14 @@ pub struct H2OutputFeedback {
 /// `D_K = L0`; a non-zero D22 is restored by the loop transformation
 /// K = K0(I + D22 K0)⁻¹ (the closed loop, and so the norm, is unchanged). The optimal norm is
 /// `‖Fl(P, K)‖₂² = ‖Fl(P_FI, K_FI)‖₂² + Tr{R̄[(L0D21 − F0)(L0D21 − F0)' + (L0C2 − F2)Y(L0C2 − F2)']}`.
-pub fn h2_output_feedback(p: &GeneralizedPlant) -> Result<H2OutputFeedback> {
+pub fn h2_output_feedback(p: &GeneralisedPlant) -> Result<H2OutputFeedback> {
     let (balanced, d) = p.balanced();
     check_balanced_assumptions(&balanced, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
     Ok(output_feedback_unchecked(&balanced)?.in_original(&d))
 }
 
 impl H2OutputFeedback {
-    /// The design for the balanced coordinates of [`GeneralizedPlant::balanced`]
+    /// The design for the balanced coordinates of [`GeneralisedPlant::balanced`]
     /// (scaling `d`) as one for P's own: the controller's estimate of x̃ becomes one of
     /// x, Y = DỸD and L2 = D·L̃2 (L0 and the norm do not change).
     fn in_original(self, d: &[f64]) -> Self {
@@ -123,7 +123,7 @@ impl H2OutputFeedback {
 }
 
 /// [`h2_output_feedback`] once the assumptions are known to hold.
-fn output_feedback_unchecked(p: &GeneralizedPlant) -> Result<H2OutputFeedback> {
+fn output_feedback_unchecked(p: &GeneralisedPlant) -> Result<H2OutputFeedback> {
     let fi = full_information_unchecked(p)?;
     let (a, b1, b2, c2, d21) = (p.a(), p.b1(), p.b2(), p.c2(), p.d21());
     let (at, c2t) = (transpose(&a), transpose(&c2));

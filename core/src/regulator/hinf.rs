@@ -10,7 +10,7 @@ use std::fmt;
 
 use super::assumptions::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_balanced_assumptions};
 use super::connect::absorb_d22;
-use super::{FullInformationGain, GeneralizedPlant, estimator_in_original};
+use super::{FullInformationGain, GeneralisedPlant, estimator_in_original};
 use crate::error::{Error, Result, RiccatiFailure};
 use crate::linalg::balance::{congruence_down, congruence_up, unscale_columns};
 use crate::linalg::{
@@ -109,7 +109,7 @@ pub struct HinfFullInformation {
 /// R = [D11, D12]'[D11, D12] − diag(γ²I, 0), a controller with ‖Fl(P_FI, K)‖∞ < γ exists
 /// iff X = D(A, B, Q, R, L; X) (6.1) has a solution with X ≥ 0 (6.2), A − BR̄⁻¹L̄ stable
 /// (6.3) and ∇ < 0 (6.4); then K = −R̄3⁻¹[L̄2, R̄2] (6.5).
-pub fn hinf_full_information(p: &GeneralizedPlant, gamma: f64) -> Result<Result<HinfFullInformation, Infeasibility>> {
+pub fn hinf_full_information(p: &GeneralisedPlant, gamma: f64) -> Result<Result<HinfFullInformation, Infeasibility>> {
     validate_gamma(gamma)?;
     let (balanced, d) = p.balanced();
     check_balanced_assumptions(&balanced, &FULL_INFORMATION_ASSUMPTIONS)?;
@@ -117,7 +117,7 @@ pub fn hinf_full_information(p: &GeneralizedPlant, gamma: f64) -> Result<Result<
 }
 
 impl HinfFullInformation {
-    /// The design for the balanced coordinates of [`GeneralizedPlant::balanced`]
+    /// The design for the balanced coordinates of [`GeneralisedPlant::balanced`]
     /// (scaling `d`) as one for P's own: F_x·D⁻¹, D⁻¹XD⁻¹ and L̄·D⁻¹ (R̄ and ∇ do not
     /// change).
     pub(super) fn in_original(self, d: &[f64]) -> Self {
@@ -132,7 +132,7 @@ impl HinfFullInformation {
 
 /// [`hinf_full_information`] once γ and the assumptions are known to be valid.
 pub(super) fn full_information_at(
-    p: &GeneralizedPlant,
+    p: &GeneralisedPlant,
     gamma: f64,
 ) -> Result<Result<HinfFullInformation, Infeasibility>> {
     let (nw, nu, n) = (p.nw(), p.nu(), p.order());
@@ -212,7 +212,7 @@ pub struct HinfOutputFeedback {
 /// This is an estimator x̂⁺ = At x̂ + B2 u + Mt2St3⁻¹(y − Ct2 x̂) with
 /// u = −V12⁻¹[Ct1 x̂ + St2St3⁻¹(y − Ct2 x̂)], the central estimate of the transformed
 /// cost signal (Green & Limebeer's discrete central controller).
-pub fn hinf_output_feedback(p: &GeneralizedPlant, gamma: f64) -> Result<Result<HinfOutputFeedback, Infeasibility>> {
+pub fn hinf_output_feedback(p: &GeneralisedPlant, gamma: f64) -> Result<Result<HinfOutputFeedback, Infeasibility>> {
     validate_gamma(gamma)?;
     let (balanced, d) = p.balanced();
     check_balanced_assumptions(&balanced, &OUTPUT_FEEDBACK_ASSUMPTIONS)?;
@@ -220,7 +220,7 @@ pub fn hinf_output_feedback(p: &GeneralizedPlant, gamma: f64) -> Result<Result<H
 }
 
 impl HinfOutputFeedback {
-    /// The design for the balanced coordinates of [`GeneralizedPlant::balanced`]
+    /// The design for the balanced coordinates of [`GeneralisedPlant::balanced`]
     /// (scaling `d`) as one for P's own: the controller's estimate of x̃ becomes one of
     /// x, and Y = DỸD (ρ(XY) does not change).
     pub(super) fn in_original(self, d: &[f64]) -> Self {
@@ -235,7 +235,7 @@ impl HinfOutputFeedback {
 
 /// [`hinf_output_feedback`] once γ and the assumptions are known to be valid.
 pub(super) fn output_feedback_at(
-    p: &GeneralizedPlant,
+    p: &GeneralisedPlant,
     gamma: f64,
 ) -> Result<Result<HinfOutputFeedback, Infeasibility>> {
     let fi = match full_information_at(p, gamma)? {
@@ -257,7 +257,7 @@ pub(super) fn output_feedback_at(
 }
 
 /// The stabilising, feasible, non-negative Y of (6.74), or why there is none.
-fn filter_riccati(p: &GeneralizedPlant, gamma: f64) -> Result<Result<(Matrix, Diagnostics), Infeasibility>> {
+fn filter_riccati(p: &GeneralisedPlant, gamma: f64) -> Result<Result<(Matrix, Diagnostics), Infeasibility>> {
     let (at, b1) = (transpose(&p.a()), p.b1());
     let ct = transpose(&vstack(&[&p.c1(), &p.c2()]));
     let d = vstack(&[&p.d11(), &p.d21()]);
@@ -283,7 +283,7 @@ fn filter_riccati(p: &GeneralizedPlant, gamma: f64) -> Result<Result<(Matrix, Di
 }
 
 /// The central controller (6.75) for D22 = 0 (see [`hinf_output_feedback`]).
-fn central_controller(p: &GeneralizedPlant, fi: &HinfFullInformation, y: &Matrix) -> Result<StateSpace> {
+fn central_controller(p: &GeneralisedPlant, fi: &HinfFullInformation, y: &Matrix) -> Result<StateSpace> {
     let (n, l, m, q, gamma) = (p.order(), p.nw(), p.nu(), p.ny(), fi.gamma);
     let (a, b1, b2, c2, d21) = (p.a(), p.b1(), p.b2(), p.c2(), p.d21());
     let (r2, r3) = (sub(&fi.r_bar, l, 0, m, l), sub(&fi.r_bar, l, l, m, m));

@@ -11,7 +11,7 @@
 //!     u = K y   (closed loop Fl(P, K) = P11 + P12 K (I − P22 K)⁻¹ P21)
 //! ```
 //!
-//! - [`GeneralizedPlant`]: P with its channel counts and partition accessors, and its
+//! - [`GeneralisedPlant`]: P with its channel counts and partition accessors, and its
 //!   full-information variant (y = [x; w]).
 //! - [`check_assumption`]: the standard assumptions (A1)–(A6).
 //! - [`h2_full_information`], [`h2_output_feedback`]: thesis §4.2.1 and §4.3.1 (Zhou,
@@ -57,7 +57,7 @@ use crate::lti::{StateSpace, TimeDomain};
 /// The partitions follow the thesis (§4.3.1, §6.3.1): `A` is n×n, `B1` n×nw, `B2` n×nu,
 /// `C1` nz×n, `C2` ny×n, `D11` nz×nw, `D12` nz×nu, `D21` ny×nw, `D22` ny×nu.
 #[derive(Debug, Clone, PartialEq)]
-pub struct GeneralizedPlant {
+pub struct GeneralisedPlant {
     system: StateSpace,
     nw: usize,
     nu: usize,
@@ -65,7 +65,7 @@ pub struct GeneralizedPlant {
     ny: usize,
 }
 
-impl GeneralizedPlant {
+impl GeneralisedPlant {
     /// Wraps a discrete state space whose inputs are `[w (nw), u (nu)]` and outputs
     /// `[z (nz), y (ny)]`. Fails when the system is continuous or the channel counts do
     /// not add up to its inputs and outputs.
@@ -94,7 +94,7 @@ impl GeneralizedPlant {
                 fix,
             ));
         }
-        Ok(GeneralizedPlant { system, nw, nu, nz, ny })
+        Ok(GeneralisedPlant { system, nw, nu, nz, ny })
     }
 
     /// Assembles P from its nine partitions (each validated against `A`, `B1`, `B2`, `C1`
@@ -139,13 +139,13 @@ impl GeneralizedPlant {
         let c = vstack(&[&c1, &c2]);
         let d = crate::linalg::block(&[&[&d11, &d12], &[&d21, &d22]]);
         let system = StateSpace::named("plant", a, b, c, d, domain)?;
-        GeneralizedPlant::new(system, nw, nu, nz, ny)
+        GeneralisedPlant::new(system, nw, nu, nz, ny)
     }
 
     /// The full-information variant of P (thesis §6.2.1): the same `A, B1, B2, C1, D11,
     /// D12`, with the measurement replaced by y = [x; w] (C2 = [I; 0], D21 = [0; I],
     /// D22 = 0).
-    pub fn full_information(&self) -> GeneralizedPlant {
+    pub fn full_information(&self) -> GeneralisedPlant {
         let (n, nw, nu) = (self.order(), self.nw, self.nu);
         let c2 = vstack(&[&eye(n), &zeros(nw, n)]);
         let d21 = vstack(&[&zeros(n, nw), &eye(nw)]);
@@ -153,7 +153,7 @@ impl GeneralizedPlant {
         let c = vstack(&[&self.c1(), &c2]);
         let d = crate::linalg::block(&[&[&self.d11(), &self.d12()], &[&d21, &d22]]);
         let system = StateSpace { a: self.a(), b: self.system.b.clone(), c, d, domain: self.system.domain };
-        GeneralizedPlant { system, nw, nu, nz: self.nz, ny: n + nw }
+        GeneralisedPlant { system, nw, nu, nz: self.nz, ny: n + nw }
     }
 
     /// P in the Osborne-balanced state coordinates x = D·x̃ of its whole system matrix
@@ -162,9 +162,9 @@ impl GeneralizedPlant {
     /// changes no transfer function, rank condition or norm, while rank tests, Riccati
     /// equations and γ searches on the result stop depending on how the states of P
     /// happen to be scaled. Each brute-force result maps back with its `in_original`.
-    pub fn balanced(&self) -> (GeneralizedPlant, Vec<f64>) {
+    pub fn balanced(&self) -> (GeneralisedPlant, Vec<f64>) {
         let (system, d) = self.system.balanced();
-        (GeneralizedPlant { system, ..*self }, d)
+        (GeneralisedPlant { system, ..*self }, d)
     }
 
     /// The underlying state space (inputs `[w, u]`, outputs `[z, y]`).
@@ -249,7 +249,7 @@ impl GeneralizedPlant {
 }
 
 /// A controller whose state is an estimate of the balanced state x̃ of
-/// [`GeneralizedPlant::balanced`] (scaling `d`), as one whose state estimates x: the
+/// [`GeneralisedPlant::balanced`] (scaling `d`), as one whose state estimates x: the
 /// similarity x̂ = D·x̂̃ (`D·A·D⁻¹`, `D·B`, `C·D⁻¹`); the transfer function y → u is the same.
 pub(crate) fn estimator_in_original(k: StateSpace, d: &[f64]) -> StateSpace {
     StateSpace {
@@ -276,7 +276,7 @@ impl FullInformationGain {
         crate::linalg::hstack(&[&self.fx, &self.fw])
     }
 
-    /// The gain of the balanced coordinates x̃ of [`GeneralizedPlant::balanced`] (scaling
+    /// The gain of the balanced coordinates x̃ of [`GeneralisedPlant::balanced`] (scaling
     /// `d`) as one on x: F_x = F̃_x·D⁻¹.
     pub fn in_original(self, d: &[f64]) -> Self {
         FullInformationGain { fx: unscale_columns(&self.fx, d), fw: self.fw }

@@ -5,7 +5,7 @@
 //! invertible (disconjugate), computed here by the Schur method on the pencil with its
 //! infinite eigenvalues deflated.
 
-use crate::linalg::qz::GeneralizedSchur;
+use crate::linalg::qz::GeneralisedSchur;
 use crate::linalg::{Matrix, block, eye, transpose, zeros};
 use faer::linalg::solvers::Solve;
 
@@ -85,7 +85,7 @@ pub(super) fn deflated_pencil(a: &Matrix, b: &Matrix, q: &Matrix, r: &Matrix, l:
 /// The Schur method (Laub 1979, for pencils Van Dooren 1981): `X = U₂U₁⁻¹` from an
 /// orthonormal basis `[U₁; U₂]` of the stable deflating subspace of the deflated pencil
 /// ([`deflated_pencil`]), the leading n columns of Z in its ordered complex generalised
-/// Schur form ([`GeneralizedSchur`]). Unlike eigenvectors, Schur vectors span the
+/// Schur form ([`GeneralisedSchur`]). Unlike eigenvectors, Schur vectors span the
 /// subspace when stable eigenvalues are multiple and defective — the 0 eigenvalues of a
 /// preview plant's shift register. Returns X and σ_min(U₁).
 pub(super) fn schur_solution(
@@ -97,7 +97,7 @@ pub(super) fn schur_solution(
 ) -> Result<(Matrix, f64), SubspaceFailure> {
     let n = a.nrows();
     let (mr, zr) = deflated_pencil(a, b, q, r, l);
-    let mut schur = GeneralizedSchur::new(&mr, &zr).map_err(|e| SubspaceFailure::Qz(e.to_string()))?;
+    let mut schur = GeneralisedSchur::new(&mr, &zr).map_err(|e| SubspaceFailure::Qz(e.to_string()))?;
     let closest_modulus = (0..2 * n)
         .map(|i| schur.pair(i))
         .filter(|(s, t)| t.norm() > INFINITE_TOLERANCE * s.norm())

@@ -25,7 +25,7 @@ use crate::error::{Error, Result};
 use crate::linalg::{Matrix, eye, hstack, sub, zeros};
 use crate::lti::{StateSpace, append};
 use crate::preview::{Channels, PreviewProblem, Weights};
-use crate::regulator::GeneralizedPlant;
+use crate::regulator::GeneralisedPlant;
 
 /// The uncertain-preview problem of Fig. 1.8 (module documentation).
 #[derive(Debug, Clone)]
@@ -121,7 +121,7 @@ fn vstack_rows(rows: &[(Matrix, bool)]) -> Matrix {
 /// `[y; r(k) + σ·n(k)]` instead of `[y; r(k)]`, and n (lr, white or worst case) is a
 /// new exogenous input after w. For σ > 0 the delay line must be estimated, so only the
 /// brute-force regulator solves it; σ = 0 is the preview problem itself.
-pub fn noisy_preview_plant(problem: &PreviewProblem, sigma: f64) -> Result<GeneralizedPlant> {
+pub fn noisy_preview_plant(problem: &PreviewProblem, sigma: f64) -> Result<GeneralisedPlant> {
     if !(sigma.is_finite() && sigma >= 0.0) {
         return Err(Error::input(
             "preview noise",
@@ -129,7 +129,7 @@ pub fn noisy_preview_plant(problem: &PreviewProblem, sigma: f64) -> Result<Gener
             "give σ ≥ 0",
         ));
     }
-    let p = problem.augmented()?.generalized_plant()?;
+    let p = problem.augmented()?.generalised_plant()?;
     let sys = p.system();
     let (n, nw, nu, nz, ny) = (p.order(), p.nw(), p.nu(), p.nz(), p.ny());
     let lr = problem.channels.r;
@@ -137,5 +137,5 @@ pub fn noisy_preview_plant(problem: &PreviewProblem, sigma: f64) -> Result<Gener
     let b = hstack(&[&sub(&sys.b, 0, 0, n, nw), &zeros(n, lr), &sub(&sys.b, 0, nw, n, nu)]);
     let d = hstack(&[&sub(&sys.d, 0, 0, nz + ny, nw), &noise, &sub(&sys.d, 0, nw, nz + ny, nu)]);
     let noisy = StateSpace::named("noisy preview plant", sys.a.clone(), b, sys.c.clone(), d, sys.domain)?;
-    GeneralizedPlant::new(noisy, nw + lr, nu, nz, ny)
+    GeneralisedPlant::new(noisy, nw + lr, nu, nz, ny)
 }

@@ -49,7 +49,7 @@ pub fn design_point<M: VehicleModel + ?Sized>(
 ) -> Result<PointDesign> {
     let trim = model.straight_trim(speed)?;
     let sigma = SigmaT::new(model, &trim, ts)?;
-    let design = h2::synthesize(&sigma.preview_problem(weights, preview)?, Information::Full)?;
+    let design = h2::synthesise(&sigma.preview_problem(weights, preview)?, Information::Full)?;
     let fi = &design.full_information;
     let closed = &sigma.a_g + &sigma.b_2g * &fi.f2g;
     let closed_loop_radius = spectral_radius(&closed)?;

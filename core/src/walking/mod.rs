@@ -81,7 +81,7 @@ impl ZmpWalking {
     /// The summed-form gains Gi, Gx, Gp(1…N) of the H2-optimal full-information controller.
     pub fn gains(&self) -> Result<ServoGains> {
         let problem = self.servo()?.generalised("zmp")?.problem(self.preview)?;
-        let design = h2::synthesize(&problem, Information::Full)?;
+        let design = h2::synthesise(&problem, Information::Full)?;
         ServoGains::from_full_information(&design.full_information, 1)
     }
 

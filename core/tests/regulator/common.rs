@@ -7,7 +7,7 @@ use preview_core::linalg::{
 };
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::random::SplitMix64;
-use preview_core::regulator::GeneralizedPlant;
+use preview_core::regulator::GeneralisedPlant;
 
 pub const TS: TimeDomain = TimeDomain::Discrete { ts: 1.0 };
 
@@ -48,7 +48,7 @@ pub struct Dims {
 /// A random plant meeting (A1)–(A6) generically: A with spectral radius `radius`
 /// (unstable when above 1), D12 = [random; I] (full column rank), D21 = [random, I]
 /// (full row rank), D22 zero or random.
-pub fn random_plant(rng: &mut SplitMix64, dims: Dims, radius: f64, with_d22: bool) -> GeneralizedPlant {
+pub fn random_plant(rng: &mut SplitMix64, dims: Dims, radius: f64, with_d22: bool) -> GeneralisedPlant {
     let Dims { n, nw, nu, nz, ny } = dims;
     assert!(nz > nu && nw > ny);
     let a0 = rng.matrix(n, n);
@@ -57,7 +57,7 @@ pub fn random_plant(rng: &mut SplitMix64, dims: Dims, radius: f64, with_d22: boo
     let d21 = hstack(&[&rng.matrix(ny, nw - ny), &eye(ny)]);
     // Drawn either way, so that the two variants share every other block.
     let d22 = Scale(if with_d22 { 1.0 } else { 0.0 }) * rng.matrix(ny, nu);
-    GeneralizedPlant::from_blocks(
+    GeneralisedPlant::from_blocks(
         a,
         rng.matrix(n, nw),
         rng.matrix(n, nu),
@@ -76,7 +76,7 @@ pub fn random_plant(rng: &mut SplitMix64, dims: Dims, radius: f64, with_d22: boo
 /// (realised as x_g⁺ = 0.5x_g + u, G = (0.5 − cz)x_g + u), Φ = Z^−N as a shift register
 /// x_p, w = r, z = [G u − Φ r; ε u], y = r (the controller sees the previewed reference).
 /// With ε → 0: ‖E‖₂,opt = √(cz² − 1)/cz^(N+1) and γ_opt = cz^−N.
-pub fn siso_preview(cz: f64, preview: usize, eps: f64) -> GeneralizedPlant {
+pub fn siso_preview(cz: f64, preview: usize, eps: f64) -> GeneralisedPlant {
     let n = 1 + preview;
     let mut a = zeros(n, n);
     a[(0, 0)] = 0.5;
@@ -95,7 +95,7 @@ pub fn siso_preview(cz: f64, preview: usize, eps: f64) -> GeneralizedPlant {
     }
     let mut b2 = zeros(n, 1);
     b2[(0, 0)] = 1.0;
-    GeneralizedPlant::from_blocks(
+    GeneralisedPlant::from_blocks(
         a,
         b1,
         b2,

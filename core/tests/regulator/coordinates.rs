@@ -9,16 +9,16 @@ use preview_core::linalg::{Matrix, inverse, max_abs, transpose};
 use preview_core::lti::StateSpace;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{
-    GeneralizedPlant, h2_full_information, h2_output_feedback, hinf_full_information, hinf_output_feedback,
+    GeneralisedPlant, h2_full_information, h2_output_feedback, hinf_full_information, hinf_output_feedback,
     optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 
 const DIMS: Dims = Dims { n: 4, nw: 3, nu: 1, nz: 2, ny: 2 };
 
 /// P in x = T·x′: (T⁻¹AT, T⁻¹B, CT, D).
-fn in_coordinates(p: &GeneralizedPlant, t: &Matrix) -> GeneralizedPlant {
+fn in_coordinates(p: &GeneralisedPlant, t: &Matrix) -> GeneralisedPlant {
     let ti = inverse(t, "T").unwrap();
-    GeneralizedPlant::from_blocks(
+    GeneralisedPlant::from_blocks(
         &ti * p.a() * t,
         &ti * p.b1(),
         &ti * p.b2(),

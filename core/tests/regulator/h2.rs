@@ -7,7 +7,7 @@ use preview_core::linalg::{from_row_slice, zeros};
 use preview_core::lti::StateSpace;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{
-    FullInformationGain, GeneralizedPlant, closed_loop, closed_loop_full_information, h2_full_information,
+    FullInformationGain, GeneralisedPlant, closed_loop, closed_loop_full_information, h2_full_information,
     h2_output_feedback,
 };
 
@@ -18,9 +18,9 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// x⁺ = a x + w + u, z = [x; u], measured y = x + w (only used by output feedback).
-fn scalar_lqr(a: f64) -> GeneralizedPlant {
+fn scalar_lqr(a: f64) -> GeneralisedPlant {
     let one = from_row_slice(1, 1, &[1.0]);
-    GeneralizedPlant::from_blocks(
+    GeneralisedPlant::from_blocks(
         from_row_slice(1, 1, &[a]),
         one.clone(),
         one.clone(),
@@ -139,7 +139,7 @@ fn h2_siso_preview_closed_form() {
 fn h2_reports_the_failing_assumption() {
     let mut p = scalar_lqr(2.0).system().clone();
     p.d[(1, 1)] = 0.0; // D12 = 0
-    let p = GeneralizedPlant::new(p, 1, 1, 2, 1).unwrap();
+    let p = GeneralisedPlant::new(p, 1, 1, 2, 1).unwrap();
     let err = h2_full_information(&p).unwrap_err();
     assert!(err.to_string().contains("(A2)"), "{err}");
 }

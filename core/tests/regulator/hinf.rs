@@ -7,7 +7,7 @@ use preview_core::linalg::{from_row_slice, max_abs, zeros};
 use preview_core::lti::StateSpace;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{
-    GAMMA_RELATIVE_TOLERANCE, GeneralizedPlant, Infeasibility, closed_loop, closed_loop_full_information,
+    GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, Infeasibility, closed_loop, closed_loop_full_information,
     gamma_lower_bound_full_information, gamma_lower_bound_output_feedback, h2_full_information, h2_output_feedback,
     hinf_full_information, hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
@@ -20,9 +20,9 @@ const SWEEP: usize = 3000;
 /// with equality for u = −w/(1 + ρ²): γ_opt = ρ/√(1 + ρ²), and it is attained, so every
 /// γ > γ_opt is feasible. Here X = C1'C1 = 1 (A = 0) and
 /// ∇ = (1 − γ²) − 1/(1 + ρ²) = ρ²/(1 + ρ²) − γ².
-fn one_step(rho: f64) -> GeneralizedPlant {
+fn one_step(rho: f64) -> GeneralisedPlant {
     let one = from_row_slice(1, 1, &[1.0]);
-    GeneralizedPlant::from_blocks(
+    GeneralisedPlant::from_blocks(
         zeros(1, 1),
         one.clone(),
         one.clone(),
@@ -37,11 +37,11 @@ fn one_step(rho: f64) -> GeneralizedPlant {
     .unwrap()
 }
 
-fn feasible_fi(p: &GeneralizedPlant, gamma: f64) -> bool {
+fn feasible_fi(p: &GeneralisedPlant, gamma: f64) -> bool {
     hinf_full_information(p, gamma).unwrap().is_ok()
 }
 
-fn feasible_of(p: &GeneralizedPlant, gamma: f64) -> bool {
+fn feasible_of(p: &GeneralisedPlant, gamma: f64) -> bool {
     hinf_output_feedback(p, gamma).unwrap().is_ok()
 }
 
@@ -159,7 +159,7 @@ fn bad_gamma_and_assumptions_are_errors() {
     }
     let mut sys = p.system().clone();
     sys.d[(1, 1)] = 0.0; // D12 = 0
-    let bad = GeneralizedPlant::new(sys, 1, 1, 2, 1).unwrap();
+    let bad = GeneralisedPlant::new(sys, 1, 1, 2, 1).unwrap();
     for err in [
         hinf_full_information(&bad, 1.0).unwrap_err(),
         hinf_output_feedback(&bad, 1.0).unwrap_err(),
@@ -181,7 +181,7 @@ fn bad_gamma_and_assumptions_are_errors() {
 #[test]
 fn output_estimation_closed_form() {
     let rho = 0.5f64;
-    let p = GeneralizedPlant::from_blocks(
+    let p = GeneralisedPlant::from_blocks(
         zeros(1, 1),
         from_row_slice(1, 2, &[1.0, 0.0]),
         zeros(1, 1),

@@ -6,7 +6,7 @@ use preview_core::linalg::{Lu, Matrix, column, eye, from_row_slice, max_abs, zer
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{
-    GeneralizedPlant, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumption, check_assumptions, closed_loop,
+    GeneralisedPlant, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumption, check_assumptions, closed_loop,
 };
 
 fn m(r: usize, c: usize, v: &[f64]) -> Matrix {
@@ -18,12 +18,12 @@ fn m(r: usize, c: usize, v: &[f64]) -> Matrix {
 struct Blocks([Matrix; 9]);
 
 impl Blocks {
-    fn plant(&self) -> GeneralizedPlant {
+    fn plant(&self) -> GeneralisedPlant {
         let [a, b1, b2, c1, c2, d11, d12, d21, d22] = self.0.clone();
-        GeneralizedPlant::from_blocks(a, b1, b2, c1, c2, d11, d12, d21, d22, TS).unwrap()
+        GeneralisedPlant::from_blocks(a, b1, b2, c1, c2, d11, d12, d21, d22, TS).unwrap()
     }
 
-    fn with(&self, index: usize, value: Matrix) -> GeneralizedPlant {
+    fn with(&self, index: usize, value: Matrix) -> GeneralisedPlant {
         let mut b = self.clone();
         b.0[index] = value;
         b.plant()
@@ -62,7 +62,7 @@ fn scalar_base() -> Blocks {
     ])
 }
 
-fn failing(p: &GeneralizedPlant) -> Assumption {
+fn failing(p: &GeneralisedPlant) -> Assumption {
     match check_assumptions(p, &OUTPUT_FEEDBACK_ASSUMPTIONS) {
         Err(Error::Assumption { assumption, .. }) => assumption,
         other => panic!("expected an assumption failure, got {other:?}"),
@@ -129,7 +129,7 @@ fn a3_zero_at_minus_one_and_complex_pair() {
     let b2 = m(2, 1, &[1.0, 1.0]);
     let k = m(1, 2, &[0.3, -0.1]);
     let a = m(2, 2, &[c, -s, s, c]) + &b2 * &k;
-    let p = GeneralizedPlant::from_blocks(
+    let p = GeneralisedPlant::from_blocks(
         a,
         m(2, 2, &[1.0, 0.0, 0.0, 1.0]),
         b2,
@@ -167,16 +167,16 @@ fn a6_zero_on_the_unit_circle_from_w_to_y() {
 #[test]
 fn constructor_rejects_bad_plants() {
     let sys = base().plant().system().clone();
-    let err = GeneralizedPlant::new(sys.clone(), 2, 1, 3, 1).unwrap_err();
+    let err = GeneralisedPlant::new(sys.clone(), 2, 1, 3, 1).unwrap_err();
     assert!(matches!(err, Error::Dimension { .. }), "{err}");
-    let err = GeneralizedPlant::new(sys.clone(), 1, 1, 2, 1).unwrap_err();
+    let err = GeneralisedPlant::new(sys.clone(), 1, 1, 2, 1).unwrap_err();
     assert!(err.to_string().contains("plant inputs"), "{err}");
     let continuous = StateSpace { domain: TimeDomain::Continuous, ..sys };
-    let err = GeneralizedPlant::new(continuous, 2, 1, 2, 1).unwrap_err();
+    let err = GeneralisedPlant::new(continuous, 2, 1, 2, 1).unwrap_err();
     assert!(err.to_string().contains("continuous"), "{err}");
     let b = base();
     let [a, b1, _, c1, c2, d11, d12, d21, d22] = b.0.clone();
-    let err = GeneralizedPlant::from_blocks(a, b1, zeros(3, 1), c1, c2, d11, d12, d21, d22, TS).unwrap_err();
+    let err = GeneralisedPlant::from_blocks(a, b1, zeros(3, 1), c1, c2, d11, d12, d21, d22, TS).unwrap_err();
     assert!(err.to_string().contains("plant.B2"), "{err}");
 }
 

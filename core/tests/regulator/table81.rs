@@ -8,7 +8,7 @@
 use preview_core::linalg::{Matrix, block, eye, from_row_slice, vstack, zeros};
 use preview_core::lti::{DiscretisationMethod, TimeDomain, TransferFunction};
 use preview_core::regulator::{
-    GeneralizedPlant, Infeasibility, h2_full_information, hinf_full_information, optimal_hinf_full_information,
+    GeneralisedPlant, Infeasibility, h2_full_information, hinf_full_information, optimal_hinf_full_information,
 };
 
 /// The error weight We.
@@ -22,7 +22,7 @@ enum ErrorWeight {
 
 /// The augmented plant, state [x_g (3); x_p (N); x_e (0 or 1)], w = r(k), u, z = [We·e; u]
 /// with e = r(k − N) − z_g, no measurement (full information only).
-fn table81_plant(preview: usize, we: ErrorWeight) -> GeneralizedPlant {
+fn table81_plant(preview: usize, we: ErrorWeight) -> GeneralisedPlant {
     let g = TransferFunction::new(vec![101.0], vec![1.0, 2.0, 101.0, 0.0], TimeDomain::Continuous)
         .unwrap()
         .to_state_space()
@@ -43,7 +43,7 @@ fn table81_plant(preview: usize, we: ErrorWeight) -> GeneralizedPlant {
     let sc = |k: f64, m: &Matrix| faer::Scale(k) * m;
     let d12_u = from_row_slice(1, 1, &[1.0]);
     match we {
-        ErrorWeight::Static => GeneralizedPlant::from_blocks(
+        ErrorWeight::Static => GeneralisedPlant::from_blocks(
             block(&[&[&g.a, &zeros(ng, n)], &[&zeros(n, ng), &ap]]),
             vstack(&[&zeros(ng, 1), &bp]),
             vstack(&[&g.b, &zeros(n, 1)]),
@@ -55,7 +55,7 @@ fn table81_plant(preview: usize, we: ErrorWeight) -> GeneralizedPlant {
             zeros(0, 1),
             g.domain,
         ),
-        ErrorWeight::Integrating => GeneralizedPlant::from_blocks(
+        ErrorWeight::Integrating => GeneralisedPlant::from_blocks(
             block(&[
                 &[&g.a, &zeros(ng, n), &zeros(ng, 1)],
                 &[&zeros(n, ng), &ap, &zeros(n, 1)],

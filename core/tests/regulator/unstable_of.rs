@@ -4,7 +4,7 @@
 //! and SLICOT's SB10DD on the same augmented plant): H2 output feedback 11.559100817,
 //! H∞ optimal output feedback 13.7951, full information 1.25856.
 
-use preview_core::design::{Design, SynthesisResult, synthesize};
+use preview_core::design::{Design, SynthesisResult, synthesise};
 use serde_json::{Value, json};
 
 fn design(norm: &str, information: &str, method: &str) -> Design {
@@ -18,7 +18,7 @@ fn design(norm: &str, information: &str, method: &str) -> Design {
 
 fn run(norm: &str, information: &str, method: &str) -> SynthesisResult {
     let d = design(norm, information, method);
-    synthesize(&d, &|| 0.0).unwrap_or_else(|e| panic!("{norm} {information} {method}: {e}"))
+    synthesise(&d, &|| 0.0).unwrap_or_else(|e| panic!("{norm} {information} {method}: {e}"))
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Shared helpers: designs from JSON, their problems and closed loops.
 
 use crate::support::reference::with_shift_register;
-use preview_core::design::{Design, SynthesisResult, synthesize};
+use preview_core::design::{Design, SynthesisResult, synthesise};
 use preview_core::lti::StateSpace;
 use preview_core::preview::PreviewProblem;
 use preview_core::regulator::closed_loop;
@@ -12,7 +12,7 @@ pub fn design(v: &Value) -> Design {
 }
 
 pub fn synth(d: &Design) -> SynthesisResult {
-    synthesize(d, &|| 0.0).unwrap_or_else(|e| panic!("{e}"))
+    synthesise(d, &|| 0.0).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// `v` with `key` set to `value` at the top level.
@@ -27,7 +27,7 @@ pub fn with(v: &Value, key: &str, value: Value) -> Value {
 pub fn closed_loop_with(problem: &PreviewProblem, kbar: &StateSpace) -> StateSpace {
     let ch = problem.channels;
     let k = with_shift_register(kbar, ch.y, ch.r, problem.preview);
-    let p = problem.augmented().unwrap().generalized_plant().unwrap();
+    let p = problem.augmented().unwrap().generalised_plant().unwrap();
     closed_loop(&p, &k).unwrap()
 }
 

@@ -26,7 +26,7 @@ fn feedback_part(kbar: &StateSpace) -> StateSpace {
 fn disturbance_response_is_the_weighted_s_ks_t() {
     let d = design(&mixed("h2"));
     let problem = d.to_problem().unwrap();
-    let kbar = h2::synthesize(&problem, Information::Output).unwrap().output_feedback.unwrap().controller.state_space();
+    let kbar = h2::synthesise(&problem, Information::Output).unwrap().output_feedback.unwrap().controller.state_space();
     let cl = closed_loop_with(&problem, &kbar);
     let ky = feedback_part(&kbar);
     let g = preview_core::lti::TransferFunction::parse("0.1*(z + 0.8)/((z - 0.95)*(z - 0.5))", Some(0.05)).unwrap();

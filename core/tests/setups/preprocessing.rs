@@ -31,7 +31,7 @@ fn rig_pre_processor_is_an_instance_of_the_general_setup() {
     }
     let rig = preprocessor::design().unwrap().synthesise().unwrap();
     let problem = general.problem(preprocessor::PREVIEW).unwrap();
-    let ours = h2::synthesize(&problem, Information::Output).unwrap();
+    let ours = h2::synthesise(&problem, Information::Output).unwrap();
     assert!(rel(ours.norm, rig.h2_norm) < 1e-12, "{} vs {}", ours.norm, rig.h2_norm);
     assert!(rel(ours.gamma_imp_percent(), rig.gamma_imp_percent) < 1e-12);
     let (k1, k2) = (ours.output_feedback.unwrap().controller.state_space(), rig.controller.state_space());

@@ -43,7 +43,7 @@ fn simulated_error(cl: &preview_core::lti::StateSpace, steps: usize) -> f64 {
 fn output_feedback_tracks_steps_and_rejects_constant_disturbances() {
     let d = design(&integral_design());
     let problem = d.to_problem().unwrap();
-    let of = h2::synthesize(&problem, Information::Output).unwrap();
+    let of = h2::synthesise(&problem, Information::Output).unwrap();
     let kbar = of.output_feedback.as_ref().unwrap().controller.state_space();
     let cl = closed_loop_with(&problem, &kbar);
     let (from_r, from_w) = steady_state_errors(&cl);
@@ -61,8 +61,8 @@ fn output_feedback_tracks_steps_and_rejects_constant_disturbances() {
 fn full_information_has_zero_steady_state_error_too() {
     let d = design(&with(&integral_design(), "information", json!("full")));
     let problem = d.to_problem().unwrap();
-    let fi = h2::synthesize(&problem, Information::Full).unwrap();
-    let p = problem.augmented().unwrap().generalized_plant().unwrap();
+    let fi = h2::synthesise(&problem, Information::Full).unwrap();
+    let p = problem.augmented().unwrap().generalised_plant().unwrap();
     let k = fi.full_information.gain();
     let n = p.order();
     let gain = FullInformationGain { fx: sub(&k, 0, 0, k.nrows(), n), fw: sub(&k, 0, n, k.nrows(), k.ncols() - n) };
@@ -82,7 +82,7 @@ fn without_the_integrator_a_constant_disturbance_leaves_an_error() {
         "preview": 8, "norm": "h2", "information": "output"
     });
     let problem = design(&plain).to_problem().unwrap();
-    let of = h2::synthesize(&problem, Information::Output).unwrap();
+    let of = h2::synthesise(&problem, Information::Output).unwrap();
     let cl = closed_loop_with(&problem, &of.output_feedback.unwrap().controller.state_space());
     let (_, from_w) = steady_state_errors(&cl);
     assert!(from_w.abs() > 1e-3, "steady-state error {from_w:e}");

@@ -69,7 +69,7 @@ fn benefit_of_preview_falls_as_the_correction_grows() {
 fn benefit_of_preview_falls_as_the_preview_noise_grows() {
     let problem = |n| design(&uncertain(0.0, n)).to_problem().unwrap();
     let cost = |n, sigma| h2_output_feedback(&noisy_preview_plant(&problem(n), sigma).unwrap()).unwrap().norm;
-    let efficient = h2::synthesize(&problem(6), Information::Output).unwrap().norm;
+    let efficient = h2::synthesise(&problem(6), Information::Output).unwrap().norm;
     assert!(rel(cost(6, 0.0), efficient) < 1e-8, "{} vs {efficient}", cost(6, 0.0));
     let sigmas = [0.0, 0.1, 0.3, 1.0, 3.0, 30.0];
     let benefits: Vec<f64> = sigmas.iter().map(|&s| cost(0, s) - cost(6, s)).collect();

@@ -7,7 +7,7 @@ use preview_core::linalg::{Lu, Matrix, spectral_radius, sub, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::preview::{AugmentedPlant, Channels, PreviewProblem};
 use preview_core::random::SplitMix64;
-use preview_core::regulator::{GeneralizedPlant, h2_full_information, h2_output_feedback};
+use preview_core::regulator::{GeneralisedPlant, h2_full_information, h2_output_feedback};
 
 use super::reference::{h2_norm, with_shift_register};
 
@@ -110,8 +110,8 @@ pub fn augmented(pr: &PreviewProblem) -> AugmentedPlant {
     pr.augmented().unwrap()
 }
 
-fn regulator_plant(p: &AugmentedPlant) -> GeneralizedPlant {
-    GeneralizedPlant::from_blocks(
+fn regulator_plant(p: &AugmentedPlant) -> GeneralisedPlant {
+    GeneralisedPlant::from_blocks(
         p.a.clone(),
         p.b1.clone(),
         p.b2.clone(),
@@ -180,6 +180,6 @@ pub fn rel_f(a: f64, b: f64) -> f64 {
 /// loop of the augmented plant (independent of both estimation DAREs).
 pub fn closed_loop_norm(pr: &PreviewProblem, kbar: &StateSpace) -> f64 {
     let k = with_shift_register(kbar, pr.channels.y, pr.channels.r, pr.preview);
-    let p = augmented(pr).generalized_plant().unwrap();
+    let p = augmented(pr).generalised_plant().unwrap();
     h2_norm(&preview_core::regulator::closed_loop(&p, &k).unwrap())
 }

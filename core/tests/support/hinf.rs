@@ -6,7 +6,7 @@ use preview_core::linalg::{Matrix, eye, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
 use preview_core::preview::{Channels, PreviewProblem};
 use preview_core::random::SplitMix64;
-use preview_core::regulator::GeneralizedPlant;
+use preview_core::regulator::GeneralisedPlant;
 
 pub const TS: TimeDomain = TimeDomain::Discrete { ts: 0.1 };
 
@@ -80,9 +80,9 @@ pub fn random_problem(rng: &mut SplitMix64, shape: Shape, n: usize) -> PreviewPr
 }
 
 /// The augmented plant P of `problem` as a generalised plant (the brute-force oracle).
-pub fn brute_plant(problem: &PreviewProblem) -> GeneralizedPlant {
+pub fn brute_plant(problem: &PreviewProblem) -> GeneralisedPlant {
     let p = problem.augmented().unwrap();
-    GeneralizedPlant::from_blocks(p.a, p.b1, p.b2, p.c1, p.c2, p.d11, p.d12, p.d21, p.d22, p.domain).unwrap()
+    GeneralisedPlant::from_blocks(p.a, p.b1, p.b2, p.c1, p.c2, p.d11, p.d12, p.d21, p.d22, p.domain).unwrap()
 }
 
 /// max |a − b| / (1 + max |b|).

@@ -18,7 +18,7 @@ pub fn data(name: &str) -> Value {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("parsing {}: {e}", path.display()))
 }
 
-/// A wall clock in seconds for [`preview_core::design::synthesize`].
+/// A wall clock in seconds for [`preview_core::design::synthesise`].
 pub fn clock() -> impl Fn() -> f64 {
     let origin = std::time::Instant::now();
     move || origin.elapsed().as_secs_f64()

@@ -2,7 +2,7 @@
 //! values of docs/formulation.md (brute force, computed elsewhere) and the `"plant"` form written
 //! out by hand from Fig. 8.2.
 
-use crate::design::{Design, synthesize};
+use crate::design::{Design, synthesise};
 use crate::linalg::{from_row_slice, to_rows};
 use crate::lti::{DiscretisationMethod, StateSpace, TimeDomain};
 use serde_json::{Value, json};
@@ -16,7 +16,7 @@ fn design(v: Value) -> Design {
 }
 
 fn h2_norm(d: &Design) -> (f64, f64) {
-    let r = synthesize(d, &clock()).unwrap_or_else(|e| panic!("{e}"));
+    let r = synthesise(d, &clock()).unwrap_or_else(|e| panic!("{e}"));
     (r.closed_loop_norm, r.h2.unwrap().gamma_imp_percent.unwrap())
 }
 
