@@ -25,6 +25,7 @@
 use preview_core::design::{Controller, Design, SynthesisResult, synthesise};
 use preview_core::linalg::{Matrix, eye, from_rows, hstack, inverse, spectral_radius, vstack, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
+use preview_core::preview::Information;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::GAMMA_RELATIVE_TOLERANCE;
 use preview_core::riccati::solve_stein;
@@ -187,8 +188,8 @@ fn synth(
 fn closed_loop(design: &Design, controller: &Controller) -> StateSpace {
     let p = design.to_problem().unwrap().augmented().unwrap().generalised_plant().unwrap();
     let p = match design.information {
-        preview_core::design::Information::Full => p.full_information(),
-        preview_core::design::Information::Output => p,
+        Information::Full => p.full_information(),
+        Information::Output => p,
     };
     let (ak, bk, ck, dk) = match controller {
         Controller::FullInformation { d, .. } => {

@@ -5,9 +5,10 @@
 
 mod support;
 
-use preview_core::h2::{self, Information};
+use preview_core::h2;
 use preview_core::linalg::{Matrix, eye};
 use preview_core::lti::StateSpace;
+use preview_core::preview::Information;
 use preview_core::preview::{PreviewProblem, Weights};
 use preview_core::random::SplitMix64;
 use support::h2::*;

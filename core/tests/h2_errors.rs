@@ -5,7 +5,8 @@ mod support;
 
 use preview_core::Error;
 use preview_core::error::Assumption;
-use preview_core::h2::{self, Information};
+use preview_core::h2;
+use preview_core::preview::Information;
 use preview_core::random::SplitMix64;
 use support::h2::*;
 use support::plants::first_order;

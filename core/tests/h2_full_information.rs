@@ -3,8 +3,9 @@
 
 mod support;
 
-use preview_core::h2::{self, ControlRiccati, FullInformation, Information, OuterWeight, recursion};
+use preview_core::h2::{self, ControlRiccati, FullInformation, OuterWeight, recursion};
 use preview_core::linalg::{hstack, sub, transpose};
+use preview_core::preview::Information;
 use preview_core::random::SplitMix64;
 use support::h2::*;
 

@@ -4,8 +4,9 @@
 
 mod support;
 
-use preview_core::h2::{self, Information};
+use preview_core::h2;
 use preview_core::linalg::{Matrix, sub, zeros};
+use preview_core::preview::Information;
 use preview_core::preview::PreviewProblem;
 use preview_core::random::SplitMix64;
 use support::h2::*;

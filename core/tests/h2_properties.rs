@@ -8,8 +8,9 @@
 
 mod support;
 
-use preview_core::h2::{self, Information};
+use preview_core::h2;
 use preview_core::linalg::{Matrix, hstack, zeros};
+use preview_core::preview::Information;
 use preview_core::preview::{PreviewProblem, Weights};
 use preview_core::random::SplitMix64;
 use support::h2::*;

@@ -7,6 +7,7 @@ mod support;
 use preview_core::hinf::optimal_hinf_full_information;
 use preview_core::linalg::{Matrix, eye, from_row_slice, hstack, max_abs, sub, vstack, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
+use preview_core::preview::Information;
 use preview_core::preview::{Channels, PreviewProblem};
 use support::plants::chapter8_plant;
 
@@ -80,7 +81,7 @@ fn static_weight_problem(n: usize, disturbance: bool) -> PreviewProblem {
 fn hinf_to_h2_distance(problem: &PreviewProblem) -> f64 {
     let rel = |a: &Matrix, b: &Matrix| max_abs(&(a - b)) / max_abs(b);
     let ng = problem.g.order();
-    let h2 = preview_core::h2::synthesise(problem, preview_core::h2::Information::Full).unwrap();
+    let h2 = preview_core::h2::synthesise(problem, Information::Full).unwrap();
     let x2 = preview_core::h2::ControlRiccati::solve(&problem.partitions()).unwrap().xgg;
     let hinf = optimal_hinf_full_information(problem).unwrap().design;
     let (k2, ki) = (h2.full_information.gain(), &hinf.gain.fx);

@@ -14,9 +14,10 @@
 
 mod support;
 
-use preview_core::h2::{self, Information};
+use preview_core::h2;
 use preview_core::linalg::{Matrix, max_abs};
 use preview_core::lti::StateSpace;
+use preview_core::preview::Information;
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{FullInformationGain, closed_loop, closed_loop_full_information};
 use support::hinf::{Shape, brute_plant, random_problem};

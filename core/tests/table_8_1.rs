@@ -13,10 +13,11 @@
 
 mod support;
 
-use preview_core::h2::{self, Information};
+use preview_core::h2;
 use preview_core::hinf::optimal_hinf_full_information as efficient_hinf;
 use preview_core::linalg::{Matrix, eye, from_row_slice, hstack, inverse, solve};
 use preview_core::lti::StateSpace;
+use preview_core::preview::Information;
 use preview_core::preview::PreviewProblem;
 use preview_core::regulator::{h2_full_information, optimal_hinf_full_information};
 use serde_json::Value;

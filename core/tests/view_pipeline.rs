@@ -7,12 +7,13 @@
 //! (z^−(N−j) as powers), its poles by eigenvalues. Every preset of the page, to 1e-12
 //! relative (the frequency responses to 1e-10, see `check_view`); plus: the controller `preview synth` exports is the one the view draws.
 
-use preview_core::design::{Design, Information, Levels, Norm, Synthesis, synthesise};
+use preview_core::design::{Design, Levels, Norm, Synthesis, synthesise};
 use preview_core::error::{Error, Result};
 use preview_core::h2;
 use preview_core::hinf;
 use preview_core::linalg::{Lu, Matrix, block, c64, eigenvalues, eye, hstack, sub, vstack, zeros};
 use preview_core::lti::{StateSpace, lft, log_frequency_grid};
+use preview_core::preview::Information;
 use preview_core::preview::PreviewProblem;
 use preview_core::view::closed_loop::{OutputSignal, plant};
 use preview_core::view::{Session, View, default_steps};
@@ -64,8 +65,7 @@ fn old_controller(design: &Design, n: usize) -> Result<(StateSpace, f64)> {
     let problem = design.to_problem_with_preview(n)?;
     match design.norm {
         Norm::H2 => {
-            let info =
-                if design.information == Information::Full { h2::Information::Full } else { h2::Information::Output };
+            let info = if design.information == Information::Full { Information::Full } else { Information::Output };
             let d = h2::synthesise(&problem, info)?;
             let k = match &d.output_feedback {
                 Some(of) => of.controller.state_space(),
@@ -347,9 +347,9 @@ fn check_view(name: &str, design: &Design, steps: &[usize], view: &View) {
     // γ%,imp from the H2 analysis of the same problem, computed afresh.
     let problem = design.to_problem().unwrap();
     let info = if design.norm == Norm::H2 && design.information == Information::Output {
-        h2::Information::Output
+        Information::Output
     } else {
-        h2::Information::Full
+        Information::Full
     };
     let analysis = h2::synthesise(&problem, info).unwrap().analysis;
     let curve = analysis.gamma_imp_curve(view.gamma_imp_curve.preview.as_slice().last().copied().unwrap() as usize);

@@ -11,7 +11,8 @@ use super::{
     timing_cell,
 };
 use crate::error::{Error, Result};
-use crate::h2::{self, ControllerRuntime, Information};
+use crate::h2::{self, ControllerRuntime};
+use crate::preview::Information;
 use crate::preview::PreviewProblem;
 use crate::regulator::h2_output_feedback;
 

@@ -25,14 +25,13 @@ mod synth;
 
 pub use budget::{Budget, Cost, estimate};
 pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, RiccatiSummary, SignalBlock, SynthesisResult};
-pub(crate) use pipeline::h2_information;
 pub use pipeline::{HinfLevels, Levels, Synthesis};
 pub use synth::{full_information_blocks, synthesise};
 
 use crate::error::{Error, Result, short};
 use crate::linalg::{Matrix, zeros};
 use crate::lti::{StateSpace, TimeDomain};
-use crate::preview::{Channels, PreviewProblem, Weights};
+use crate::preview::{Channels, Information, PreviewProblem, Weights};
 use parse::{Object, choice, count, join, matrix, number};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::Value;
@@ -136,16 +135,6 @@ pub enum Norm {
     H2,
     #[serde(rename = "hinf")]
     Hinf,
-}
-
-/// What the controller measures: `[y; r(k)]` (output) or the full state and exogenous
-/// input `[x; η_r; w]` (full).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum Information {
-    #[serde(rename = "output")]
-    Output,
-    #[serde(rename = "full")]
-    Full,
 }
 
 /// How to synthesise: the efficient algorithms of chapters 4 and 6, or the brute-force

@@ -12,11 +12,12 @@
 //!   `[x_g; x_p; x_r; η_r; w]` run on a copy of the weighted plant and of Wr
 //!   ([`PreviewController::full_information`]), exact when w = 0.
 
-use super::{Design, Information, Norm};
+use super::{Design, Norm};
 use crate::error::Result;
-use crate::h2::{self, OuterWeight, PlantSolution, PreviewAnalysis, PreviewController};
+use crate::h2::{OuterWeight, PlantSolution, PreviewAnalysis, PreviewController};
 use crate::hinf::{self, PointSetFailure};
 use crate::linalg::Matrix;
+use crate::preview::Information;
 use crate::preview::PreviewProblem;
 use crate::riccati::SolutionReport;
 
@@ -66,14 +67,6 @@ pub enum Levels {
     WithOptimum,
 }
 
-/// The information structure of a design in the H2 synthesis' terms.
-pub(crate) fn h2_information(information: Information) -> h2::Information {
-    match information {
-        Information::Full => h2::Information::Full,
-        Information::Output => h2::Information::Output,
-    }
-}
-
 impl Synthesis {
     /// Synthesises `design` at its own N with the efficient algorithms (chapters 4–7).
     pub fn of(design: &Design, levels: Levels) -> Result<Self> {
@@ -84,7 +77,7 @@ impl Synthesis {
     pub fn of_problem(design: &Design, problem: &PreviewProblem, levels: Levels) -> Result<Self> {
         match design.norm {
             Norm::H2 => {
-                let plant = PlantSolution::solve(problem, h2_information(design.information))?;
+                let plant = PlantSolution::solve(problem, design.information)?;
                 Self::h2(&plant, problem.preview)
             }
             Norm::Hinf => Self::hinf(design, problem, levels),

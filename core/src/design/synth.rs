@@ -11,11 +11,12 @@
 
 use super::pipeline::{HinfLevels, Levels, Synthesis};
 use super::{
-    Controller, Design, H2Summary, HinfSummary, Information, Method, Norm, PointSetLevel, RiccatiSummary, SignalBlock,
+    Controller, Design, H2Summary, HinfSummary, Method, Norm, PointSetLevel, RiccatiSummary, SignalBlock,
     SynthesisResult,
 };
 use crate::error::Result;
 use crate::hinf;
+use crate::preview::Information;
 use crate::preview::{AugmentedDims, PreviewProblem};
 use crate::regulator::{
     GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, h2_full_information, h2_output_feedback, hinf_full_information,

@@ -26,13 +26,11 @@ F = np.array([
 @F@
 ], dtype=float).reshape(NV, N * NR)
 
-
 def _vector(value, size, what):
     v = np.asarray(value, dtype=float).reshape(-1)
     if v.size != size:
         raise ValueError(f"{what}: expected {size} values, got {v.size}")
     return v
-
 
 class Controller:
     """The controller from rest; step(y, r_new) returns u(k) as a numpy array."""
@@ -63,7 +61,6 @@ class Controller:
             self.ring[self.head] = r_new
             self.head = (self.head + 1) % N
         return nxt[NX:]
-
 
 def state_space():
     """The controller as numpy (A, B, C, D) pairs:
@@ -98,7 +95,6 @@ def state_space():
     full_b = np.block([[by, bn], [np.zeros((n_p, NY)), enter]])
     full = (full_a, full_b, np.hstack((c, dw)), np.hstack((dy, dn)))
     return {"kbar": kbar, "full": full}
-
 
 def ss():
     """state_space() as python-control systems with dt = TS (needs python-control)."""

@@ -16,12 +16,13 @@
 //!   delay line in its own state, so the ring buffer is empty.
 
 use crate::design::{
-    Controller, Design, Information, Levels, Method, Norm, SignalBlock, Synthesis, full_information_blocks, synthesise,
+    Controller, Design, Levels, Method, Norm, SignalBlock, Synthesis, full_information_blocks, synthesise,
 };
 use crate::error::{Error, Result};
 use crate::h2::PreviewController;
 use crate::linalg::{Matrix, ensure_finite, eye, from_rows, hstack, sub, vstack, zeros};
 use crate::lti::TimeDomain;
+use crate::preview::Information;
 
 /// Which synthesis the controller came from (it decides what `y` holds).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

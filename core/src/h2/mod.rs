@@ -32,18 +32,8 @@ pub use output_feedback::OutputFeedback;
 use crate::error::{Assumption, Result};
 use crate::linalg::{Lu, Matrix};
 use crate::lti::TimeDomain;
-use crate::preview::{PlantPartitions, PreviewProblem, check_outer};
+use crate::preview::{Information, PlantPartitions, PreviewProblem, check_outer};
 use crate::regulator::{FULL_INFORMATION_ASSUMPTIONS, OUTPUT_FEEDBACK_ASSUMPTIONS, check_assumptions};
-
-/// Which measurements the controller has.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Information {
-    /// The state [x_g; x_p; x_r] and the exogenous input [η_r; w] (§4.2).
-    Full,
-    /// The measurement y and the previewed signal r (§4.3); with no y (q = 0) this is
-    /// the feedforward problem of §4.4.
-    Output,
-}
 
 /// The result of an efficient H2 synthesis.
 #[derive(Debug, Clone)]

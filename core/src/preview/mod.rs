@@ -17,6 +17,18 @@ use crate::linalg::{Matrix, ensure_finite, eye, sub};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::regulator::GeneralisedPlant;
 
+/// What the controller measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Information {
+    /// The state [x_g; x_p; x_r] and the exogenous input [η_r; w] (thesis §4.2, §6.2).
+    #[serde(rename = "full")]
+    Full,
+    /// The measurement y and the previewed signal r(k) (§4.3, §6.3); with no y (q = 0)
+    /// this is the feedforward problem of §4.4.
+    #[serde(rename = "output")]
+    Output,
+}
+
 /// Signal dimensions of the preview problem (docs/formulation.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Channels {

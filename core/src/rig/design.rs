@@ -3,14 +3,13 @@
 //! (thesis ch. 4) with the low-order controller K̄ of (4.42).
 
 use super::pid::SAMPLE_TIME;
-use crate::design::{
-    Design, DesignWeights, Information, Inputs, Levels, Method, Norm, Outputs, Plant, Synthesis, Weight,
-};
+use crate::design::{Design, DesignWeights, Inputs, Levels, Method, Norm, Outputs, Plant, Synthesis, Weight};
 use crate::error::{Error, Result};
 use crate::h2::PreviewController;
 use crate::linalg::to_rows;
 use crate::lti::{StateSpace, TransferFunction};
 use crate::preview::Channels;
+use crate::preview::Information;
 
 /// A rig preview design as the `preview synth` design JSON (docs/cli.md), so that the page
 /// and the command line synthesise exactly what the rig runs run.

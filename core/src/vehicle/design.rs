@@ -9,9 +9,10 @@
 use super::VehicleModel;
 use super::linearise::{SigmaT, TrackingWeights};
 use crate::error::{Error, Result};
-use crate::h2::{self, Information};
+use crate::h2;
 use crate::linalg::convert::to_dmatrix;
 use crate::linalg::spectral_radius;
+use crate::preview::Information;
 use nalgebra::DMatrix;
 
 /// The gains of one design point: u = F_g x_g + F_p x_p + F_r r (all in Σt co-ordinates).

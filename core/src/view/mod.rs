@@ -29,12 +29,12 @@ pub mod walk;
 
 pub use series::Series;
 
-use crate::design::h2_information;
-use crate::design::{Design, Information, Levels, Norm, Synthesis};
+use crate::design::{Design, Levels, Norm, Synthesis};
 use crate::error::{Error, Result};
 use crate::h2::{PlantSolution, PreviewAnalysis};
 use crate::linalg::c64;
 use crate::lti::log_frequency_grid;
+use crate::preview::Information;
 use closed_loop::OutputSignal;
 use serde::{Deserialize, Serialize};
 use std::rc::Rc;
@@ -246,8 +246,8 @@ impl Session {
         if self.plant.as_ref().is_none_or(|p| p.key != key) {
             let problem = design.to_problem_with_preview(0)?;
             let h2 = match design.norm {
-                Norm::H2 => Some(Rc::new(PlantSolution::solve(&problem, h2_information(design.information))?)),
-                Norm::Hinf => PlantSolution::solve(&problem, crate::h2::Information::Full).ok().map(Rc::new),
+                Norm::H2 => Some(Rc::new(PlantSolution::solve(&problem, design.information)?)),
+                Norm::Hinf => PlantSolution::solve(&problem, Information::Full).ok().map(Rc::new),
             };
             self.plant = Some(PlantCache { key, h2, preview_for99: None, curve: Vec::new(), syntheses: Vec::new() });
         }

@@ -8,9 +8,10 @@
 //! K̄ (4.42) that the loop runs. The trace is the left track rod (demand, force, current)
 //! or the rotary motor (demand, angle, current), from t = 0.
 
-use crate::design::{Design, Information, Norm};
+use crate::design::{Design, Norm};
 use crate::error::{Error, Result};
 use crate::preview::Channels;
+use crate::preview::Information;
 use crate::rig::{
     ForceControl, ForceLoop, ForceRipple, HeldData, RigDesign, RigLoop, RigModel, RigSimulation, RotaryLoop,
     SAMPLE_TIME, force_control, preprocessor, run_length,

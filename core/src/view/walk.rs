@@ -9,8 +9,9 @@
 //! the run starts (it costs O(N) a sample) and handed out in pieces.
 
 use crate::design::setup::read_setup;
-use crate::design::{Design, Information, Levels, Norm, Synthesis};
+use crate::design::{Design, Levels, Norm, Synthesis};
 use crate::error::{Error, Result};
+use crate::preview::Information;
 use crate::setups::{ServoGains, Setup};
 use crate::walking::{FootstepPlan, WalkTrace, walk};
 

@@ -14,9 +14,10 @@ pub use footsteps::FootstepPlan;
 pub use walk::{WalkTrace, walk};
 
 use crate::error::{Error, Result};
-use crate::h2::{self, Information};
+use crate::h2;
 use crate::linalg::to_rows;
 use crate::lti::StateSpace;
+use crate::preview::Information;
 use crate::setups::{Servo, ServoGains, scalar_gain};
 use serde_json::{Value, json};
 

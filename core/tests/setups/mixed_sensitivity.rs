@@ -3,9 +3,10 @@
 //! controller's y-part by scalar arithmetic; H2 and H∞ efficient against brute force.
 
 use crate::designs::{closed_loop_with, design, rel, synth, with};
-use preview_core::h2::{self, Information};
+use preview_core::h2;
 use preview_core::linalg::{c64, sub};
 use preview_core::lti::StateSpace;
+use preview_core::preview::Information;
 use serde_json::{Value, json};
 
 fn mixed(norm: &str) -> Value {

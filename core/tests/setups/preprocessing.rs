@@ -5,9 +5,10 @@
 
 use crate::designs::{design, rel, synth};
 use preview_core::design::Design;
-use preview_core::h2::{self, Information};
+use preview_core::h2;
 use preview_core::linalg::{block, from_row_slice, max_abs, sub, to_rows, zeros};
 use preview_core::lti::StateSpace;
+use preview_core::preview::Information;
 use preview_core::rig::preprocessor::{self, rotary_closed_loop};
 use serde_json::json;
 

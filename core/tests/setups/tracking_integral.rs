@@ -3,8 +3,9 @@
 //! without the integrator the same disturbance leaves an error.
 
 use crate::designs::{closed_loop_with, design, rel, synth, with};
-use preview_core::h2::{self, Information};
+use preview_core::h2;
 use preview_core::linalg::{Matrix, spectral_radius, sub, zeros};
+use preview_core::preview::Information;
 use preview_core::regulator::{FullInformationGain, closed_loop_full_information};
 use serde_json::{Value, json};
 

@@ -4,7 +4,8 @@
 //! itself (the brute-force-only problem of `noisy_preview_plant`).
 
 use crate::designs::{design, rel, synth, with};
-use preview_core::h2::{self, Information};
+use preview_core::h2;
+use preview_core::preview::Information;
 use preview_core::regulator::h2_output_feedback;
 use preview_core::setups::noisy_preview_plant;
 use serde_json::{Value, json};
