@@ -3,7 +3,7 @@
 
 use preview_core::bicycle::Bicycle;
 use preview_core::bicycle::index;
-use preview_core::bicycle::scenarios::{Run, preset, run_with, scenario};
+use preview_core::bicycle::scenarios::{ScenarioRun, preset, run_with, scenario};
 use preview_core::vehicle::design::GainSchedule;
 use preview_core::vehicle::linearise::TrackingWeights;
 use preview_core::vehicle::tracker::YawReference;
@@ -14,7 +14,7 @@ fn schedule(bike: &Bicycle) -> GainSchedule {
 }
 
 /// The simulated speed stays within `tol` of the planned speed at the same time.
-fn follows_speed_plan(run: &Run, tol: f64) -> f64 {
+fn follows_speed_plan(run: &ScenarioRun, tol: f64) -> f64 {
     let cl = &run.closed_loop;
     let worst = (0..cl.t.len())
         .map(|k| (cl.x_b[k][index::FORWARD_SPEED] - run.plan.speed_at(cl.t[k])).abs())
@@ -24,7 +24,7 @@ fn follows_speed_plan(run: &Run, tol: f64) -> f64 {
 }
 
 /// Runs the named scenarios with `weights` and ψ̄ chosen by `yaw`.
-fn run_all(names: &[&str], weights: &TrackingWeights, yaw: YawReference) -> Vec<Run> {
+fn run_all(names: &[&str], weights: &TrackingWeights, yaw: YawReference) -> Vec<ScenarioRun> {
     let bike = Bicycle::thesis();
     let schedule = GainSchedule::thesis(&bike, weights).unwrap();
     names.iter().map(|name| run_with(scenario(name).unwrap(), &bike, &schedule, yaw).unwrap()).collect()
@@ -33,7 +33,7 @@ fn run_all(names: &[&str], weights: &TrackingWeights, yaw: YawReference) -> Vec<
 /// Centimetre tracking, roll within φ_max + 2° (the planner's point-mass pendulum
 /// tan φ = v²/(g c) under-estimates the multibody bicycle's lean by about 1.5°), the speed
 /// braking into the corners and back to v_max.
-fn assert_within_limits(run: &Run, speed_tolerance: f64) {
+fn assert_within_limits(run: &ScenarioRun, speed_tolerance: f64) {
     let (name, m) = (run.scenario.name, &run.metrics);
     let speed_error = follows_speed_plan(run, speed_tolerance);
     println!("{name}: {m:?}, worst speed error {speed_error:.3} m/s");

@@ -35,9 +35,6 @@ pub mod export;
 pub mod plant_roots;
 pub mod tuning;
 
-// The view data the charts draw and the simulator the page plays, from the core.
-pub use preview_core::view::{self, reference, simulation};
-
 use preview_core::Error;
 use preview_core::design::{Design, MAX_PREVIEW, synthesise};
 use preview_core::linalg::c64;
@@ -49,10 +46,10 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use charts::pole_zero::PoleZeroMap;
-use simulation::{Playback, Trace};
+use preview_core::view::simulation::{Playback, Trace};
+use preview_core::view::{self, Session, View};
 use std::cell::RefCell;
 use std::rc::Rc;
-use view::{Session, View};
 
 thread_local! {
     /// The view session of this module instance (the page's worker has one).

@@ -7,10 +7,10 @@
 use plotters::prelude::*;
 use plotters_svg::SVGBackend;
 use preview_core::design::Design;
+use preview_core::view::View;
+use preview_core::view::reference::SimulationSpec;
+use preview_core::view::simulation::Run;
 use preview_wasm::charts::{Style, bode, gauge, palette, pole_zero, simulation, step_response};
-use preview_wasm::reference::SimulationSpec;
-use preview_wasm::simulation::Run;
-use preview_wasm::view::View;
 
 mod common;
 mod svg;

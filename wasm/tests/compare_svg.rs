@@ -6,10 +6,10 @@
 
 use plotters::prelude::*;
 use plotters_svg::SVGBackend;
+use preview_core::view::View;
+use preview_core::view::requirements::Requirements;
 use preview_wasm::charts::compare::{Chart, Overlay, Pinned, draw};
 use preview_wasm::charts::{Style, palette};
-use preview_wasm::view::View;
-use preview_wasm::view::requirements::Requirements;
 
 mod common;
 mod svg;

@@ -8,8 +8,8 @@ use preview_core::design::Design;
 use preview_core::rig::{
     ForceControl, ForceLoop, RigDesign, RigLoop, RigModel, RigSimulation, RotaryLoop, force_control, preprocessor,
 };
-use preview_wasm::reference::SimulationSpec;
-use preview_wasm::simulation::Run;
+use preview_core::view::reference::SimulationSpec;
+use preview_core::view::simulation::Run;
 use preview_wasm::{Simulator, compute, controller_json, design_json};
 use serde_json::{Value, json};
 use wasm_bindgen::{JsCast, JsValue};

@@ -4,8 +4,8 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use preview_core::design::Design;
+use preview_core::view::simulation::Playback;
 use preview_wasm::charts::bicycle::BicycleRun;
-use preview_wasm::simulation::Playback;
 
 mod common;
 use common::{names, read, view_of};

@@ -15,7 +15,7 @@ use crate::vehicle::VehicleModel;
 use crate::vehicle::design::GainSchedule;
 use crate::vehicle::linearise::TrackingWeights;
 use crate::vehicle::path_plan::{Limits, PathBuilder, TimePlan, plan};
-use crate::vehicle::simulate::{ClosedLoop, simulate};
+use crate::vehicle::simulate::{Recording, simulate};
 use crate::vehicle::tracker::{PreviewTracker, YawReference};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -105,15 +105,15 @@ pub struct Metrics {
 
 /// A finished run.
 #[derive(Debug, Clone)]
-pub struct Run {
+pub struct ScenarioRun {
     pub scenario: Scenario,
     pub plan: TimePlan,
-    pub closed_loop: ClosedLoop,
+    pub closed_loop: Recording,
     pub metrics: Metrics,
 }
 
 /// Runs `scenario` with a given schedule (shared between runs to design once).
-pub fn run_with(scenario: Scenario, bike: &Bicycle, schedule: &GainSchedule, yaw: YawReference) -> Result<Run> {
+pub fn run_with(scenario: Scenario, bike: &Bicycle, schedule: &GainSchedule, yaw: YawReference) -> Result<ScenarioRun> {
     let time_plan = plan(&scenario.path, &scenario.limits)?;
     let ts = schedule.ts;
     let samples = (time_plan.duration() / ts).ceil() as usize + 1;
@@ -122,18 +122,18 @@ pub fn run_with(scenario: Scenario, bike: &Bicycle, schedule: &GainSchedule, yaw
     let start = bike.straight_trim(scenario.limits.v_max)?.x_b;
     let closed_loop = simulate(bike, &mut tracker, &reference, (&start, 0.0, reference[0]), samples, SUBSTEPS)?;
     let metrics = metrics(&scenario, &time_plan, &closed_loop, schedule);
-    Ok(Run { scenario, plan: time_plan, closed_loop, metrics })
+    Ok(ScenarioRun { scenario, plan: time_plan, closed_loop, metrics })
 }
 
 /// Runs the scenario called `name` with the thesis' bicycle and schedule, ψ̄ measured.
-pub fn run_named(name: &str) -> Result<Run> {
+pub fn run_named(name: &str) -> Result<ScenarioRun> {
     let scenario = scenario(name)?;
     let bike = Bicycle::thesis();
     let schedule = GainSchedule::thesis(&bike, &TrackingWeights::bicycle())?;
     run_with(scenario, &bike, &schedule, YawReference::Measured)
 }
 
-fn metrics(scenario: &Scenario, time_plan: &TimePlan, cl: &ClosedLoop, schedule: &GainSchedule) -> Metrics {
+fn metrics(scenario: &Scenario, time_plan: &TimePlan, cl: &Recording, schedule: &GainSchedule) -> Metrics {
     let errors = cl.tracking_errors();
     let speeds: Vec<f64> = cl.x_b.iter().map(|x| x[index::FORWARD_SPEED]).collect();
     let largest = |input: usize| cl.u.iter().map(|u| u[input].abs()).fold(0.0, f64::max);
@@ -186,7 +186,7 @@ const WALKTHROUGH: [&str; 4] = [
 /// at Ts (x, y, ψ, roll, steer, speed, and the reference point), which the page plays
 /// back as an animated top view. There is no `simulation` block: the run is of the
 /// nonlinear model under the whole gain schedule, not of the linear design.
-pub fn preset(run: &Run, schedule: &GainSchedule) -> Result<serde_json::Value> {
+pub fn preset(run: &ScenarioRun, schedule: &GainSchedule) -> Result<serde_json::Value> {
     let point = schedule
         .points
         .iter()

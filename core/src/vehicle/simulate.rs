@@ -9,7 +9,7 @@ use nalgebra::{DVector, Vector2};
 
 /// The sampled closed-loop trajectory: entry k is at time k·Ts.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ClosedLoop {
+pub struct Recording {
     pub t: Vec<f64>,
     /// Position p (m).
     pub p: Vec<Vector2<f64>>,
@@ -22,7 +22,7 @@ pub struct ClosedLoop {
     pub reference: Vec<Vector2<f64>>,
 }
 
-impl ClosedLoop {
+impl Recording {
     /// The tracking error |p(kTs) − p_ref(kTs)| at every sample (eq. 9.7).
     pub fn tracking_errors(&self) -> Vec<f64> {
         self.p.iter().zip(&self.reference).map(|(p, r)| (p - r).norm()).collect()
@@ -61,7 +61,7 @@ pub fn simulate<M: VehicleModel + ?Sized>(
     start: (&DVector<f64>, f64, Vector2<f64>),
     samples: usize,
     substeps: usize,
-) -> Result<ClosedLoop> {
+) -> Result<Recording> {
     let (n, big_n, ts) = (model.states(), tracker.schedule.preview, tracker.schedule.ts);
     if plan.len() < samples + big_n || substeps == 0 || start.0.len() != n {
         return Err(Error::input(
@@ -79,7 +79,7 @@ pub fn simulate<M: VehicleModel + ?Sized>(
     state[n] = start.1;
     state[n + 1] = start.2.x;
     state[n + 2] = start.2.y;
-    let mut out = ClosedLoop { t: vec![], p: vec![], psi: vec![], x_b: vec![], u: vec![], reference: vec![] };
+    let mut out = Recording { t: vec![], p: vec![], psi: vec![], x_b: vec![], u: vec![], reference: vec![] };
     let h = ts / substeps as f64;
     for k in 0..samples {
         let x_b = state.rows(0, n).into_owned();

@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use super::lines::{Line, PADDING, Panel, XScale, draw_panels, range};
 use super::{Style, palette};
-use crate::view::View;
+use preview_core::view::View;
 
 /// `20·log₁₀|x|`, floored at −400 dB for exact zeros.
 fn db(v: &[f64]) -> Vec<f64> {

@@ -10,9 +10,9 @@ use serde::Deserialize;
 use super::bode::{BodeData, db_range};
 use super::lines::{Band, Line, Panel, draw_panels};
 use super::{Style, gauge, palette, preview_gains, step_response};
-use crate::view::figures::SETTLING_BAND;
-use crate::view::requirements::Requirements;
-use crate::view::{StepResponse, View};
+use preview_core::view::figures::SETTLING_BAND;
+use preview_core::view::requirements::Requirements;
+use preview_core::view::{StepResponse, View};
 
 /// A pinned design: the name it is shown under and its view.
 #[derive(Debug, Clone, Deserialize)]

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use super::lines::{Line, Panel, draw_panels};
 use super::{Style, palette};
-use crate::view::{GAUGE_TARGET_PERCENT, View};
+use preview_core::view::{GAUGE_TARGET_PERCENT, View};
 
 /// Points along the dial's arc.
 const ARC_POINTS: usize = 181;

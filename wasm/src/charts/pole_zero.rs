@@ -56,16 +56,16 @@ impl PoleZeroMap {
 
 /// The visible rectangle of the complex plane.
 #[derive(Debug, Clone, PartialEq)]
-pub struct View {
+pub struct Viewport {
     pub re: Range<f64>,
     pub im: Range<f64>,
 }
 
-impl View {
+impl Viewport {
     /// The smallest window, symmetric about the real axis, that shows every root and the
     /// stability boundary with [`PADDING`] to spare, with equal units per pixel on both
     /// axes for a plot `width` × `height` pixels in size.
-    pub fn fit(map: &PoleZeroMap, width: u32, height: u32) -> View {
+    pub fn fit(map: &PoleZeroMap, width: u32, height: u32) -> Viewport {
         // The boundary's extent: the unit circle, or the origin on the imaginary axis.
         let (mut lo, mut hi, mut top) = if map.domain.is_discrete() { (-1.0, 1.0, 1.0) } else { (0.0, 0.0, 0.0) };
         for r in map.roots() {
@@ -81,7 +81,7 @@ impl View {
         let (w, h) = (f64::from(width.max(1)), f64::from(height.max(1)));
         let per_pixel = (1.0 + PADDING) * f64::max(2.0 * half_re / w, 2.0 * half_im / h);
         let (half_re, half_im) = (per_pixel * w / 2.0, per_pixel * h / 2.0);
-        View { re: centre - half_re..centre + half_re, im: -half_im..half_im }
+        Viewport { re: centre - half_re..centre + half_re, im: -half_im..half_im }
     }
 
     /// Complex-plane units per pixel along the real axis of a plot `width` pixels wide.
@@ -112,7 +112,7 @@ pub fn draw<DB: DrawingBackend>(
     let (margin, x_labels, y_labels) = (style.px(MARGIN), style.px(X_LABEL_AREA), style.px(Y_LABEL_AREA));
     let plot_w = width.saturating_sub(2 * margin + y_labels);
     let plot_h = height.saturating_sub(2 * margin + x_labels);
-    let view = View::fit(map, plot_w, plot_h);
+    let view = Viewport::fit(map, plot_w, plot_h);
 
     area.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(area)
@@ -177,7 +177,7 @@ pub fn draw<DB: DrawingBackend>(
 fn draw_axes_and_boundary<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     domain: TimeDomain,
-    view: &View,
+    view: &Viewport,
     style: Style,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let thin = ShapeStyle::from(&palette::AXIS).stroke_width(style.px(1.0));
@@ -210,14 +210,14 @@ mod tests {
         PoleZeroMap { poles: c(poles), zeros: c(zeros), domain }
     }
 
-    fn contains(view: &View, r: (f64, f64)) -> bool {
+    fn contains(view: &Viewport, r: (f64, f64)) -> bool {
         view.re.contains(&r.0) && view.im.contains(&r.1)
     }
 
     #[test]
     fn discrete_view_holds_the_unit_circle_and_every_root_with_equal_scales() {
         let m = map(&[(0.6, 0.37), (0.6, -0.37), (-2.5, 0.0)], &[(0.5, 0.0)], TimeDomain::Discrete { ts: 0.1 });
-        let v = View::fit(&m, 600, 300);
+        let v = Viewport::fit(&m, 600, 300);
         for r in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0), (-2.5, 0.0), (0.6, 0.37)] {
             assert!(contains(&v, r), "{r:?} outside {v:?}");
         }
@@ -230,7 +230,7 @@ mod tests {
     #[test]
     fn continuous_view_holds_the_imaginary_axis_and_is_tight() {
         let m = map(&[(0.0, 0.0), (-1.0, 10.0), (-1.0, -10.0)], &[], TimeDomain::Continuous);
-        let v = View::fit(&m, 400, 400);
+        let v = Viewport::fit(&m, 400, 400);
         assert!(contains(&v, (0.0, 10.0)) && contains(&v, (-1.0, -10.0)));
         // The imaginary extent decides the scale: 10 plus the padding, no more.
         assert!((v.im.end - 10.0 * (1.0 + PADDING)).abs() < 1e-12);
@@ -239,7 +239,7 @@ mod tests {
     #[test]
     fn lone_root_at_the_origin_gets_a_unit_window() {
         let m = map(&[(0.0, 0.0)], &[], TimeDomain::Continuous);
-        let v = View::fit(&m, 100, 100);
+        let v = Viewport::fit(&m, 100, 100);
         assert!(v.re.end > 1.0 && v.re.start < -1.0 && v.im.end > 1.0);
     }
 

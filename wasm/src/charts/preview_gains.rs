@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use super::lines::{Line, Panel, draw_panels};
 use super::{Style, palette};
-use crate::view::View;
+use preview_core::view::View;
 
 /// The chart's one panel.
 pub fn panel(view: &View) -> Panel<'_> {

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use super::lines::{Line, Panel, draw_panels};
 use super::{Style, palette};
-use crate::simulation::Trace;
+use preview_core::view::simulation::Trace;
 
 /// The two panels of a trace.
 pub fn panels(trace: &Trace) -> Vec<Panel<'_>> {

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use super::lines::{Line, Panel, draw_panels};
 use super::{Style, palette};
-use crate::view::View;
+use preview_core::view::View;
 
 /// The two panels (output above, control below) of `view`'s step responses.
 pub fn panels(view: &View) -> Vec<Panel<'_>> {

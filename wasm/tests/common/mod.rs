@@ -2,7 +2,7 @@
 #![allow(dead_code)] // each test file uses its own subset
 
 use preview_core::design::Design;
-use preview_wasm::view::{View, compute};
+use preview_core::view::{View, compute};
 use serde_json::Value;
 
 pub fn presets_dir() -> std::path::PathBuf {
