@@ -10,8 +10,7 @@ mod support;
 
 use preview_core::h2;
 use preview_core::linalg::{Matrix, hstack, zeros};
-use preview_core::preview::Information;
-use preview_core::preview::{PreviewProblem, Weights};
+use preview_core::preview::{Information, PreviewProblem, Weights};
 use preview_core::random::SplitMix64;
 use support::h2::*;
 

@@ -7,8 +7,7 @@ mod support;
 use preview_core::hinf::optimal_hinf_full_information;
 use preview_core::linalg::{Matrix, eye, from_row_slice, hstack, max_abs, sub, vstack, zeros};
 use preview_core::lti::{StateSpace, TimeDomain};
-use preview_core::preview::Information;
-use preview_core::preview::{Channels, PreviewProblem};
+use preview_core::preview::{Channels, Information, PreviewProblem};
 use support::plants::chapter8_plant;
 
 /// The plant `[r, u] → z` as a preview problem with Wr = 1 and no w, y.

@@ -16,8 +16,7 @@ use super::{
 };
 use crate::error::Result;
 use crate::hinf;
-use crate::preview::Information;
-use crate::preview::{AugmentedDims, PreviewProblem};
+use crate::preview::{AugmentedDims, Information, PreviewProblem};
 use crate::regulator::{
     GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, h2_full_information, h2_output_feedback, hinf_full_information,
     hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
