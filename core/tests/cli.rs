@@ -324,13 +324,17 @@ fn efficient_hinf_at_a_given_gamma() {
 /// DARE and the estimation DARE at the returned γ; each solution satisfies its equation
 /// and stabilises. The brute force reports none.
 #[test]
-fn efficient_designs_report_their_riccati_equations() {
+fn designs_report_their_riccati_equations() {
     let efficient = set(siso(), &["method"], json!("efficient"));
     let h2 = stdout_json(&synth(&efficient));
     let hinf = stdout_json(&synth(&set(set(efficient, &["norm"], json!("hinf")), &["information"], json!("output"))));
+    let brute_h2 = stdout_json(&synth(&set(siso(), &["information"], json!("output"))));
+    let brute_hinf = stdout_json(&synth(&set(siso(), &["norm"], json!("hinf"))));
     for (v, equations) in [
         (&h2, vec!["H2 control DARE (4.8)"]),
         (&hinf, vec!["reduced H∞ full-information DARE (6.59)", "H∞ estimation DARE (6.76)"]),
+        (&brute_h2, vec!["H2 control DARE (4.4)", "H2 estimation DARE (4.32)"]),
+        (&brute_hinf, vec!["H∞ control DARE (6.1)"]),
     ] {
         let reports = v["riccati"].as_array().unwrap_or_else(|| panic!("no riccati in {v}"));
         let names: Vec<&str> = reports.iter().map(|r| r["equation"].as_str().unwrap()).collect();
@@ -344,5 +348,13 @@ fn efficient_designs_report_their_riccati_equations() {
         }
     }
     assert!(h2["riccati"][0]["condition_estimate"].as_f64().is_some(), "{h2}");
-    assert!(stdout_json(&synth(&siso())).get("riccati").is_none());
+    // The brute force's equations are of the augmented order ng + N·lr = 1 + 3, and it
+    // says why they carry no condition estimate.
+    for v in [&brute_h2, &brute_hinf] {
+        assert!(v["riccati"].as_array().unwrap().iter().all(|r| r["order"] == 4 && r["condition_estimate"].is_null()));
+        assert!(
+            v["notes"].as_array().unwrap().iter().any(|n| n.as_str().unwrap().contains("condition_estimate")),
+            "{v}"
+        );
+    }
 }

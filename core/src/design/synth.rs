@@ -18,8 +18,9 @@ use crate::error::Result;
 use crate::hinf;
 use crate::preview::{AugmentedDims, Information, PreviewProblem};
 use crate::regulator::{
-    GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, h2_full_information, h2_output_feedback, hinf_full_information,
-    hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
+    GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, HinfFullInformation, HinfOutputFeedback, h2_full_information,
+    h2_output_feedback, hinf_full_information, hinf_output_feedback, optimal_hinf_full_information,
+    optimal_hinf_output_feedback,
 };
 
 /// Synthesises the controller a design asks for. `clock` returns the time in seconds
@@ -160,6 +161,9 @@ fn hinf_result(
     }
 }
 
+/// Why the brute force's `riccati` entries have no condition estimate.
+const CONDITION_NOTE: &str = "riccati[].condition_estimate is null: the brute force does not estimate the condition of its equations, whose order is the augmented plant's";
+
 fn brute_force(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
     let (p, dims) = regulator_plant(problem)?;
     match design.norm {
@@ -168,23 +172,46 @@ fn brute_force(design: &Design, problem: &PreviewProblem) -> Result<SynthesisRes
     }
 }
 
-/// The optimal H2 norm and controller for `p` with the design's information.
-fn h2_solve(p: &GeneralisedPlant, dims: &AugmentedDims, information: Information) -> Result<(f64, Controller)> {
+/// The optimal H2 norm and controller for `p` with the design's information, and the
+/// summaries of the Riccati equations solved for them.
+fn h2_solve(
+    p: &GeneralisedPlant,
+    dims: &AugmentedDims,
+    information: Information,
+) -> Result<(f64, Controller, Vec<RiccatiSummary>)> {
+    let order = p.a().nrows();
     Ok(match information {
         Information::Full => {
             let fi = h2_full_information(p)?;
-            (fi.norm, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)))
+            let riccati = vec![RiccatiSummary::from_diagnostics(H2_CONTROL, order, &fi.riccati)];
+            (fi.norm, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)), riccati)
         }
         Information::Output => {
             let of = h2_output_feedback(p)?;
-            (of.norm, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)))
+            let riccati = vec![
+                RiccatiSummary::from_diagnostics(H2_CONTROL, order, &of.full_information.riccati),
+                RiccatiSummary::from_diagnostics("H2 estimation DARE (4.32)", order, &of.estimation_riccati),
+            ];
+            (of.norm, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)), riccati)
         }
     })
 }
 
+const H2_CONTROL: &str = "H2 control DARE (4.4)";
+const HINF_CONTROL: &str = "H∞ control DARE (6.1)";
+const HINF_FILTER: &str = "H∞ filtering DARE (6.74)";
+
+/// The summaries of an H∞ output-feedback design's two equations.
+fn hinf_output_feedback_riccati(order: usize, of: &HinfOutputFeedback) -> Vec<RiccatiSummary> {
+    vec![
+        RiccatiSummary::from_diagnostics(HINF_CONTROL, order, &of.full_information.riccati),
+        RiccatiSummary::from_diagnostics(HINF_FILTER, order, &of.filter_riccati),
+    ]
+}
+
 /// H2 at N and, by a second brute-force solve, at N = 0.
 fn brute_force_h2(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
-    let (norm, controller) = h2_solve(p, dims, design.information)?;
+    let (norm, controller, riccati) = h2_solve(p, dims, design.information)?;
     let zero_preview = if design.preview == 0 {
         norm
     } else {
@@ -196,9 +223,10 @@ fn brute_force_h2(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -
         h2: Some(H2Summary { zero_preview, infinite_preview: None, gamma_imp_percent: None }),
         hinf: None,
         controller,
-        riccati: Vec::new(),
+        riccati,
         seconds: 0.0,
         notes: vec![
+            CONDITION_NOTE.to_string(),
             "h2.infinite_preview and h2.gamma_imp_percent are null: they come from the low-order analysis of thesis §4.5 (eqs. 4.48, 4.49), which \"method\": \"brute-force\" does not run".to_string(),
         ],
     })
@@ -206,25 +234,32 @@ fn brute_force_h2(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -
 
 /// H∞ at the design's γ, or at the optimum found by bisection.
 fn brute_force_hinf(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
-    let (gamma, controller) = match (design.gamma, design.information) {
+    let order = p.a().nrows();
+    let fi_riccati =
+        |fi: &HinfFullInformation| vec![RiccatiSummary::from_diagnostics(HINF_CONTROL, order, &fi.riccati)];
+    let (gamma, controller, riccati) = match (design.gamma, design.information) {
         (Some(g), Information::Full) => {
             let fi = hinf_full_information(p, g)?.map_err(|why| why.into_error(g))?;
-            (g, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)))
+            (g, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)), fi_riccati(&fi))
         }
         (Some(g), Information::Output) => {
             let of = hinf_output_feedback(p, g)?.map_err(|why| why.into_error(g))?;
-            (g, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)))
+            let riccati = hinf_output_feedback_riccati(order, &of);
+            (g, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)), riccati)
         }
         (None, Information::Full) => {
             let opt = optimal_hinf_full_information(p)?;
-            (opt.gamma, Controller::full_information(&opt.design.gain.matrix(), full_information_inputs(dims)))
+            let controller = Controller::full_information(&opt.design.gain.matrix(), full_information_inputs(dims));
+            (opt.gamma, controller, fi_riccati(&opt.design))
         }
         (None, Information::Output) => {
             let opt = optimal_hinf_output_feedback(p)?;
-            (opt.gamma, Controller::output_feedback(&opt.design.controller, output_feedback_inputs(dims)))
+            let riccati = hinf_output_feedback_riccati(order, &opt.design);
+            (opt.gamma, Controller::output_feedback(&opt.design.controller, output_feedback_inputs(dims)), riccati)
         }
     };
     let mut notes = vec![
+        CONDITION_NOTE.to_string(),
         "hinf.gamma_low is null: γ_low of thesis Lemma 7.5 comes from the efficient analysis, which \"method\": \"brute-force\" does not run".to_string(),
     ];
     if design.gamma.is_none() {
@@ -237,7 +272,7 @@ fn brute_force_hinf(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims)
         h2: None,
         hinf: Some(HinfSummary { gamma, gamma_low: None, point_set_failures: Vec::new() }),
         controller,
-        riccati: Vec::new(),
+        riccati,
         seconds: 0.0,
         notes,
     })
