@@ -15,6 +15,7 @@
 //! of the thesis' §1.4 stated by its plant and weights ([`setup`], [`crate::setups`]).
 
 mod budget;
+mod check;
 mod json;
 mod output;
 mod parse;

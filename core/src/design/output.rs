@@ -85,6 +85,18 @@ pub struct HinfSummary {
     pub gamma: f64,
     /// γ_low of Lemma 7.5; `None` when the method used does not compute it.
     pub gamma_low: Option<f64>,
+    /// The lower end of an optimal search's bracket: γ_opt ∈ [lower, gamma]; `None` at
+    /// a given γ.
+    #[serde(default)]
+    pub lower: Option<f64>,
+    /// ‖Fl(P, K)‖∞ of the returned controller around the augmented plant, taken
+    /// independently of the synthesis; `None` when it was not checked.
+    #[serde(default)]
+    pub checked_norm: Option<f64>,
+    /// Whether the brute force refuses `lower` as well (true also when `lower` is
+    /// γ_low); `None` when not checked.
+    #[serde(default)]
+    pub lower_confirmed: Option<bool>,
     /// Every level at which a reduction step or the reduced DARE was singular (§7.3):
     /// no verdict was taken there, a level beside it was tried instead.
     #[serde(skip_serializing_if = "Vec::is_empty", default)]

@@ -9,6 +9,7 @@
 //! reduction of Algorithm 6.1, Algorithm 6.2 with the low-order K̄ of (6.79), γ_low of
 //! Lemma 7.5 and the optimal-γ search that steps around point-set failures, §7.3).
 
+use super::check::{ControlLaw, HinfCheck, check_hinf};
 use super::pipeline::{HinfLevels, Levels, Synthesis};
 use super::{
     Controller, Design, H2Summary, HinfSummary, Method, Norm, PointSetLevel, RiccatiSummary, SignalBlock,
@@ -91,13 +92,19 @@ fn low_order_inputs(problem: &PreviewProblem) -> Vec<SignalBlock> {
 /// [`Synthesis`] of the design projected onto its JSON.
 fn efficient(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
     let s = Synthesis::of_problem(design, problem, Levels::AsAsked)?;
-    let controller = match &s.full_information_gain {
-        Some(gain) => Controller::full_information(gain, full_information_blocks(problem)),
-        None => Controller::output_feedback(&s.controller.state_space(), low_order_inputs(problem)),
+    let kbar = s.controller.state_space();
+    let (controller, law) = match &s.full_information_gain {
+        Some(gain) => {
+            (Controller::full_information(gain, full_information_blocks(problem)), ControlLaw::FullInformation(gain))
+        }
+        None => (Controller::output_feedback(&kbar, low_order_inputs(problem)), ControlLaw::LowOrder(&kbar)),
     };
     let riccati = s.riccati.iter().map(RiccatiSummary::from).collect();
     Ok(match (&s.hinf, &s.analysis) {
-        (Some(levels), _) => hinf_result(design, levels, controller, riccati),
+        (Some(levels), _) => {
+            let check = check_hinf(problem, design.information, levels, &law)?;
+            hinf_result(design, levels, controller, riccati, check)
+        }
         (None, analysis) => SynthesisResult {
             closed_loop_norm: s.closed_loop_norm,
             h2: analysis.as_ref().map(|a| H2Summary {
@@ -121,6 +128,7 @@ fn hinf_result(
     levels: &HinfLevels,
     controller: Controller,
     riccati: Vec<RiccatiSummary>,
+    check: HinfCheck,
 ) -> SynthesisResult {
     let gamma = levels.gamma;
     let mut notes = Vec::new();
@@ -142,12 +150,16 @@ fn hinf_result(
             levels.stepped_around.len()
         ));
     }
+    notes.extend(check.notes);
     SynthesisResult {
         closed_loop_norm: gamma,
         h2: None,
         hinf: Some(HinfSummary {
             gamma,
             gamma_low: Some(levels.gamma_low),
+            lower: levels.optimum.map(|o| o.lower),
+            checked_norm: check.closed_loop_norm,
+            lower_confirmed: check.lower_confirmed,
             point_set_failures: levels
                 .stepped_around
                 .iter()
@@ -237,25 +249,27 @@ fn brute_force_hinf(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims)
     let order = p.a().nrows();
     let fi_riccati =
         |fi: &HinfFullInformation| vec![RiccatiSummary::from_diagnostics(HINF_CONTROL, order, &fi.riccati)];
-    let (gamma, controller, riccati) = match (design.gamma, design.information) {
+    // The optimum's bracket and certified closed-loop norm (GammaOptimum) come with a search.
+    let (gamma, controller, riccati, optimum) = match (design.gamma, design.information) {
         (Some(g), Information::Full) => {
             let fi = hinf_full_information(p, g)?.map_err(|why| why.into_error(g))?;
-            (g, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)), fi_riccati(&fi))
+            (g, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)), fi_riccati(&fi), None)
         }
         (Some(g), Information::Output) => {
             let of = hinf_output_feedback(p, g)?.map_err(|why| why.into_error(g))?;
             let riccati = hinf_output_feedback_riccati(order, &of);
-            (g, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)), riccati)
+            (g, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)), riccati, None)
         }
         (None, Information::Full) => {
             let opt = optimal_hinf_full_information(p)?;
             let controller = Controller::full_information(&opt.design.gain.matrix(), full_information_inputs(dims));
-            (opt.gamma, controller, fi_riccati(&opt.design))
+            (opt.gamma, controller, fi_riccati(&opt.design), Some((opt.lower, opt.closed_loop_norm)))
         }
         (None, Information::Output) => {
             let opt = optimal_hinf_output_feedback(p)?;
             let riccati = hinf_output_feedback_riccati(order, &opt.design);
-            (opt.gamma, Controller::output_feedback(&opt.design.controller, output_feedback_inputs(dims)), riccati)
+            let controller = Controller::output_feedback(&opt.design.controller, output_feedback_inputs(dims));
+            (opt.gamma, controller, riccati, Some((opt.lower, opt.closed_loop_norm)))
         }
     };
     let mut notes = vec![
@@ -270,7 +284,14 @@ fn brute_force_hinf(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims)
     Ok(SynthesisResult {
         closed_loop_norm: gamma,
         h2: None,
-        hinf: Some(HinfSummary { gamma, gamma_low: None, point_set_failures: Vec::new() }),
+        hinf: Some(HinfSummary {
+            gamma,
+            gamma_low: None,
+            lower: optimum.map(|(lower, _)| lower),
+            checked_norm: optimum.map(|(_, norm)| norm),
+            lower_confirmed: None,
+            point_set_failures: Vec::new(),
+        }),
         controller,
         riccati,
         seconds: 0.0,

@@ -9,6 +9,7 @@
 mod assemble;
 mod weights;
 
+pub(crate) use assemble::shift_register;
 pub use assemble::{AugmentedDims, AugmentedPlant, MAX_BRUTE_FORCE_ORDER};
 pub use weights::{Weights, absorb, check_outer};
 
