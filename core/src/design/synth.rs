@@ -19,9 +19,9 @@ use crate::error::Result;
 use crate::hinf;
 use crate::preview::{AugmentedDims, Information, PreviewProblem};
 use crate::regulator::{
-    GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, HinfFullInformation, HinfOutputFeedback, h2_full_information,
-    h2_output_feedback, hinf_full_information, hinf_output_feedback, optimal_hinf_full_information,
-    optimal_hinf_output_feedback,
+    GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, H2_CONTROL_DARE, H2_ESTIMATION_DARE, HINF_CONTROL_DARE,
+    HINF_FILTERING_DARE, HinfFullInformation, HinfOutputFeedback, h2_full_information, h2_output_feedback,
+    hinf_full_information, hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
 
 /// Synthesises the controller a design asks for. `clock` returns the time in seconds
@@ -195,29 +195,25 @@ fn h2_solve(
     Ok(match information {
         Information::Full => {
             let fi = h2_full_information(p)?;
-            let riccati = vec![RiccatiSummary::from_diagnostics(H2_CONTROL, order, &fi.riccati)];
+            let riccati = vec![RiccatiSummary::from_diagnostics(H2_CONTROL_DARE, order, &fi.riccati)];
             (fi.norm, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)), riccati)
         }
         Information::Output => {
             let of = h2_output_feedback(p)?;
             let riccati = vec![
-                RiccatiSummary::from_diagnostics(H2_CONTROL, order, &of.full_information.riccati),
-                RiccatiSummary::from_diagnostics("H2 estimation DARE (4.32)", order, &of.estimation_riccati),
+                RiccatiSummary::from_diagnostics(H2_CONTROL_DARE, order, &of.full_information.riccati),
+                RiccatiSummary::from_diagnostics(H2_ESTIMATION_DARE, order, &of.estimation_riccati),
             ];
             (of.norm, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)), riccati)
         }
     })
 }
 
-const H2_CONTROL: &str = "H2 control DARE (4.4)";
-const HINF_CONTROL: &str = "H∞ control DARE (6.1)";
-const HINF_FILTER: &str = "H∞ filtering DARE (6.74)";
-
 /// The summaries of an H∞ output-feedback design's two equations.
 fn hinf_output_feedback_riccati(order: usize, of: &HinfOutputFeedback) -> Vec<RiccatiSummary> {
     vec![
-        RiccatiSummary::from_diagnostics(HINF_CONTROL, order, &of.full_information.riccati),
-        RiccatiSummary::from_diagnostics(HINF_FILTER, order, &of.filter_riccati),
+        RiccatiSummary::from_diagnostics(HINF_CONTROL_DARE, order, &of.full_information.riccati),
+        RiccatiSummary::from_diagnostics(HINF_FILTERING_DARE, order, &of.filter_riccati),
     ]
 }
 
@@ -248,7 +244,7 @@ fn brute_force_h2(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -
 fn brute_force_hinf(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
     let order = p.a().nrows();
     let fi_riccati =
-        |fi: &HinfFullInformation| vec![RiccatiSummary::from_diagnostics(HINF_CONTROL, order, &fi.riccati)];
+        |fi: &HinfFullInformation| vec![RiccatiSummary::from_diagnostics(HINF_CONTROL_DARE, order, &fi.riccati)];
     // The optimum's bracket and certified closed-loop norm (GammaOptimum) come with a search.
     let (gamma, controller, riccati, optimum) = match (design.gamma, design.information) {
         (Some(g), Information::Full) => {

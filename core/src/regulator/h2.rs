@@ -10,6 +10,11 @@ use crate::linalg::{Lu, Matrix, transpose};
 use crate::lti::StateSpace;
 use crate::riccati::{Dare, Diagnostics};
 
+/// The name of the control DARE (4.4) in errors and reports.
+pub const H2_CONTROL_DARE: &str = "H2 control DARE (4.4)";
+/// The name of the estimation DARE (4.32) in errors and reports.
+pub const H2_ESTIMATION_DARE: &str = "H2 estimation DARE (4.32)";
+
 /// The H2-optimal full-information controller of thesis §4.2.1.
 #[derive(Debug, Clone)]
 pub struct H2FullInformation {
@@ -54,7 +59,7 @@ fn full_information_unchecked(p: &GeneralisedPlant) -> Result<H2FullInformation>
     let q = c1.transpose() * &c1;
     let r = d12.transpose() * &d12;
     let l = d12.transpose() * &c1;
-    let sol = Dare { a: &a, b: &b2, q: &q, r: &r, l: &l }.solve("H2 control DARE (4.4)")?;
+    let sol = Dare { a: &a, b: &b2, q: &q, r: &r, l: &l }.solve(H2_CONTROL_DARE)?;
     let fx = -&sol.gain;
     let r_bar_lu = Lu::new(&sol.r_bar, "R̄ = D12'D12 + B2'XB2 (4.1)")?;
     let fw = -r_bar_lu.solve(&(b2.transpose() * &sol.x * &b1 + d12.transpose() * &d11));
@@ -130,7 +135,7 @@ fn output_feedback_unchecked(p: &GeneralisedPlant) -> Result<H2OutputFeedback> {
     let q = &b1 * b1.transpose();
     let r = &d21 * d21.transpose();
     let l = &d21 * b1.transpose();
-    let est = Dare { a: &at, b: &c2t, q: &q, r: &r, l: &l }.solve("H2 estimation DARE (4.32)")?;
+    let est = Dare { a: &at, b: &c2t, q: &q, r: &r, l: &l }.solve(H2_ESTIMATION_DARE)?;
     let y = est.x;
     let l2 = -transpose(&est.gain);
     let (f2, f0) = (&fi.gain.fx, &fi.gain.fw);

@@ -21,6 +21,11 @@ use crate::lti::StateSpace;
 use crate::riccati::{Dare, DareSolution, Diagnostics};
 use faer::Scale;
 
+/// The name of the control DARE (6.1) in errors and reports.
+pub const HINF_CONTROL_DARE: &str = "H∞ control DARE (6.1)";
+/// The name of the filtering DARE (6.74) in errors and reports.
+pub const HINF_FILTERING_DARE: &str = "H∞ filtering DARE (6.74)";
+
 /// Relative tolerance of the non-negativity tests X ≥ 0 (6.2) and Y ≥ 0: the smallest
 /// eigenvalue may be as low as −this × the largest entry (rounding of a singular X).
 pub const NONNEGATIVITY_TOLERANCE: f64 = 1e-9;
@@ -142,7 +147,7 @@ pub(super) fn full_information_at(
     let q = c1.transpose() * &c1;
     let l = d1.transpose() * &c1;
     let r = d1.transpose() * &d1 - gamma_block(nw, nu, gamma);
-    let sol = match (Dare { a: &a, b: &b, q: &q, r: &r, l: &l }).solve("H∞ control DARE (6.1)") {
+    let sol = match (Dare { a: &a, b: &b, q: &q, r: &r, l: &l }).solve(HINF_CONTROL_DARE) {
         Ok(sol) => sol,
         Err(e) => return Ok(Err(Infeasibility::ControlRiccati(riccati_failure(e)))),
     };
@@ -264,7 +269,7 @@ fn filter_riccati(p: &GeneralisedPlant, gamma: f64) -> Result<Result<(Matrix, Di
     let q = &b1 * b1.transpose();
     let s = &d * d.transpose() - gamma_block(p.nz(), p.ny(), gamma);
     let m_t = &d * b1.transpose();
-    let sol = match (Dare { a: &at, b: &ct, q: &q, r: &s, l: &m_t }).solve("H∞ filtering DARE (6.74)") {
+    let sol = match (Dare { a: &at, b: &ct, q: &q, r: &s, l: &m_t }).solve(HINF_FILTERING_DARE) {
         Ok(sol) => sol,
         Err(e) => return Ok(Err(Infeasibility::FilterRiccati(riccati_failure(e)))),
     };
