@@ -12,10 +12,13 @@
 //! - H∞ optimum, full information and output feedback, by the efficient search: the brute
 //!   force accepts (1 + 3·10⁻⁴)γ and its controller's closed loop (formed here) has an H∞
 //!   norm below that level; the brute force refuses (1 − 3·10⁻⁴)γ. Small problems also
-//!   run the brute force's own search, which must land within the tolerance.
+//!   run the brute force's own search, which must land within the tolerance. Up to
+//!   augmented order 40 the efficient controller (K̄ behind its shift register, written
+//!   out here) is closed the same way: its norm is within γ and equals the result's
+//!   `hinf.checked_norm`.
 //! - The same design in other state coordinates of G (in turn: a random diagonal scaling
 //!   over 10⁻⁴ … 10⁴, x = s·x′ with s = 10⁻⁴ and 10⁴, a random orthogonal transform): the
-//!   same H2 norm and H∞ optimum.
+//!   same H2 norm and H∞ optimum, and a `hinf.checked_norm` within γ.
 //! - The first 100 designs with u and y in other units (`io_scaled`): the same efficient
 //!   H2 norm and H∞ optima.
 //!
@@ -183,15 +186,11 @@ fn synth(
     synthesise(&d, &|| 0.0).map(|r| (d, r))
 }
 
-/// The brute-force controller closed around the augmented plant P of the design, by the
-/// LFT written out: u = (I − D_K D22)⁻¹(C_K ξ + D_K(C2 x + D21 w)).
-fn closed_loop(design: &Design, controller: &Controller) -> StateSpace {
-    let p = design.to_problem().unwrap().augmented().unwrap().generalised_plant().unwrap();
-    let p = match design.information {
-        Information::Full => p.full_information(),
-        Information::Output => p,
-    };
-    let (ak, bk, ck, dk) = match controller {
+/// A controller's (A_K, B_K, C_K, D_K), empty blocks sized for a static one.
+type Realisation = (Matrix, Matrix, Matrix, Matrix);
+
+fn realisation(controller: &Controller) -> Realisation {
+    match controller {
         Controller::FullInformation { d, .. } => {
             let d = matrix(&json!(d));
             (zeros(0, 0), zeros(0, d.ncols()), zeros(d.nrows(), 0), d)
@@ -202,6 +201,43 @@ fn closed_loop(design: &Design, controller: &Controller) -> StateSpace {
             let nk = a.nrows();
             (a, if nk == 0 { zeros(0, d.ncols()) } else { b }, if nk == 0 { zeros(d.nrows(), 0) } else { c }, d)
         }
+    }
+}
+
+/// The efficient controller K̄ on `[y; r(k−N); …; r(k)]` with the N-step register of r
+/// written out in front of it, as a controller on the augmented plant's `[y; r(k)]`:
+/// register state ρ = [r(k−N); …; r(k−1)], ρ⁺ = shift(ρ) + [0; r(k)], and K̄'s input
+/// `v = [y; ρ; r(k)] = C_v ρ + D_v [y; r(k)]`.
+fn with_register(kbar: Realisation, design: &Design) -> Realisation {
+    let problem = design.to_problem().unwrap();
+    let (n, lr, q) = (problem.preview, problem.channels.r, problem.channels.y);
+    let np = n * lr;
+    let (ak, bk, ck, dk) = kbar;
+    let shift = Matrix::from_fn(np, np, |i, j| if j == i + lr { 1.0 } else { 0.0 });
+    let feed = Matrix::from_fn(np, q + lr, |i, j| if j >= q && i + lr == np + j - q { 1.0 } else { 0.0 });
+    let c_v = Matrix::from_fn(q + np + lr, np, |i, j| if i == q + j { 1.0 } else { 0.0 });
+    let d_v =
+        Matrix::from_fn(
+            q + np + lr,
+            q + lr,
+            |i, j| {
+                if (i < q && j == i) || (i >= q + np && j == i - np) { 1.0 } else { 0.0 }
+            },
+        );
+    let nk = ak.nrows();
+    let a = vstack(&[&hstack(&[&ak, &(&bk * &c_v)]), &hstack(&[&zeros(np, nk), &shift])]);
+    let b = vstack(&[&(&bk * &d_v), &feed]);
+    let c = hstack(&[&ck, &(&dk * &c_v)]);
+    (a, b, c, &dk * &d_v)
+}
+
+/// A controller on the augmented plant P of the design closed around it, by the LFT
+/// written out: u = (I − D_K D22)⁻¹(C_K ξ + D_K(C2 x + D21 w)).
+fn closed_loop(design: &Design, (ak, bk, ck, dk): Realisation) -> StateSpace {
+    let p = design.to_problem().unwrap().augmented().unwrap().generalised_plant().unwrap();
+    let p = match design.information {
+        Information::Full => p.full_information(),
+        Information::Output => p,
     };
     let nu = p.nu();
     let e = inverse(&(eye(nu) - &dk * p.d22()), "I − D_K D22").unwrap();
@@ -273,7 +309,7 @@ fn check_h2(v: &Value, information: &str, tag: &str, worst: &mut Worst) -> f64 {
         eff.closed_loop_norm,
         brute.closed_loop_norm
     );
-    let independent = h2_norm(&closed_loop(&d, &brute.controller));
+    let independent = h2_norm(&closed_loop(&d, realisation(&brute.controller)));
     let err_cl = relative_h2(independent, brute.closed_loop_norm);
     assert!(
         err_cl < 1e-8,
@@ -285,14 +321,15 @@ fn check_h2(v: &Value, information: &str, tag: &str, worst: &mut Worst) -> f64 {
 }
 
 fn check_hinf(v: &Value, information: &str, tag: &str, small: bool, worst: &mut Worst) -> f64 {
-    let (_, eff) = synth(v, "hinf", information, "efficient", None)
+    let (d_eff, eff) = synth(v, "hinf", information, "efficient", None)
         .unwrap_or_else(|e| panic!("{tag}: efficient H∞ {information}: {e}"));
     let gamma = eff.closed_loop_norm;
+    check_efficient_controller(&d_eff, &eff, tag);
     let above = gamma * (1.0 + PROBE);
     let (d, brute) = synth(v, "hinf", information, "brute-force", Some(above)).unwrap_or_else(|e| {
         panic!("{tag}: brute force refuses {above} above the efficient H∞ {information} optimum {gamma}: {e}")
     });
-    let norm = closed_loop(&d, &brute.controller).hinf_norm(1e-7).unwrap().value;
+    let norm = closed_loop(&d, realisation(&brute.controller)).hinf_norm(1e-7).unwrap().value;
     assert!(norm < above, "{tag}: H∞ {information}: closed loop {norm} not below γ = {above}");
     let below = gamma * (1.0 - PROBE);
     if let Ok((_, r)) = synth(v, "hinf", information, "brute-force", Some(below)) {
@@ -313,6 +350,28 @@ fn check_hinf(v: &Value, information: &str, tag: &str, small: bool, worst: &mut 
         worst.hinf_search = worst.hinf_search.max(err);
     }
     gamma
+}
+
+/// The efficient H∞ controller closed around the augmented plant by [`closed_loop`] (K̄
+/// behind its register for output feedback) has a norm within γ, and `preview synth`'s
+/// own check (`hinf.checked_norm`, another code path) agrees. Run where that check runs
+/// (augmented order up to 40).
+fn check_efficient_controller(design: &Design, result: &SynthesisResult, tag: &str) {
+    let hinf = result.hinf.as_ref().unwrap();
+    let Some(checked) = hinf.checked_norm else { return };
+    let law = realisation(&result.controller);
+    let law = match design.information {
+        Information::Full => law,
+        Information::Output => with_register(law, design),
+    };
+    let norm = closed_loop(design, law).hinf_norm(1e-7).unwrap().value;
+    let info = design.information;
+    assert!(
+        norm <= hinf.gamma * (1.0 + 1e-7),
+        "{tag}: efficient H∞ {info:?}: closed loop {norm} above γ = {}",
+        hinf.gamma
+    );
+    assert!(relative(norm, checked) < 1e-6, "{tag}: efficient H∞ {info:?}: closed loop {norm}, checked_norm {checked}");
 }
 
 /// One random design and the state coordinates it is also solved in.
@@ -359,6 +418,12 @@ fn check(case: &Case, worst: &mut Worst) {
     for (information, gamma) in [("output", hinf_of), ("full", hinf_fi)] {
         let (_, r) = synth(&w, "hinf", information, "efficient", None)
             .unwrap_or_else(|e| panic!("{tag}: H∞ {information}: {e}"));
+        let checked = r.hinf.as_ref().unwrap().checked_norm;
+        assert!(
+            checked.is_none_or(|c| c <= r.closed_loop_norm * (1.0 + 1e-7)),
+            "{tag}: H∞ {information}: the controller's closed loop {checked:?} is above γ = {}",
+            r.closed_loop_norm
+        );
         let err = relative(r.closed_loop_norm, gamma);
         assert!(err < 2.0 * GAMMA_RELATIVE_TOLERANCE, "{tag}: H∞ {information} γ {} vs {gamma}", r.closed_loop_norm);
         worst.hinf_coordinates = worst.hinf_coordinates.max(err);

@@ -7,12 +7,9 @@
 //!   (`regulator::closed_loop`, a code path of its own) must have ‖Fl(P, K)‖∞ ≤ γ, by the
 //!   LTI toolkit's boundary-eigenvalue iteration to [`CERTIFICATE_TOLERANCE`]. When it
 //!   is above γ the result says so plainly, with the relative excess: the controller
-//!   achieves the checked norm, not γ. It can be: on random designs of the cross-check
-//!   in units spread over 1e-4…1e4 the output-feedback closed loop came out up to 1.5e-3
-//!   above its level, accuracy lost in those coordinates (by the central controller's
-//!   formulas or by the norm of the badly scaled closed loop). A closed loop
-//!   whose norm cannot be taken (unstable) is an error: that controller is never
-//!   returned.
+//!   achieves the checked norm, not γ (the cross-check finds no such design; the note is
+//!   there so that a wrong controller can never pass as right). A closed loop whose norm
+//!   cannot be taken (unstable) is an error: that controller is never returned.
 //! - **The bracket.** The lower end of an optimal search, the last level the existence
 //!   tests refused, must be refused by the brute-force regulator on P as well (or lie at
 //!   γ_low, below which Lemma 7.5 refuses every level). Otherwise the result says that
@@ -71,7 +68,7 @@ pub fn check_hinf(
     let mut check = HinfCheck { closed_loop_norm: Some(norm), ..HinfCheck::default() };
     if norm > levels.gamma * (1.0 + CERTIFICATE_TOLERANCE) {
         check.notes.push(format!(
-            "hinf.checked_norm {norm} is above gamma by a relative {:.1e}: the controller achieves checked_norm, not gamma (accuracy is lost in badly scaled state coordinates; giving the plant's states comparable units may help)",
+            "hinf.checked_norm {norm} is above gamma by a relative {:.1e}: the controller achieves checked_norm, not gamma",
             norm / levels.gamma - 1.0
         ));
     }

@@ -307,6 +307,12 @@ fn fmt_c(l: c64) -> String {
 /// (orthogonal `Q`, faer's blocked Householder reduction), so that each evaluation of
 /// `G(x)` costs `O(n²·m)` instead of the `O(n³)` of a dense LU (Laub 1981, "Efficient
 /// multivariable frequency response computations", IEEE TAC 26(2)).
+///
+/// The realisation is balanced first ([`StateSpace::balanced`], exact powers of two).
+/// The Hessenberg reduction and the shifted solves are backward stable relative to ‖A‖,
+/// so with states in very different units (entries of A over 1e-8…1e8) the small
+/// entries lose their digits and `G` comes out wrong in the third digit; balanced, the
+/// response is that of the transfer function whatever the state coordinates.
 pub(crate) struct FrequencyEvaluator {
     h: Matrix,
     b: Matrix,
@@ -317,10 +323,11 @@ pub(crate) struct FrequencyEvaluator {
 
 impl FrequencyEvaluator {
     pub(crate) fn new(sys: &StateSpace) -> Self {
+        let (sys, _) = sys.balanced();
         let q = hessenberg_basis(&sys.a);
         let h = q.transpose() * &sys.a * &q;
         let h = Mat::from_fn(h.nrows(), h.ncols(), |i, j| if i > j + 1 { 0.0 } else { h[(i, j)] });
-        FrequencyEvaluator { h, b: q.transpose() * &sys.b, c: &sys.c * &q, d: sys.d.clone(), domain: sys.domain }
+        FrequencyEvaluator { h, b: q.transpose() * &sys.b, c: &sys.c * &q, d: sys.d, domain: sys.domain }
     }
 
     /// `G` at frequency `omega` (rad/s).

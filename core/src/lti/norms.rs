@@ -114,6 +114,9 @@ impl StateSpace {
     /// converges quadratically. Not a frequency grid. Each round costs one QZ of size
     /// `2n + m + p`.
     /// Unstable systems are refused (the norm is infinite). A static gain gives `σ̄(D)`.
+    /// Everything runs on the balanced realisation ([`StateSpace::balanced`]): the pencil's
+    /// eigenvalues and the evaluations of `σ̄` are then accurate relative to the
+    /// transfer function, not to the largest entry of a badly scaled `A`.
     pub fn hinf_norm(&self, rtol: f64) -> Result<HinfNorm> {
         if !(1e-12..=0.1).contains(&rtol) {
             return Err(Error::input(
@@ -123,6 +126,11 @@ impl StateSpace {
             ));
         }
         self.ensure_stable("its H∞ norm is infinite")?;
+        self.balanced().0.balanced_hinf_norm(rtol)
+    }
+
+    /// [`StateSpace::hinf_norm`] of a stable, balanced realisation.
+    fn balanced_hinf_norm(&self, rtol: f64) -> Result<HinfNorm> {
         let d_norm = singular_values(&self.d)?.first().copied().unwrap_or(0.0);
         let (nb, nc) = (norm_fro(&self.b), norm_fro(&self.c));
         if self.order() == 0 || nb == 0.0 || nc == 0.0 {
@@ -565,5 +573,40 @@ mod tests {
         assert!(marginal.hinf_norm(1e-6).is_err());
         let fine = discrete(scalar(0.5), scalar(1.0), scalar(1.0), scalar(0.0), 1.0);
         assert!(fine.hinf_norm(0.0).is_err() && fine.hinf_norm(f64::NAN).is_err());
+    }
+    /// The same random stable systems in states whose units spread over 1e-4…1e4 (not
+    /// powers of two, so balancing cannot undo the change exactly): the frequency response
+    /// and the H∞ norm are those of the transfer function. Without balancing, the
+    /// Hessenberg evaluation loses the small entries of the scaled A and σ̄ comes out
+    /// wrong from the fourth digit on (seen on preview closed loops at 1.5e-3).
+    #[test]
+    fn norm_and_response_do_not_depend_on_the_units_of_the_states() {
+        let mut rng = crate::random::SplitMix64::new(20_261_219);
+        for seed in 0..40 {
+            let (n, m, p) = (rng.int(4, 16), rng.int(1, 3), rng.int(1, 3));
+            let a = rng.matrix(n, n);
+            let a = Scale(rng.uniform(0.3, 0.95) / crate::linalg::spectral_radius(&a).unwrap()) * &a;
+            let sys = discrete(a, rng.matrix(n, m), rng.matrix(p, n), rng.matrix(p, m), 0.01);
+            let units: Vec<f64> = (0..n).map(|_| 10f64.powf(rng.uniform(-4.0, 4.0))).collect();
+            let t = Matrix::from_fn(n, n, |i, j| if i == j { units[i] } else { 0.0 });
+            let t_inv = Matrix::from_fn(n, n, |i, j| if i == j { 1.0 / units[i] } else { 0.0 });
+            let scaled = discrete(&t_inv * &sys.a * &t, &t_inv * &sys.b, &sys.c * &t, sys.d.clone(), 0.01);
+            let omega: Vec<f64> = (0..50).map(|k| PI / 0.01 * (k as f64 + 0.5) / 50.0).collect();
+            let (g, h) = (sys.frequency_response(&omega).unwrap(), scaled.frequency_response(&omega).unwrap());
+            for (k, (g, h)) in g.iter().zip(&h).enumerate() {
+                let size =
+                    (0..p).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| g[(i, j)].norm()).fold(0.0, f64::max);
+                let diff = (0..p)
+                    .flat_map(|i| (0..m).map(move |j| (i, j)))
+                    .map(|(i, j)| (g[(i, j)] - h[(i, j)]).norm())
+                    .fold(0.0, f64::max);
+                assert!(diff <= 1e-10 * size, "seed {seed}, n {n}, ω[{k}]: response off by {diff:e} of {size:e}");
+            }
+            let (norm, norm_scaled) = (sys.hinf_norm(1e-9).unwrap().value, scaled.hinf_norm(1e-9).unwrap().value);
+            assert!(
+                (norm - norm_scaled).abs() <= 1e-9 * norm,
+                "seed {seed}, n {n}: ‖G‖∞ {norm} vs {norm_scaled} in other units"
+            );
+        }
     }
 }
