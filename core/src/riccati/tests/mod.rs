@@ -7,6 +7,7 @@ mod chapter8;
 mod closed_forms;
 mod condition;
 mod failures;
+mod polish;
 mod random;
 
 use super::{Dare, DareSolution};
