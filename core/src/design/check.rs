@@ -24,8 +24,8 @@ use crate::linalg::{Matrix, eye, sub, vstack, zeros};
 use crate::lti::{StateSpace, append, series};
 use crate::preview::{Information, PreviewProblem, shift_register};
 use crate::regulator::{
-    CERTIFICATE_TOLERANCE, FullInformationGain, GeneralisedPlant, closed_loop, closed_loop_full_information,
-    hinf_full_information, hinf_output_feedback,
+    CERTIFICATE_TOLERANCE, FullInformationGain, GeneralisedPlant, Infeasibility, closed_loop,
+    closed_loop_full_information, hinf_full_information, hinf_output_feedback,
 };
 
 /// The largest augmented order ng + N·lr + nr checked: the output-feedback closed loop
@@ -140,17 +140,28 @@ fn confirm_lower(
         Information::Full => hinf_full_information(p, lower).map(|v| v.map(|_| ())),
         Information::Output => hinf_output_feedback(p, lower).map(|v| v.map(|_| ())),
     };
-    let why = match verdict {
-        Ok(Err(infeasible)) if infeasible.is_verdict() => return (true, None),
-        Ok(Ok(())) => "the brute force finds it feasible".to_string(),
-        Ok(Err(undecided)) => format!("the brute force gives no verdict there ({undecided})"),
-        Err(e) => format!("the brute force fails there ({e})"),
-    };
-    let note = format!(
-        "hinf.lower_confirmed is false: the search's lower end {lower} was not confirmed, {why}; the optimum is only known to lie in [{}, {}]",
-        levels.gamma_low, levels.gamma
-    );
-    (false, Some(note))
+    match unconfirmed_because(verdict) {
+        None => (true, None),
+        Some(why) => {
+            let note = format!(
+                "hinf.lower_confirmed is false: the search's lower end {lower} was not confirmed, {why}; the optimum is only known to lie in [{}, {}]",
+                levels.gamma_low, levels.gamma
+            );
+            (false, Some(note))
+        }
+    }
+}
+
+/// Why the brute force's answer at the lower end does not confirm it: `None` for a
+/// verdict of infeasibility; a level found feasible, a solver failure that decides
+/// nothing (e.g. a Riccati equation solved too inaccurately) or an error otherwise.
+fn unconfirmed_because(verdict: Result<std::result::Result<(), Infeasibility>>) -> Option<String> {
+    match verdict {
+        Ok(Err(infeasible)) if infeasible.is_verdict() => None,
+        Ok(Ok(())) => Some("the brute force finds it feasible".to_string()),
+        Ok(Err(undecided)) => Some(format!("the brute force gives no verdict there ({undecided})")),
+        Err(e) => Some(format!("the brute force fails there ({e})")),
+    }
 }
 
 #[cfg(test)]
@@ -251,6 +262,19 @@ mod tests {
         let check = check_hinf(&problem, Information::Full, &levels, &ControlLaw::FullInformation(gain)).unwrap();
         assert_eq!(check.lower_confirmed, Some(false));
         assert!(check.notes.iter().any(|n| n.contains("finds it feasible") && n.contains("only known to lie in")));
+    }
+
+    #[test]
+    fn only_a_verdict_of_infeasibility_confirms_the_lower_end() {
+        use crate::error::RiccatiFailure;
+        let decided = Infeasibility::ControlRiccati(RiccatiFailure::UnitCircleEigenvalues { closest_modulus: 1.0 });
+        assert_eq!(unconfirmed_because(Ok(Err(decided))), None);
+        let undecided = Infeasibility::ControlRiccati(RiccatiFailure::Inaccurate { relative_residual: 1e-6 });
+        let why = unconfirmed_because(Ok(Err(undecided))).unwrap();
+        assert!(why.contains("gives no verdict there"), "{why}");
+        assert!(unconfirmed_because(Ok(Ok(()))).unwrap().contains("finds it feasible"));
+        let failed = Err(Error::numerical("the brute force", "a test failure"));
+        assert!(unconfirmed_because(failed).unwrap().contains("fails there"));
     }
 
     #[test]
