@@ -134,7 +134,7 @@ fn transformed(v: &Value, t: &Matrix) -> Value {
 }
 
 /// The design with u = S_u·u′ and y′ = S_y·y for diagonal S_u, S_y whose entries are
-/// 10^±3 at random (a change of the units of the controls and measurements): B's u
+/// 10^±6 at random (a change of the units of the controls and measurements): B's u
 /// columns and D's u columns times S_u, C's and D's y rows times S_y. Every closed loop,
 /// and so every optimum, is unchanged.
 fn io_scaled(v: &Value, rng: &mut SplitMix64) -> Value {
@@ -142,8 +142,8 @@ fn io_scaled(v: &Value, rng: &mut SplitMix64) -> Value {
     let size = |key: &str, which: &str| v["plant"][key][which].as_u64().unwrap() as usize;
     let (u0, m) = (size("inputs", "r") + size("inputs", "w"), size("inputs", "u"));
     let (y0, q) = (size("outputs", "z"), size("outputs", "y"));
-    let su: Vec<f64> = (0..m).map(|_| 10f64.powf(rng.uniform(-3.0, 3.0))).collect();
-    let sy: Vec<f64> = (0..q).map(|_| 10f64.powf(rng.uniform(-3.0, 3.0))).collect();
+    let su: Vec<f64> = (0..m).map(|_| 10f64.powf(rng.uniform(-6.0, 6.0))).collect();
+    let sy: Vec<f64> = (0..q).map(|_| 10f64.powf(rng.uniform(-6.0, 6.0))).collect();
     let (b, c, d) = (matrix(&v["plant"]["B"]), matrix(&v["plant"]["C"]), matrix(&v["plant"]["D"]));
     let column = |j: usize| if j >= u0 { su[j - u0] } else { 1.0 };
     let row = |i: usize| if i >= y0 { sy[i - y0] } else { 1.0 };
@@ -493,9 +493,10 @@ fn efficient_and_brute_force_agree_on_random_designs() {
     run(&cases);
 }
 
-/// The efficient optima do not depend on the units of u and y (`io_scaled`), on the first
-/// 100 designs of the committed seed: H2 to 1e-8, the H∞ optima to twice the search
-/// tolerance.
+/// The optima do not depend on the units of u and y (`io_scaled`, 24 decades apart), on
+/// the first 100 designs of the committed seed: H2 to 1e-8 (efficient and brute force),
+/// the efficient H∞ optima to twice the search tolerance. Without the syntheses' working
+/// units (design/units.rs) most of these designs fail the rank tests of (A2) and (A5).
 #[test]
 fn optima_do_not_depend_on_the_units_of_u_and_y() {
     let mut rng = SplitMix64::new(20_261_218);
@@ -503,14 +504,17 @@ fn optima_do_not_depend_on_the_units_of_u_and_y() {
         let v = &case.design;
         let w = io_scaled(v, &mut rng);
         let tag = format!("design {} with u and y in other units", case.k);
-        let norm = |d: &Value, norm: &str, information: &str| {
-            synth(d, norm, information, "efficient", None)
-                .unwrap_or_else(|e| panic!("{tag}: {norm} {information}: {e}"))
+        let norm_by = |method: &str, d: &Value, norm: &str, information: &str| {
+            synth(d, norm, information, method, None)
+                .unwrap_or_else(|e| panic!("{tag}: {method} {norm} {information}: {e}"))
                 .1
                 .closed_loop_norm
         };
+        let norm = |d: &Value, norm: &str, information: &str| norm_by("efficient", d, norm, information);
         let (h2, h2_scaled) = (norm(v, "h2", "output"), norm(&w, "h2", "output"));
         assert!(relative_h2(h2_scaled, h2) < 1e-8, "{tag}: H2 {h2_scaled} vs {h2}");
+        let brute = norm_by("brute-force", &w, "h2", "output");
+        assert!(relative_h2(brute, h2) < 1e-8, "{tag}: brute-force H2 {brute} vs {h2}");
         for information in ["output", "full"] {
             let (gamma, scaled) = (norm(v, "hinf", information), norm(&w, "hinf", information));
             assert!(

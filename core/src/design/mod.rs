@@ -23,11 +23,13 @@ mod pipeline;
 mod range;
 pub mod setup;
 mod synth;
+mod units;
 
 pub use budget::{Budget, Cost, estimate};
 pub use output::{Controller, H2Summary, HinfSummary, PointSetLevel, RiccatiSummary, SignalBlock, SynthesisResult};
-pub use pipeline::{HinfLevels, Levels, Synthesis};
+pub use pipeline::{H2Plant, HinfLevels, Levels, Synthesis};
 pub use synth::{full_information_blocks, synthesise};
+pub use units::IoScaling;
 
 use crate::error::{Error, Result, short};
 use crate::linalg::{Matrix, zeros};

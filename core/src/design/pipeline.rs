@@ -12,6 +12,7 @@
 //!   `[x_g; x_p; x_r; η_r; w]` run on a copy of the weighted plant and of Wr
 //!   ([`PreviewController::full_information`]), exact when w = 0.
 
+use super::units::IoScaling;
 use super::{Design, Norm};
 use crate::error::Result;
 use crate::h2::{OuterWeight, PlantSolution, PreviewAnalysis, PreviewController};
@@ -20,6 +21,24 @@ use crate::linalg::Matrix;
 use crate::preview::Information;
 use crate::preview::PreviewProblem;
 use crate::riccati::SolutionReport;
+
+/// The plant-sized H2 solutions of a problem ([`PlantSolution`]) in the working units of
+/// its controls and measurements, with those units: what an H2 design at any N is built
+/// from.
+#[derive(Debug, Clone)]
+pub struct H2Plant {
+    pub solution: PlantSolution,
+    pub units: IoScaling,
+}
+
+impl H2Plant {
+    /// Solves the plant-sized equations of `problem` (its N is not used) in its working
+    /// units.
+    pub fn solve(problem: &PreviewProblem, information: Information) -> Result<Self> {
+        let units = IoScaling::of(problem);
+        Ok(H2Plant { solution: PlantSolution::solve(&units.apply(problem), information)?, units })
+    }
+}
 
 /// A synthesised design.
 #[derive(Debug, Clone)]
@@ -73,19 +92,35 @@ impl Synthesis {
         Self::of_problem(design, &design.to_problem()?, levels)
     }
 
-    /// As [`Synthesis::of`] for the design's `problem` (at any N).
+    /// As [`Synthesis::of`] for the design's `problem` (at any N), solved in the working
+    /// units of its controls and measurements ([`IoScaling`]).
     pub fn of_problem(design: &Design, problem: &PreviewProblem, levels: Levels) -> Result<Self> {
         match design.norm {
-            Norm::H2 => {
-                let plant = PlantSolution::solve(problem, design.information)?;
-                Self::h2(&plant, problem.preview)
+            Norm::H2 => Self::h2(&H2Plant::solve(problem, design.information)?, problem.preview),
+            Norm::Hinf => {
+                let units = IoScaling::of(problem);
+                Ok(Self::hinf(design, &units.apply(problem), levels)?.in_units_of_the_user(&units))
             }
-            Norm::Hinf => Self::hinf(design, problem, levels),
         }
     }
 
     /// The H2 design at preview length `n` from the plant-sized solutions (O(N)).
-    pub fn h2(plant: &PlantSolution, n: usize) -> Result<Self> {
+    pub fn h2(plant: &H2Plant, n: usize) -> Result<Self> {
+        Ok(Self::h2_in_working_units(&plant.solution, n)?.in_units_of_the_user(&plant.units))
+    }
+
+    /// The controller and full-information gain of a synthesis in the working units
+    /// `units` brought to the user's.
+    fn in_units_of_the_user(self, units: &IoScaling) -> Self {
+        Synthesis {
+            controller: units.restore_preview_controller(&self.controller),
+            full_information_gain: self.full_information_gain.as_ref().map(|g| units.restore_gain(g)),
+            ..self
+        }
+    }
+
+    /// [`Synthesis::h2`] before the controller is brought to the user's units.
+    fn h2_in_working_units(plant: &PlantSolution, n: usize) -> Result<Self> {
         let d = plant.design(n)?;
         let (controller, gain) = match d.output_feedback {
             Some(of) => (of.controller, None),

@@ -11,12 +11,15 @@
 
 use super::check::{ControlLaw, HinfCheck, check_hinf};
 use super::pipeline::{HinfLevels, Levels, Synthesis};
+use super::units::IoScaling;
 use super::{
     Controller, Design, H2Summary, HinfSummary, Method, Norm, PointSetLevel, RiccatiSummary, SignalBlock,
     SynthesisResult,
 };
 use crate::error::Result;
 use crate::hinf;
+use crate::linalg::Matrix;
+use crate::lti::StateSpace;
 use crate::preview::{AugmentedDims, Information, PreviewProblem};
 use crate::regulator::{
     GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, H2_CONTROL_DARE, H2_ESTIMATION_DARE, HINF_CONTROL_DARE,
@@ -41,9 +44,12 @@ pub fn synthesise(design: &Design, clock: &dyn Fn() -> f64) -> Result<SynthesisR
 }
 
 /// The regulator's plant for `problem` (full-information variant when asked).
-fn regulator_plant(problem: &PreviewProblem) -> Result<(GeneralisedPlant, AugmentedDims)> {
-    let p = problem.augmented()?;
-    Ok((p.generalised_plant()?, p.dims))
+/// The augmented plant of `problem` in the working units of its controls and
+/// measurements, with those units (a brute-force controller is brought back by them).
+fn regulator_plant(problem: &PreviewProblem) -> Result<(GeneralisedPlant, AugmentedDims, IoScaling)> {
+    let units = IoScaling::of(problem);
+    let p = units.apply(problem).augmented()?;
+    Ok((p.generalised_plant()?, p.dims, units))
 }
 
 /// The block sizes of the augmented plant of `problem` (docs/formulation.md), without forming it.
@@ -177,10 +183,10 @@ fn hinf_result(
 const CONDITION_NOTE: &str = "riccati[].condition_estimate is null: the brute force does not estimate the condition of its equations, whose order is the augmented plant's";
 
 fn brute_force(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
-    let (p, dims) = regulator_plant(problem)?;
+    let (p, dims, units) = regulator_plant(problem)?;
     match design.norm {
-        Norm::H2 => brute_force_h2(design, &p, &dims),
-        Norm::Hinf => brute_force_hinf(design, &p, &dims),
+        Norm::H2 => brute_force_h2(design, &p, &dims, &units),
+        Norm::Hinf => brute_force_hinf(design, &p, &dims, &units),
     }
 }
 
@@ -189,6 +195,7 @@ fn brute_force(design: &Design, problem: &PreviewProblem) -> Result<SynthesisRes
 fn h2_solve(
     p: &GeneralisedPlant,
     dims: &AugmentedDims,
+    units: &IoScaling,
     information: Information,
 ) -> Result<(f64, Controller, Vec<RiccatiSummary>)> {
     let order = p.a().nrows();
@@ -196,7 +203,8 @@ fn h2_solve(
         Information::Full => {
             let fi = h2_full_information(p)?;
             let riccati = vec![RiccatiSummary::from_diagnostics(H2_CONTROL_DARE, order, &fi.riccati)];
-            (fi.norm, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)), riccati)
+            let gain = units.restore_gain(&fi.gain.matrix());
+            (fi.norm, Controller::full_information(&gain, full_information_inputs(dims)), riccati)
         }
         Information::Output => {
             let of = h2_output_feedback(p)?;
@@ -204,7 +212,8 @@ fn h2_solve(
                 RiccatiSummary::from_diagnostics(H2_CONTROL_DARE, order, &of.full_information.riccati),
                 RiccatiSummary::from_diagnostics(H2_ESTIMATION_DARE, order, &of.estimation_riccati),
             ];
-            (of.norm, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)), riccati)
+            let controller = units.restore_controller(&of.controller);
+            (of.norm, Controller::output_feedback(&controller, output_feedback_inputs(dims)), riccati)
         }
     })
 }
@@ -218,13 +227,18 @@ fn hinf_output_feedback_riccati(order: usize, of: &HinfOutputFeedback) -> Vec<Ri
 }
 
 /// H2 at N and, by a second brute-force solve, at N = 0.
-fn brute_force_h2(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
-    let (norm, controller, riccati) = h2_solve(p, dims, design.information)?;
+fn brute_force_h2(
+    design: &Design,
+    p: &GeneralisedPlant,
+    dims: &AugmentedDims,
+    units: &IoScaling,
+) -> Result<SynthesisResult> {
+    let (norm, controller, riccati) = h2_solve(p, dims, units, design.information)?;
     let zero_preview = if design.preview == 0 {
         norm
     } else {
-        let (p0, dims0) = regulator_plant(&design.to_problem_with_preview(0)?)?;
-        h2_solve(&p0, &dims0, design.information)?.0
+        let (p0, dims0, units0) = regulator_plant(&design.to_problem_with_preview(0)?)?;
+        h2_solve(&p0, &dims0, &units0, design.information)?.0
     };
     Ok(SynthesisResult {
         closed_loop_norm: norm,
@@ -241,31 +255,44 @@ fn brute_force_h2(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -
 }
 
 /// H∞ at the design's γ, or at the optimum found by bisection.
-fn brute_force_hinf(design: &Design, p: &GeneralisedPlant, dims: &AugmentedDims) -> Result<SynthesisResult> {
+fn brute_force_hinf(
+    design: &Design,
+    p: &GeneralisedPlant,
+    dims: &AugmentedDims,
+    units: &IoScaling,
+) -> Result<SynthesisResult> {
     let order = p.a().nrows();
     let fi_riccati =
         |fi: &HinfFullInformation| vec![RiccatiSummary::from_diagnostics(HINF_CONTROL_DARE, order, &fi.riccati)];
+    // The controllers in the user's units, as the JSON gives them.
+    let full_information =
+        |gain: &Matrix| Controller::full_information(&units.restore_gain(gain), full_information_inputs(dims));
+    let output_feedback =
+        |k: &StateSpace| Controller::output_feedback(&units.restore_controller(k), output_feedback_inputs(dims));
     // The optimum's bracket and certified closed-loop norm (GammaOptimum) come with a search.
     let (gamma, controller, riccati, optimum) = match (design.gamma, design.information) {
         (Some(g), Information::Full) => {
             let fi = hinf_full_information(p, g)?.map_err(|why| why.into_error(g))?;
-            (g, Controller::full_information(&fi.gain.matrix(), full_information_inputs(dims)), fi_riccati(&fi), None)
+            (g, full_information(&fi.gain.matrix()), fi_riccati(&fi), None)
         }
         (Some(g), Information::Output) => {
             let of = hinf_output_feedback(p, g)?.map_err(|why| why.into_error(g))?;
             let riccati = hinf_output_feedback_riccati(order, &of);
-            (g, Controller::output_feedback(&of.controller, output_feedback_inputs(dims)), riccati, None)
+            (g, output_feedback(&of.controller), riccati, None)
         }
         (None, Information::Full) => {
             let opt = optimal_hinf_full_information(p)?;
-            let controller = Controller::full_information(&opt.design.gain.matrix(), full_information_inputs(dims));
-            (opt.gamma, controller, fi_riccati(&opt.design), Some((opt.lower, opt.closed_loop_norm)))
+            (
+                opt.gamma,
+                full_information(&opt.design.gain.matrix()),
+                fi_riccati(&opt.design),
+                Some((opt.lower, opt.closed_loop_norm)),
+            )
         }
         (None, Information::Output) => {
             let opt = optimal_hinf_output_feedback(p)?;
             let riccati = hinf_output_feedback_riccati(order, &opt.design);
-            let controller = Controller::output_feedback(&opt.design.controller, output_feedback_inputs(dims));
-            (opt.gamma, controller, riccati, Some((opt.lower, opt.closed_loop_norm)))
+            (opt.gamma, output_feedback(&opt.design.controller), riccati, Some((opt.lower, opt.closed_loop_norm)))
         }
     };
     let mut notes = vec![

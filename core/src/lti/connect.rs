@@ -4,6 +4,7 @@
 
 use super::{StateSpace, TimeDomain};
 use crate::error::{Error, Result};
+use crate::linalg::balance::{osborne, scale_columns, scale_rows, unscale_rows};
 use crate::linalg::{Lu, Matrix, block, block_diag, eye, hstack, sub, vstack, zeros};
 
 /// Sample times that differ by less than this relative amount count as equal.
@@ -214,8 +215,12 @@ pub fn lft(p: &StateSpace, k: &StateSpace, ny: usize, nu: usize) -> Result<State
     let (c1, c2) = (sub(&p.c, 0, 0, nz, n), sub(&p.c, nz, 0, ny, n));
     let (d11, d12) = (sub(&p.d, 0, 0, nz, nw), sub(&p.d, 0, nw, nz, nu));
     let (d21, d22) = (sub(&p.d, nz, 0, ny, nw), sub(&p.d, nz, nw, ny, nu));
+    // The loop equation L·[u; y] = …, solved after an exact diagonal similarity
+    // (powers of two) that balances L: with u and y in very different units (D_K ~ 1e12,
+    // D22 ~ 1e-12) the LU's pivot test would otherwise call a well-posed loop singular.
     let l = block(&[&[&eye(nu), &times(-1.0, &k.d)], &[&times(-1.0, &d22), &eye(ny)]]);
-    let lu = Lu::new(&l, "I - D22·DK").map_err(|_| {
+    let t = osborne(&l, &[], &[]);
+    let lu = Lu::new(&scale_rows(&scale_columns(&l, &t), &t), "I - D22·DK").map_err(|_| {
         Error::input(
             what,
             "I − D22·DK is singular: the direct feedthroughs of P (from u to y) and of K close an algebraic loop with no solution",
@@ -224,7 +229,8 @@ pub fn lft(p: &StateSpace, k: &StateSpace, ny: usize, nu: usize) -> Result<State
     })?;
     let m = block(&[&[&zeros(nu, n), &k.c], &[&c2, &zeros(ny, nk)]]);
     let big_n = vstack(&[&zeros(nu, nw), &d21]);
-    let (vx, vw) = (lu.solve(&m), lu.solve(&big_n));
+    let solve = |rhs: &Matrix| unscale_rows(&lu.solve(&scale_rows(rhs, &t)), &t);
+    let (vx, vw) = (solve(&m), solve(&big_n));
     let drive = block_diag(&[&b2, &k.b]);
     let d12_0 = hstack(&[&d12, &zeros(nz, ny)]);
     Ok(StateSpace {
@@ -366,6 +372,37 @@ mod tests {
             assert!(distance(&response(&cl, x), &want) < 1e-11, "at {x}");
         }
         assert!(lft(&p, &k, 1, 1).is_err() && lft(&p, &k, 4, 1).is_err());
+    }
+
+    /// The same loop with its control and its measurements in units 1e-9 of the original
+    /// (D22 ~ 1e18, D_K ~ 1e-18): well posed, and the closed loop is the original's.
+    /// Unbalanced, the loop equation's LU pivots on D22 and then finds pivots 1e-18 of
+    /// that and refuses it.
+    #[test]
+    fn lft_does_not_depend_on_the_units_of_u_and_y() {
+        let (p, k) = (system(3, 3, 3, 0.9), system(2, 2, 1, 0.35));
+        let (ny, nu) = (2, 1);
+        let (su, sy) = (1e9, [1e9, 1e9]);
+        // u = su·u′, y′ = Sy·y: P's u column times su, its y rows times Sy; K′ = su⁻¹·K·Sy⁻¹.
+        let p2 = StateSpace {
+            b: Matrix::from_fn(3, 3, |i, j| p.b[(i, j)] * if j == 2 { su } else { 1.0 }),
+            c: Matrix::from_fn(3, 3, |i, j| p.c[(i, j)] * if i >= 1 { sy[i - 1] } else { 1.0 }),
+            d: Matrix::from_fn(3, 3, |i, j| {
+                p.d[(i, j)] * if i >= 1 { sy[i - 1] } else { 1.0 } * if j == 2 { su } else { 1.0 }
+            }),
+            ..p.clone()
+        };
+        let k2 = StateSpace {
+            b: Matrix::from_fn(2, 2, |i, j| k.b[(i, j)] / sy[j]),
+            c: Matrix::from_fn(1, 2, |i, j| k.c[(i, j)] / su),
+            d: Matrix::from_fn(1, 2, |i, j| k.d[(i, j)] / (su * sy[j])),
+            ..k.clone()
+        };
+        let (cl, cl2) = (lft(&p, &k, ny, nu).unwrap(), lft(&p2, &k2, ny, nu).unwrap());
+        for x in points() {
+            let want = response(&cl, x);
+            assert!(distance(&response(&cl2, x), &want) < 1e-11, "at {x}");
+        }
     }
 
     #[test]

@@ -29,9 +29,9 @@ pub mod walk;
 
 pub use series::Series;
 
-use crate::design::{Design, Levels, Norm, Synthesis};
+use crate::design::{Design, H2Plant, Levels, Norm, Synthesis};
 use crate::error::{Error, Result};
-use crate::h2::{PlantSolution, PreviewAnalysis};
+use crate::h2::PreviewAnalysis;
 use crate::linalg::c64;
 use crate::lti::log_frequency_grid;
 use crate::preview::Information;
@@ -166,7 +166,7 @@ struct PlantCache {
     key: String,
     /// H2 designs: the plant-sized solutions of the design's information structure;
     /// H∞ designs: those of the H2 full-information problem (for γ%,imp), if it has one.
-    h2: Option<Rc<PlantSolution>>,
+    h2: Option<Rc<H2Plant>>,
     /// The gauge's N for 99 % (searched once per plant).
     preview_for99: Option<Option<usize>>,
     /// γ%,imp for N = 0, 1, … as far as asked so far (each length's is a prefix).
@@ -246,8 +246,8 @@ impl Session {
         if self.plant.as_ref().is_none_or(|p| p.key != key) {
             let problem = design.to_problem_with_preview(0)?;
             let h2 = match design.norm {
-                Norm::H2 => Some(Rc::new(PlantSolution::solve(&problem, design.information)?)),
-                Norm::Hinf => PlantSolution::solve(&problem, Information::Full).ok().map(Rc::new),
+                Norm::H2 => Some(Rc::new(H2Plant::solve(&problem, design.information)?)),
+                Norm::Hinf => H2Plant::solve(&problem, Information::Full).ok().map(Rc::new),
             };
             self.plant = Some(PlantCache { key, h2, preview_for99: None, curve: Vec::new(), syntheses: Vec::new() });
         }
@@ -280,7 +280,7 @@ impl Session {
     fn analysis(&self, design: &Design, main: &Synthesis) -> Option<PreviewAnalysis> {
         match design.norm {
             Norm::H2 => main.analysis.clone(),
-            Norm::Hinf => self.plant.as_ref().and_then(|p| p.h2.as_ref()).map(|p| p.analysis.clone()),
+            Norm::Hinf => self.plant.as_ref().and_then(|p| p.h2.as_ref()).map(|p| p.solution.analysis.clone()),
         }
     }
 
