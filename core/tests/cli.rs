@@ -319,10 +319,11 @@ fn efficient_hinf_at_a_given_gamma() {
     }
 }
 
-/// An efficient synthesis reports each plant-sized Riccati equation it solved: the H2
+/// A synthesis reports each Riccati equation it solved: the efficient H2
 /// full-information design its control DARE, the H∞ output-feedback design the reduced
-/// DARE and the estimation DARE at the returned γ; each solution satisfies its equation
-/// and stabilises. The brute force reports none.
+/// DARE and the estimation DARE at the returned γ, the brute force its equations of the
+/// augmented order; each solution satisfies its equation and stabilises, and the
+/// control equations have a condition estimate.
 #[test]
 fn designs_report_their_riccati_equations() {
     let efficient = set(siso(), &["method"], json!("efficient"));
@@ -348,13 +349,11 @@ fn designs_report_their_riccati_equations() {
         }
     }
     assert!(h2["riccati"][0]["condition_estimate"].as_f64().is_some(), "{h2}");
-    // The brute force's equations are of the augmented order ng + N·lr = 1 + 3, and it
-    // says why they carry no condition estimate.
+    // The brute force's equations are of the augmented order ng + N·lr = 1 + 3, and its
+    // control DAREs have a condition estimate (the estimation DARE of this design without
+    // measurement noise has X = 0, where no relative condition is defined).
     for v in [&brute_h2, &brute_hinf] {
-        assert!(v["riccati"].as_array().unwrap().iter().all(|r| r["order"] == 4 && r["condition_estimate"].is_null()));
-        assert!(
-            v["notes"].as_array().unwrap().iter().any(|n| n.as_str().unwrap().contains("condition_estimate")),
-            "{v}"
-        );
+        assert!(v["riccati"].as_array().unwrap().iter().all(|r| r["order"] == 4), "{v}");
+        assert!(v["riccati"][0]["condition_estimate"].as_f64().is_some_and(|k| k > 0.0), "{v}");
     }
 }

@@ -66,8 +66,9 @@ const FLOPS: f64 = 1e9;
 /// Levels γ an optimal H∞ search tries (typical 10–40, §7.3 retries included).
 const OPTIMAL_TRIALS: f64 = 40.0;
 /// Brute force: n×n matrices alive at the peak of a Riccati solve (the doubling
-/// iterates, the pencil of order 2n + inputs, the checks).
-const BRUTE_MATRICES: f64 = 40.0;
+/// iterates, the pencil of order 2n + inputs, the checks) and the reports kept of the
+/// equations already solved (each its data and solution, about eight n×n matrices).
+const BRUTE_MATRICES: f64 = 56.0;
 /// Brute force: floating-point operations per n³ of one Riccati solve with its checks.
 const BRUTE_FLOPS: f64 = 200.0;
 /// Efficient: f64 values stored per preview step per entry of a plant-sized block.

@@ -56,9 +56,15 @@ pub fn check_hinf(
 ) -> Result<HinfCheck> {
     let order = problem.augmented_order();
     if order > CHECK_MAX_ORDER {
+        let bracket = levels.optimum.map_or(String::new(), |o| {
+            format!(
+                ", so the optimum lies in [{}, {}] only as far as they are right, and certainly in [{}, {}]",
+                o.lower, levels.gamma, levels.gamma_low, levels.gamma
+            )
+        });
         return Ok(HinfCheck {
             notes: vec![format!(
-                "hinf.checked_norm and hinf.lower_confirmed are null: the augmented order {order} is above {CHECK_MAX_ORDER}, where the independent checks (the closed loop's H∞ norm, the brute force at the bracket's lower end) would cost O(n³); the existence conditions of thesis Lemma 6.9 decided alone"
+                "hinf.checked_norm and hinf.lower_confirmed are null: the augmented order {order} is above {CHECK_MAX_ORDER}, where the independent checks (the closed loop's H∞ norm, the brute force at the bracket's lower end) would cost O(n³); the existence conditions of thesis Lemma 6.9 decided alone{bracket}"
             )],
             ..HinfCheck::default()
         });
@@ -286,6 +292,11 @@ mod tests {
                 .unwrap();
         assert_eq!((check.closed_loop_norm, check.lower_confirmed), (None, None));
         assert!(check.notes[0].contains(&format!("order {} is above {CHECK_MAX_ORDER}", CHECK_MAX_ORDER + 1)));
+        let levels = s.hinf.as_ref().unwrap();
+        let (lower, gamma, low) = (levels.optimum.unwrap().lower, levels.gamma, levels.gamma_low);
+        let bracket =
+            format!("lies in [{lower}, {gamma}] only as far as they are right, and certainly in [{low}, {gamma}]");
+        assert!(check.notes[0].contains(&bracket), "{}", check.notes[0]);
         // At the limit itself the checks run.
         let (_, problem, s) = siso("full", CHECK_MAX_ORDER - 1);
         let gain = s.full_information_gain.as_ref().unwrap();

@@ -3,7 +3,7 @@
 use super::Rows;
 use crate::linalg::{Matrix, to_rows};
 use crate::lti::StateSpace;
-use crate::riccati::{DareMethod, Diagnostics, SolutionReport};
+use crate::riccati::{DareMethod, SolutionReport};
 use serde::{Deserialize, Serialize};
 
 /// What `preview synth` prints.
@@ -129,14 +129,12 @@ pub struct RiccatiSummary {
     pub condition_estimate: Option<f64>,
 }
 
-impl RiccatiSummary {
-    /// The summary of a solution from its diagnostics alone, without a condition
-    /// estimate (the brute force keeps no more than these for its equations of order up
-    /// to the augmented plant's).
-    pub(super) fn from_diagnostics(equation: &str, order: usize, d: &Diagnostics) -> Self {
+impl From<&SolutionReport> for RiccatiSummary {
+    fn from(r: &SolutionReport) -> Self {
+        let d = &r.diagnostics;
         RiccatiSummary {
-            equation: equation.to_string(),
-            order,
+            equation: r.equation.clone(),
+            order: r.order,
             method: match d.method {
                 DareMethod::Doubling => "doubling",
                 DareMethod::Schur => "schur",
@@ -144,16 +142,7 @@ impl RiccatiSummary {
             .to_string(),
             relative_residual: d.relative_residual,
             closed_loop_spectral_radius: d.spectral_radius,
-            condition_estimate: None,
-        }
-    }
-}
-
-impl From<&SolutionReport> for RiccatiSummary {
-    fn from(r: &SolutionReport) -> Self {
-        RiccatiSummary {
             condition_estimate: r.condition_estimate(),
-            ..RiccatiSummary::from_diagnostics(&r.equation, r.order, &r.diagnostics)
         }
     }
 }

@@ -22,9 +22,9 @@ use crate::linalg::Matrix;
 use crate::lti::StateSpace;
 use crate::preview::{AugmentedDims, Information, PreviewProblem};
 use crate::regulator::{
-    GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, H2_CONTROL_DARE, H2_ESTIMATION_DARE, HINF_CONTROL_DARE,
-    HINF_FILTERING_DARE, HinfFullInformation, HinfOutputFeedback, h2_full_information, h2_output_feedback,
-    hinf_full_information, hinf_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
+    GAMMA_RELATIVE_TOLERANCE, GeneralisedPlant, HinfFullInformation, HinfOutputFeedback, h2_full_information,
+    h2_output_feedback, hinf_full_information, hinf_output_feedback, optimal_hinf_full_information,
+    optimal_hinf_output_feedback,
 };
 
 /// Synthesises the controller a design asks for. `clock` returns the time in seconds
@@ -179,9 +179,6 @@ fn hinf_result(
     }
 }
 
-/// Why the brute force's `riccati` entries have no condition estimate.
-const CONDITION_NOTE: &str = "riccati[].condition_estimate is null: the brute force does not estimate the condition of its equations, whose order is the augmented plant's";
-
 fn brute_force(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
     let (p, dims, units) = regulator_plant(problem)?;
     match design.norm {
@@ -198,20 +195,17 @@ fn h2_solve(
     units: &IoScaling,
     information: Information,
 ) -> Result<(f64, Controller, Vec<RiccatiSummary>)> {
-    let order = p.a().nrows();
     Ok(match information {
         Information::Full => {
             let fi = h2_full_information(p)?;
-            let riccati = vec![RiccatiSummary::from_diagnostics(H2_CONTROL_DARE, order, &fi.riccati)];
+            let riccati = vec![RiccatiSummary::from(&fi.riccati)];
             let gain = units.restore_gain(&fi.gain.matrix());
             (fi.norm, Controller::full_information(&gain, full_information_inputs(dims)), riccati)
         }
         Information::Output => {
             let of = h2_output_feedback(p)?;
-            let riccati = vec![
-                RiccatiSummary::from_diagnostics(H2_CONTROL_DARE, order, &of.full_information.riccati),
-                RiccatiSummary::from_diagnostics(H2_ESTIMATION_DARE, order, &of.estimation_riccati),
-            ];
+            let riccati =
+                vec![RiccatiSummary::from(&of.full_information.riccati), RiccatiSummary::from(&of.estimation_riccati)];
             let controller = units.restore_controller(&of.controller);
             (of.norm, Controller::output_feedback(&controller, output_feedback_inputs(dims)), riccati)
         }
@@ -219,11 +213,8 @@ fn h2_solve(
 }
 
 /// The summaries of an H∞ output-feedback design's two equations.
-fn hinf_output_feedback_riccati(order: usize, of: &HinfOutputFeedback) -> Vec<RiccatiSummary> {
-    vec![
-        RiccatiSummary::from_diagnostics(HINF_CONTROL_DARE, order, &of.full_information.riccati),
-        RiccatiSummary::from_diagnostics(HINF_FILTERING_DARE, order, &of.filter_riccati),
-    ]
+fn hinf_output_feedback_riccati(of: &HinfOutputFeedback) -> Vec<RiccatiSummary> {
+    vec![RiccatiSummary::from(&of.full_information.riccati), RiccatiSummary::from(&of.filter_riccati)]
 }
 
 /// H2 at N and, by a second brute-force solve, at N = 0.
@@ -248,7 +239,6 @@ fn brute_force_h2(
         riccati,
         seconds: 0.0,
         notes: vec![
-            CONDITION_NOTE.to_string(),
             "h2.infinite_preview and h2.gamma_imp_percent are null: they come from the low-order analysis of thesis §4.5 (eqs. 4.48, 4.49), which \"method\": \"brute-force\" does not run".to_string(),
         ],
     })
@@ -261,9 +251,7 @@ fn brute_force_hinf(
     dims: &AugmentedDims,
     units: &IoScaling,
 ) -> Result<SynthesisResult> {
-    let order = p.a().nrows();
-    let fi_riccati =
-        |fi: &HinfFullInformation| vec![RiccatiSummary::from_diagnostics(HINF_CONTROL_DARE, order, &fi.riccati)];
+    let fi_riccati = |fi: &HinfFullInformation| vec![RiccatiSummary::from(&fi.riccati)];
     // The controllers in the user's units, as the JSON gives them.
     let full_information =
         |gain: &Matrix| Controller::full_information(&units.restore_gain(gain), full_information_inputs(dims));
@@ -277,7 +265,7 @@ fn brute_force_hinf(
         }
         (Some(g), Information::Output) => {
             let of = hinf_output_feedback(p, g)?.map_err(|why| why.into_error(g))?;
-            let riccati = hinf_output_feedback_riccati(order, &of);
+            let riccati = hinf_output_feedback_riccati(&of);
             (g, output_feedback(&of.controller), riccati, None)
         }
         (None, Information::Full) => {
@@ -291,12 +279,11 @@ fn brute_force_hinf(
         }
         (None, Information::Output) => {
             let opt = optimal_hinf_output_feedback(p)?;
-            let riccati = hinf_output_feedback_riccati(order, &opt.design);
+            let riccati = hinf_output_feedback_riccati(&opt.design);
             (opt.gamma, output_feedback(&opt.design.controller), riccati, Some((opt.lower, opt.closed_loop_norm)))
         }
     };
     let mut notes = vec![
-        CONDITION_NOTE.to_string(),
         "hinf.gamma_low is null: γ_low of thesis Lemma 7.5 comes from the efficient analysis, which \"method\": \"brute-force\" does not run".to_string(),
     ];
     if design.gamma.is_none() {

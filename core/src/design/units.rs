@@ -126,13 +126,14 @@ mod tests {
     use crate::design::Design;
     use serde_json::json;
 
-    /// A design whose second control is weighted 2^20 times more than the first (column
-    /// norms √10 and 2^20) and whose one measurement is of order 1e-6.
+    /// A design whose second control acts and is weighted 2^20 times more than the first
+    /// (column norms [B2; D12] √10 and √10·2^20) and whose one measurement is of order
+    /// 1e-6.
     fn design() -> Design {
         Design::from_value(&json!({
             "Ts": 0.1, "preview": 2, "norm": "h2", "information": "output",
             "plant": {"A": [[0.5, 0.1], [0.0, 0.8]],
-                      "B": [[1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 0.0]],
+                      "B": [[1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 3145728.0]],
                       "C": [[1.0, 0.0], [0.0, 1.0], [1.0, 1.0], [0.0, 1e-6]],
                       "D": [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 3.0, 0.0], [0.0, 0.0, 0.0, 1048576.0],
                             [0.0, 1e-6, 0.0, 0.0]],
@@ -145,11 +146,11 @@ mod tests {
     fn control_columns_come_out_comparable() {
         let problem = design().to_problem().unwrap();
         let s = IoScaling::of(&problem);
-        // The controls' norms have geometric mean 2^10.83; the measurement (norm 1.4e-6)
+        // The controls' norms have geometric mean 2^11.66; the measurement (norm 1.4e-6)
         // is brought within √2 of its geometric mean with r(k)'s (Wr = 1), 2^-9.7.
-        assert_eq!(s, IoScaling { u: vec![2f64.powi(9), 2f64.powi(-9)], y: vec![2f64.powi(10)] });
+        assert_eq!(s, IoScaling { u: vec![2f64.powi(10), 2f64.powi(-10)], y: vec![2f64.powi(10)] });
         let scaled = s.apply(&problem);
-        let mean = (10f64.sqrt().log2() + 20.0) / 2.0;
+        let mean = 10f64.sqrt().log2() + 10.0;
         for j in 2..4 {
             let norm = column_norm(&scaled.g.b, j).hypot(column_norm(&scaled.g.d, j));
             assert!((norm.log2() - mean).abs() <= 0.5, "control {j}: {norm}");

@@ -8,12 +8,12 @@ use crate::error::{Error, Result};
 use crate::linalg::balance::{congruence_down, congruence_up, unscale_rows};
 use crate::linalg::{Lu, Matrix, transpose};
 use crate::lti::StateSpace;
-use crate::riccati::{Dare, Diagnostics};
+use crate::riccati::{Dare, SolutionReport};
 
 /// The name of the control DARE (4.4) in errors and reports.
-pub const H2_CONTROL_DARE: &str = "H2 control DARE (4.4)";
+const H2_CONTROL_DARE: &str = "H2 control DARE (4.4)";
 /// The name of the estimation DARE (4.32) in errors and reports.
-pub const H2_ESTIMATION_DARE: &str = "H2 estimation DARE (4.32)";
+const H2_ESTIMATION_DARE: &str = "H2 estimation DARE (4.32)";
 
 /// The H2-optimal full-information controller of thesis §4.2.1.
 #[derive(Debug, Clone)]
@@ -26,8 +26,8 @@ pub struct H2FullInformation {
     pub r_bar: Matrix,
     /// The optimal ‖Fl(P_FI, K_FI)‖₂ (§4.2.1, after eq. (4.7)).
     pub norm: f64,
-    /// Residual and closed-loop spectral radius of the DARE solution.
-    pub riccati: Diagnostics,
+    /// The control DARE's diagnostics and condition estimate (on the balanced plant).
+    pub riccati: SolutionReport,
 }
 
 /// The H2-optimal full-information controller (thesis §4.2.1) for the FI variant of
@@ -59,7 +59,9 @@ fn full_information_unchecked(p: &GeneralisedPlant) -> Result<H2FullInformation>
     let q = c1.transpose() * &c1;
     let r = d12.transpose() * &d12;
     let l = d12.transpose() * &c1;
-    let sol = Dare { a: &a, b: &b2, q: &q, r: &r, l: &l }.solve(H2_CONTROL_DARE)?;
+    let dare = Dare { a: &a, b: &b2, q: &q, r: &r, l: &l };
+    let sol = dare.solve(H2_CONTROL_DARE)?;
+    let riccati = dare.report(H2_CONTROL_DARE, &sol);
     let fx = -&sol.gain;
     let r_bar_lu = Lu::new(&sol.r_bar, "R̄ = D12'D12 + B2'XB2 (4.1)")?;
     let fw = -r_bar_lu.solve(&(b2.transpose() * &sol.x * &b1 + d12.transpose() * &d11));
@@ -71,7 +73,7 @@ fn full_information_unchecked(p: &GeneralisedPlant) -> Result<H2FullInformation>
         x: sol.x,
         r_bar: sol.r_bar,
         norm: non_negative_sqrt(norm_sq, "H2 full-information norm")?,
-        riccati: sol.diagnostics,
+        riccati,
     })
 }
 
@@ -91,8 +93,8 @@ pub struct H2OutputFeedback {
     pub l0: Matrix,
     /// The optimal ‖Fl(P, K)‖₂ (§4.3.1, after eq. (4.37)).
     pub norm: f64,
-    /// Residual and spectral radius of the estimation DARE solution.
-    pub estimation_riccati: Diagnostics,
+    /// The estimation DARE's diagnostics and condition estimate (on the balanced plant).
+    pub estimation_riccati: SolutionReport,
 }
 
 /// The H2-optimal output-feedback controller (thesis §4.3.1, Zhou et al. 1996). Checks
@@ -135,7 +137,9 @@ fn output_feedback_unchecked(p: &GeneralisedPlant) -> Result<H2OutputFeedback> {
     let q = &b1 * b1.transpose();
     let r = &d21 * d21.transpose();
     let l = &d21 * b1.transpose();
-    let est = Dare { a: &at, b: &c2t, q: &q, r: &r, l: &l }.solve(H2_ESTIMATION_DARE)?;
+    let dare = Dare { a: &at, b: &c2t, q: &q, r: &r, l: &l };
+    let est = dare.solve(H2_ESTIMATION_DARE)?;
+    let estimation_riccati = dare.report(H2_ESTIMATION_DARE, &est);
     let y = est.x;
     let l2 = -transpose(&est.gain);
     let (f2, f0) = (&fi.gain.fx, &fi.gain.fw);
@@ -150,7 +154,7 @@ fn output_feedback_unchecked(p: &GeneralisedPlant) -> Result<H2OutputFeedback> {
     let e2 = &l0 * &c2 - f2;
     let extra = trace(&(&fi.r_bar * (&e0 * e0.transpose() + &e2 * &y * e2.transpose())));
     let norm = non_negative_sqrt(fi.norm * fi.norm + extra, "H2 output-feedback norm")?;
-    Ok(H2OutputFeedback { controller, full_information: fi, y, l2, l0, norm, estimation_riccati: est.diagnostics })
+    Ok(H2OutputFeedback { controller, full_information: fi, y, l2, l0, norm, estimation_riccati })
 }
 
 /// The trace of a square matrix.

@@ -18,13 +18,13 @@ use crate::linalg::{
     transpose, vstack, zeros,
 };
 use crate::lti::StateSpace;
-use crate::riccati::{Dare, DareSolution, Diagnostics};
+use crate::riccati::{Dare, DareSolution, SolutionReport};
 use faer::Scale;
 
 /// The name of the control DARE (6.1) in errors and reports.
-pub const HINF_CONTROL_DARE: &str = "H∞ control DARE (6.1)";
+const HINF_CONTROL_DARE: &str = "H∞ control DARE (6.1)";
 /// The name of the filtering DARE (6.74) in errors and reports.
-pub const HINF_FILTERING_DARE: &str = "H∞ filtering DARE (6.74)";
+const HINF_FILTERING_DARE: &str = "H∞ filtering DARE (6.74)";
 
 /// Relative tolerance of the non-negativity tests X ≥ 0 (6.2) and Y ≥ 0: the smallest
 /// eigenvalue may be as low as −this × the largest entry (rounding of a singular X).
@@ -104,7 +104,8 @@ pub struct HinfFullInformation {
     pub l_bar: Matrix,
     /// ∇ = R̄1 − R̄2'R̄3⁻¹R̄2 < 0, eq. (6.4).
     pub nabla: Matrix,
-    pub riccati: Diagnostics,
+    /// The control DARE's diagnostics and condition estimate (on the balanced plant).
+    pub riccati: SolutionReport,
 }
 
 /// The H∞ full-information controller at level `gamma` for the FI variant of `p`
@@ -147,7 +148,8 @@ pub(super) fn full_information_at(
     let q = c1.transpose() * &c1;
     let l = d1.transpose() * &c1;
     let r = d1.transpose() * &d1 - gamma_block(nw, nu, gamma);
-    let sol = match (Dare { a: &a, b: &b, q: &q, r: &r, l: &l }).solve(HINF_CONTROL_DARE) {
+    let dare = Dare { a: &a, b: &b, q: &q, r: &r, l: &l };
+    let sol = match dare.solve(HINF_CONTROL_DARE) {
         Ok(sol) => sol,
         Err(e) => return Ok(Err(Infeasibility::ControlRiccati(riccati_failure(e)))),
     };
@@ -165,16 +167,9 @@ pub(super) fn full_information_at(
     let r3 = Lu::new(&sub(&sol.r_bar, nw, nw, nu, nu), "R̄3 in (6.5)")?;
     let fx = -r3.solve(&sub(&sol.l_bar, nw, 0, nu, n));
     let fw = -r3.solve(&sub(&sol.r_bar, nw, 0, nu, nw));
-    let DareSolution { x, r_bar, l_bar, diagnostics, .. } = sol;
-    Ok(Ok(HinfFullInformation {
-        gamma,
-        gain: FullInformationGain { fx, fw },
-        x,
-        r_bar,
-        l_bar,
-        nabla,
-        riccati: diagnostics,
-    }))
+    let riccati = dare.report(HINF_CONTROL_DARE, &sol);
+    let DareSolution { x, r_bar, l_bar, .. } = sol;
+    Ok(Ok(HinfFullInformation { gamma, gain: FullInformationGain { fx, fw }, x, r_bar, l_bar, nabla, riccati }))
 }
 
 /// An H∞ output-feedback central controller at level γ (thesis §6.3.1).
@@ -189,7 +184,8 @@ pub struct HinfOutputFeedback {
     pub y: Matrix,
     /// ρ(XY), below γ².
     pub spectral_radius_xy: f64,
-    pub filter_riccati: Diagnostics,
+    /// The filtering DARE's diagnostics and condition estimate (on the balanced plant).
+    pub filter_riccati: SolutionReport,
 }
 
 /// The H∞ output-feedback central controller at level `gamma` (thesis §6.3.1, Green &
@@ -262,14 +258,15 @@ pub(super) fn output_feedback_at(
 }
 
 /// The stabilising, feasible, non-negative Y of (6.74), or why there is none.
-fn filter_riccati(p: &GeneralisedPlant, gamma: f64) -> Result<Result<(Matrix, Diagnostics), Infeasibility>> {
+fn filter_riccati(p: &GeneralisedPlant, gamma: f64) -> Result<Result<(Matrix, SolutionReport), Infeasibility>> {
     let (at, b1) = (transpose(&p.a()), p.b1());
     let ct = transpose(&vstack(&[&p.c1(), &p.c2()]));
     let d = vstack(&[&p.d11(), &p.d21()]);
     let q = &b1 * b1.transpose();
     let s = &d * d.transpose() - gamma_block(p.nz(), p.ny(), gamma);
     let m_t = &d * b1.transpose();
-    let sol = match (Dare { a: &at, b: &ct, q: &q, r: &s, l: &m_t }).solve(HINF_FILTERING_DARE) {
+    let dare = Dare { a: &at, b: &ct, q: &q, r: &s, l: &m_t };
+    let sol = match dare.solve(HINF_FILTERING_DARE) {
         Ok(sol) => sol,
         Err(e) => return Ok(Err(Infeasibility::FilterRiccati(riccati_failure(e)))),
     };
@@ -284,7 +281,8 @@ fn filter_riccati(p: &GeneralisedPlant, gamma: f64) -> Result<Result<(Matrix, Di
     if max_eigenvalue >= 0.0 {
         return Ok(Err(Infeasibility::FilterNotFeasible { max_eigenvalue }));
     }
-    Ok(Ok((sol.x, sol.diagnostics)))
+    let report = dare.report(HINF_FILTERING_DARE, &sol);
+    Ok(Ok((sol.x, report)))
 }
 
 /// The central controller (6.75) for D22 = 0 (see [`hinf_output_feedback`]).

@@ -40,13 +40,11 @@ pub use gamma::{
     CERTIFICATE_TOLERANCE, GAMMA_RELATIVE_TOLERANCE, GammaOptimum, gamma_lower_bound_full_information,
     gamma_lower_bound_output_feedback, optimal_hinf_full_information, optimal_hinf_output_feedback,
 };
-pub use h2::{
-    H2_CONTROL_DARE, H2_ESTIMATION_DARE, H2FullInformation, H2OutputFeedback, h2_full_information, h2_output_feedback,
-};
+pub use h2::{H2FullInformation, H2OutputFeedback, h2_full_information, h2_output_feedback};
 pub(crate) use hinf::validate_gamma;
 pub use hinf::{
-    HINF_CONTROL_DARE, HINF_FILTERING_DARE, HinfFullInformation, HinfOutputFeedback, Infeasibility,
-    NONNEGATIVITY_TOLERANCE, hinf_full_information, hinf_output_feedback,
+    HinfFullInformation, HinfOutputFeedback, Infeasibility, NONNEGATIVITY_TOLERANCE, hinf_full_information,
+    hinf_output_feedback,
 };
 
 use crate::error::{Error, Result};
