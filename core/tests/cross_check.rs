@@ -12,9 +12,9 @@
 //! - H∞ optimum, full information and output feedback, by the efficient search: the brute
 //!   force accepts (1 + 3·10⁻⁴)γ and its controller's closed loop (formed here) has an H∞
 //!   norm below that level; the brute force refuses (1 − 3·10⁻⁴)γ. Small problems also
-//!   run the brute force's own search, which must land within the tolerance. Up to
-//!   augmented order 40 the efficient controller (K̄ behind its shift register, written
-//!   out here) is closed the same way: its norm is within γ and equals the result's
+//!   run the brute force's own search, which must land within the tolerance. The
+//!   efficient controller (K̄ behind its shift register, written out here) is closed the
+//!   same way: its norm is within γ and, up to augmented order 40, equals the result's
 //!   `hinf.checked_norm`.
 //! - The same design in other state coordinates of G (in turn: a random diagonal scaling
 //!   over 10⁻⁴ … 10⁴, x = s·x′ with s = 10⁻⁴ and 10⁴, a random orthogonal transform): the
@@ -353,12 +353,11 @@ fn check_hinf(v: &Value, information: &str, tag: &str, small: bool, worst: &mut 
 }
 
 /// The efficient H∞ controller closed around the augmented plant by [`closed_loop`] (K̄
-/// behind its register for output feedback) has a norm within γ, and `preview synth`'s
-/// own check (`hinf.checked_norm`, another code path) agrees. Run where that check runs
-/// (augmented order up to 40).
+/// behind its register for output feedback) has a norm within γ, and where `preview
+/// synth` checks it itself (augmented order up to 40) its `hinf.checked_norm`, another
+/// code path, agrees.
 fn check_efficient_controller(design: &Design, result: &SynthesisResult, tag: &str) {
     let hinf = result.hinf.as_ref().unwrap();
-    let Some(checked) = hinf.checked_norm else { return };
     let law = realisation(&result.controller);
     let law = match design.information {
         Information::Full => law,
@@ -371,7 +370,12 @@ fn check_efficient_controller(design: &Design, result: &SynthesisResult, tag: &s
         "{tag}: efficient H∞ {info:?}: closed loop {norm} above γ = {}",
         hinf.gamma
     );
-    assert!(relative(norm, checked) < 1e-6, "{tag}: efficient H∞ {info:?}: closed loop {norm}, checked_norm {checked}");
+    if let Some(checked) = hinf.checked_norm {
+        assert!(
+            relative(norm, checked) < 1e-6,
+            "{tag}: efficient H∞ {info:?}: closed loop {norm}, checked_norm {checked}"
+        );
+    }
 }
 
 /// One random design and the state coordinates it is also solved in.
