@@ -323,7 +323,11 @@ pub(crate) struct FrequencyEvaluator {
 
 impl FrequencyEvaluator {
     pub(crate) fn new(sys: &StateSpace) -> Self {
-        let (sys, _) = sys.balanced();
+        Self::of_balanced(sys.balanced().0)
+    }
+
+    /// [`FrequencyEvaluator::new`] of a realisation that is balanced already.
+    pub(crate) fn of_balanced(sys: StateSpace) -> Self {
         let q = hessenberg_basis(&sys.a);
         let h = q.transpose() * &sys.a * &q;
         let h = Mat::from_fn(h.nrows(), h.ncols(), |i, j| if i > j + 1 { 0.0 } else { h[(i, j)] });

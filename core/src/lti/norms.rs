@@ -140,7 +140,7 @@ impl StateSpace {
             TimeDomain::Continuous => (vec![0.0], hamiltonian_pencil),
             TimeDomain::Discrete { ts } => (vec![0.0, std::f64::consts::PI / ts], symplectic_pencil),
         };
-        let evaluator = FrequencyEvaluator::new(self);
+        let evaluator = FrequencyEvaluator::of_balanced(self.clone());
         let sigma = |w| evaluator.max_singular_value(w);
         let mut start = self.seed_lower_bound(&ends, sigma)?;
         if self.domain == TimeDomain::Continuous && d_norm > start.0 {
