@@ -538,8 +538,11 @@ const currentPreset = () => presets.find((p) => p.id === presetId && p.preset)?.
 const currentSimulation = () => currentPreset()?.simulation ?? lastSimulation
   ?? presets.find((p) => p.preset?.simulation)?.preset.simulation;
 
-/** What Play shows: the preset's recorded run (the bicycle), else the closed loop. */
-const currentPlayback = () => currentPreset()?.recording ?? currentSimulation();
+/** What Play shows: the preset's recorded run (the bicycle), else the closed loop's simulation. */
+const currentPlayback = () => {
+  const recording = currentPreset()?.recording;
+  return recording ? { recording } : { simulation: currentSimulation() };
+};
 
 async function fetchJson(path) {
   const response = await fetch(path);

@@ -82,12 +82,13 @@ export class Simulation {
   }
 
   /**
-   * A new good design and the preset's `simulation` ({reference, duration_s}, or a rig
-   * preset's {rig, seed, duration_s}) or recorded run ({kind, duration_s, …}): the next
-   * play simulates or plays it; a running simulation restarts with it.
+   * A new good design and what Play shows: `{simulation}`, the preset's simulation
+   * ({kind: 'reference' | 'rig' | 'walk', duration_s, …}), which the worker runs, or
+   * `{recording}`, a recorded run ({kind: 'bicycle', duration_s, …}), which the page
+   * plays back. The next play simulates or plays it; a running simulation restarts.
    */
-  designChanged(design, simulation) {
-    const playback = this.playbackOf(simulation);
+  designChanged(design, { simulation, recording }) {
+    const playback = recording ? this.playbackOf(recording) : undefined;
     if (playback === null) return;
     this.source = playback?.source ?? this.worker;
     this.drawTrace = playback?.draw ?? this.draw;
@@ -102,19 +103,19 @@ export class Simulation {
     this.design = design;
     this.ts = design.Ts;
     this.showRate();
-    this.reference = simulation;
-    this.lengthNode.textContent = typeof simulation?.duration_s === 'number' ? String(simulation.duration_s) : '–';
-    this.playButton.disabled = !simulation;
+    const shown = recording ?? simulation;
+    this.reference = shown;
+    this.lengthNode.textContent = typeof shown?.duration_s === 'number' ? String(shown.duration_s) : '–';
+    this.playButton.disabled = !shown;
     if (this.playing || this.trace.length > 0) this.restart();
   }
 
-  /** The playback of a recording (undefined for a simulation spec; null, said, if it fails). */
-  playbackOf(simulation) {
-    if (simulation?.kind === undefined) return undefined;
-    const make = this.recordings[simulation.kind];
+  /** The playback of a recording (null, said, if it fails). */
+  playbackOf(recording) {
+    const make = this.recordings[recording.kind];
     try {
-      if (!make) throw new Error(`the preset's recording is of kind ${JSON.stringify(simulation.kind)}, which the page cannot play`);
-      return make(simulation);
+      if (!make) throw new Error(`the preset's recording is of kind ${JSON.stringify(recording.kind)}, which the page cannot play`);
+      return make(recording);
     } catch (e) {
       this.playButton.disabled = true;
       this.onError(e);

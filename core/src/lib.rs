@@ -28,6 +28,7 @@
 //! | [`view`] | what the page shows, computed from a design's synthesis: step and frequency responses, poles and zeros, γ%,imp curve, the closed-loop simulator; incremental over edits |
 //! | [`walking`] | ZMP preview control of a walking robot: the cart-table model, the servo design, a footstep walk |
 //! | [`bicycle`] | the bicycle of §9.9 / App. C: Whipple matrices, relaxed tyres, the nonlinear multibody Whipple bicycle (rigid or relaxed-tyre contact), the scenarios of Figs. 9.9–9.11 |
+//! | [`presets`] | the page's presets: the typed preset file and the presets computed from the rig and the bicycle |
 //!
 //! Each module keeps its files private behind curated re-exports, so an item has one
 //! public path (`lti::TransferFunction`, not `lti::tf::TransferFunction`). The submodules
@@ -45,6 +46,7 @@ pub mod h2;
 pub mod hinf;
 pub mod linalg;
 pub mod lti;
+pub mod presets;
 pub mod preview;
 pub mod random;
 pub mod regulator;

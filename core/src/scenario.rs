@@ -25,7 +25,7 @@ pub fn run(name: &str) -> Result<Value> {
         "rig-force" => rig::RigRuns::force()?.to_json(),
         "rig-preprocessor" => rig::RigRuns::preprocessor()?.to_json(),
         "bicycle-chicane" | "bicycle-curvature" | "bicycle-tight-chicane" => {
-            let run = scenarios::run_named(name)?;
+            let (run, _) = scenarios::run_named(name)?;
             serde_json::to_value(&run.metrics).map_err(|e| Error::numerical("scenario metrics", e.to_string()))
         }
         "zmp-walking" => walking::ZmpWalking::kajita().to_json(),

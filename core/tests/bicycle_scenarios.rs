@@ -1,13 +1,13 @@
 //! The closed-loop manoeuvres of Figs. 9.9–9.11: the gain-scheduled FI preview tracker
-//! on the simulation bicycle, started at v_max with zero roll; and the page preset.
+//! on the simulation bicycle, started at v_max with zero roll; and the page preset's design.
 
 use preview_core::bicycle::Bicycle;
 use preview_core::bicycle::index;
-use preview_core::bicycle::scenarios::{ScenarioRun, preset, run_with, scenario};
+use preview_core::bicycle::scenarios::{ScenarioRun, run_with, scenario};
+use preview_core::presets::Preset;
 use preview_core::vehicle::design::GainSchedule;
 use preview_core::vehicle::linearise::TrackingWeights;
 use preview_core::vehicle::tracker::YawReference;
-use serde_json::Value;
 
 fn schedule(bike: &Bicycle) -> GainSchedule {
     GainSchedule::thesis(bike, &TrackingWeights::bicycle()).unwrap()
@@ -92,38 +92,14 @@ fn bicycle_printed_weights_in_metres_give_up_speed_tracking() {
 
 const PRESET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../www/presets/bicycle-chicane.json");
 
-/// Numbers equal within `tol`, everything else equal.
-fn same(a: &Value, b: &Value, tol: f64) -> bool {
-    match (a, b) {
-        (Value::Number(x), Value::Number(y)) => (x.as_f64().unwrap() - y.as_f64().unwrap()).abs() <= tol,
-        (Value::Array(x), Value::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| same(x, y, tol)),
-        (Value::Object(x), Value::Object(y)) => {
-            x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| same(v, w, tol)))
-        }
-        _ => a == b,
-    }
-}
-
+/// The page preset's design block is a valid `preview synth` input whose H2 norm is the
+/// schedule's at 6 m/s (the presets test keeps the file current).
 #[test]
-fn bicycle_chicane_preset_is_current() {
-    // Regenerate with `PREVIEW_WRITE_PRESETS=1 cargo test -p preview-core bicycle_chicane_preset`.
-    let bike = Bicycle::thesis();
-    let schedule = schedule(&bike);
-    let run = run_with(scenario("bicycle-chicane").unwrap(), &bike, &schedule, YawReference::Measured).unwrap();
-    let fresh = preset(&run, &schedule).unwrap();
-    if std::env::var_os("PREVIEW_WRITE_PRESETS").is_some() {
-        std::fs::write(PRESET, serde_json::to_string(&fresh).unwrap() + "\n").unwrap();
-    }
-    let committed: Value =
-        serde_json::from_str(&std::fs::read_to_string(PRESET).expect("the committed preset")).unwrap();
-    assert!(
-        same(&fresh, &committed, 2e-4),
-        "www/presets/bicycle-chicane.json is stale: regenerate it (see the comment above)"
-    );
-    // Its design block is a valid `preview synth` input whose H2 norm is the schedule's.
-    let design = preview_core::design::Design::from_json(&committed["design"].to_string()).unwrap();
-    let result = serde_json::to_value(preview_core::design::synthesise(&design, &|| 0.0).unwrap()).unwrap();
-    let norm = result["closed_loop_norm"].as_f64().unwrap();
+fn bicycle_chicane_preset_designs_the_schedule_point() {
+    let schedule = schedule(&Bicycle::thesis());
+    let preset = Preset::from_json(&std::fs::read_to_string(PRESET).expect("the committed preset")).unwrap();
+    let design = preview_core::design::Design::from_value(&preset.design).unwrap();
+    let norm = preview_core::design::synthesise(&design, &|| 0.0).unwrap().closed_loop_norm;
     let six = schedule.points.iter().find(|p| p.speed == 6.0).unwrap();
     assert!((norm - six.norm).abs() < 1e-9 * six.norm, "{norm} vs {}", six.norm);
 }

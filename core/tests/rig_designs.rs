@@ -7,8 +7,9 @@
 use preview_core::design::{Design, synthesise};
 use preview_core::linalg::{c64, spectral_radius};
 use preview_core::lti::StateSpace;
+use preview_core::presets::Preset;
 use preview_core::rig::force_control::{self, ForceWeights};
-use preview_core::rig::{CURB_STRIKES, DATA_RATE_HZ, RigRuns, TestData, frozen_ripple_loop, peak, presets};
+use preview_core::rig::{CURB_STRIKES, DATA_RATE_HZ, RigRuns, TestData, frozen_ripple_loop, peak};
 use std::sync::OnceLock;
 
 fn force() -> &'static RigRuns {
@@ -150,42 +151,16 @@ fn rig_scenario_json_has_named_runs_and_units() {
     assert!(err.contains("rig-force") && err.contains("rig-preprocessor"), "{err}");
 }
 
+/// The committed presets' design JSON gives, through `preview synth`'s path, the
+/// scenario's norm (the presets test keeps the files current).
 #[test]
-fn rig_presets_synthesise_through_the_cli_design_and_are_up_to_date() {
+fn rig_presets_synthesise_through_the_cli_design() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../www/presets");
-    for (file, preset) in presets().unwrap() {
-        // The design JSON gives, through `preview synth`'s path, the scenario's norm.
-        let design = Design::from_value(&preset["design"]).unwrap();
-        let result = synthesise(&design, &|| 0.0).unwrap();
-        let expected = if file == "rig-force.json" { force() } else { preprocessing() };
+    for (file, expected) in [("rig-force.json", force()), ("rig-preprocessor.json", preprocessing())] {
+        let preset = Preset::from_json(&std::fs::read_to_string(dir.join(file)).unwrap()).unwrap();
+        let result = synthesise(&Design::from_value(&preset.design).unwrap(), &|| 0.0).unwrap();
         let norm = expected.synthesised.h2_norm;
         assert!((result.closed_loop_norm - norm).abs() <= 1e-9 * norm, "{file}");
-        // The committed file is what the code generates (regenerate with
-        // `cargo run -p preview-core --example rig_presets`).
-        let path = dir.join(file);
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| {
-            panic!("{}: {e}; run `cargo run -p preview-core --example rig_presets`", path.display())
-        });
-        let committed: serde_json::Value = serde_json::from_str(&text).unwrap();
-        assert!(
-            same(&committed, &preset),
-            "{file} is out of date; run `cargo run -p preview-core --example rig_presets`"
-        );
-    }
-}
-
-/// JSON equality with numbers compared to a relative 1e-9 (platform `sin` may differ in
-/// the last bits).
-fn same(a: &serde_json::Value, b: &serde_json::Value) -> bool {
-    use serde_json::Value::*;
-    match (a, b) {
-        (Number(x), Number(y)) => {
-            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-            (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1e-12)
-        }
-        (Array(x), Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q)),
-        (Object(x), Object(y)) => x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| same(v, w))),
-        _ => a == b,
     }
 }
 

@@ -194,9 +194,9 @@ fn the_servo_design_shows_the_classical_preview_gains() {
 fn the_page_preset_walks_the_scenario() {
     let text =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../www/presets/zmp_walking.json")).unwrap();
-    let preset: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let design = preview_core::design::Design::from_value(&preset["design"]).unwrap();
-    let mut run = preview_core::view::simulation::Playback::new(&design, &preset["simulation"]).unwrap();
+    let preset = preview_core::presets::Preset::from_json(&text).unwrap();
+    let design = preview_core::design::Design::from_value(&preset.design).unwrap();
+    let mut run = preview_core::view::simulation::Playback::new(&design, &preset.simulation.unwrap()).unwrap();
     let trace = run.advance(run.total()).unwrap();
     let expected = ZmpWalking::kajita().run().unwrap().trace;
     assert_eq!(trace.t.as_slice().len(), expected.t.len());

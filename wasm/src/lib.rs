@@ -46,7 +46,8 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use charts::pole_zero::PoleZeroMap;
-use preview_core::view::simulation::{Playback, Trace};
+use preview_core::presets::RecordedRun;
+use preview_core::view::simulation::{Playback, Simulation, Trace};
 use preview_core::view::{self, Session, View};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -276,12 +277,13 @@ pub struct Simulator {
 
 #[wasm_bindgen]
 impl Simulator {
-    /// `design`: a design object; `simulation`: a preset's
-    /// `{"reference": {...}, "duration_s": s}` or `{"rig": …, "seed": …, "duration_s": s}`.
+    /// `design`: a design object; `simulation`: a preset's `simulation`
+    /// ([`Simulation`]: `{"kind": "reference" | "rig" | "walk", …}`).
     #[wasm_bindgen(constructor)]
     pub fn new(design: JsValue, simulation: JsValue) -> Result<Simulator, JsValue> {
         let (design, _) = design_arg(design)?;
         let spec: Value = from_js(simulation, "simulation", "a preset's simulation object")?;
+        let spec = Simulation::from_value(&spec).map_err(|e| js_error(&e, false))?;
         let run = Playback::new(&design, &spec).map_err(|e| js_error(&e, design.setup.is_some()))?;
         Ok(Simulator { run })
     }
@@ -369,11 +371,14 @@ pub fn pole_zero(text: &str, sample_time: Option<f64>) -> Result<JsValue, JsValu
 /// Draws frame `t` (seconds) of the bicycle preset's animation into `canvas`: the top
 /// view of the planned path with the bicycle at t, and the roll and steer traces with a
 /// cursor at t (thesis §9.9.4, Fig. 9.9). `recording` is the preset's `recording` block
-/// ([`charts::bicycle::BicycleRun`]); malformed data throws an `Error` naming the field.
+/// ([`RecordedRun::Bicycle`]); malformed data throws an `Error` naming the field.
 #[wasm_bindgen(js_name = drawBicycle)]
 pub fn draw_bicycle(canvas: &HtmlCanvasElement, recording: JsValue, t: f64) -> Result<(), JsValue> {
-    let run: charts::bicycle::BicycleRun =
-        from_js(recording, "recording", "a bicycle preset's recording {kind: \"bicycle\", plan, trajectory, metrics}")?;
-    run.validate().map_err(|e| JsValue::from(js_sys::Error::new(&e)))?;
+    let RecordedRun::Bicycle(run) = from_js(
+        recording,
+        "recording",
+        "a bicycle preset's recording {kind: \"bicycle\", ts, duration_s, metrics, plan, trajectory}",
+    )?;
+    run.validate().map_err(|e| js_error(&e, false))?;
     draw_into(canvas, |area, style| charts::bicycle::draw(area, &run, t, style))
 }

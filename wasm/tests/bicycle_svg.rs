@@ -7,8 +7,9 @@
 
 use plotters::prelude::*;
 use plotters_svg::SVGBackend;
+use preview_core::presets::{BicycleRun, Preset, RecordedRun};
 use preview_wasm::charts::Style;
-use preview_wasm::charts::bicycle::{self, BicycleRun, colours};
+use preview_wasm::charts::bicycle::{self, colours};
 
 mod svg;
 use svg::{colour, filled, polyline_points as points, tags};
@@ -17,11 +18,11 @@ const SIZE: (u32, u32) = (960, 480);
 const PRESET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../www/presets/bicycle-chicane.json");
 
 fn run() -> BicycleRun {
-    let preset: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(PRESET).expect("the committed preset")).expect("JSON");
-    let run: BicycleRun = serde_json::from_value(preset["recording"].clone()).expect("a recording block");
-    run.validate().expect("a valid run");
-    run
+    let preset = Preset::from_json(&std::fs::read_to_string(PRESET).expect("the committed preset")).expect("a preset");
+    match preset.recording {
+        Some(RecordedRun::Bicycle(run)) => run,
+        None => panic!("the chicane preset holds a recording"),
+    }
 }
 
 fn svg(run: &BicycleRun, t: f64) -> String {
@@ -153,17 +154,17 @@ fn bicycle_trace_cursors_move_with_t_and_traces_span_the_run() {
 fn bicycle_run_rejects_malformed_data_with_a_message() {
     let mut bad = run();
     bad.trajectory.roll.pop();
-    let e = bad.validate().unwrap_err();
-    assert!(e.contains("recording.trajectory") && e.contains("regenerate"), "{e}");
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.starts_with("recording.trajectory") && e.contains("regenerate"), "{e}");
     let mut bad = run();
     bad.trajectory.t[3] = bad.trajectory.t[2];
-    assert!(bad.validate().unwrap_err().contains("increase"));
+    assert!(bad.validate().unwrap_err().to_string().contains("increase"));
     let mut bad = run();
     bad.plan.y = vec![0.0];
-    assert!(bad.validate().unwrap_err().contains("recording.plan"));
+    assert!(bad.validate().unwrap_err().to_string().starts_with("recording.plan"));
     let mut bad = run();
-    bad.kind = "rig".into();
-    assert!(bad.validate().unwrap_err().contains("recording.kind"));
+    bad.metrics.roll_limit_deg = -1.0;
+    assert!(bad.validate().unwrap_err().to_string().starts_with("recording.metrics.roll_limit_deg"));
     let mut bad = run();
     bad.trajectory.x[7] = f64::NAN;
     assert!(bad.validate().is_err());

@@ -77,15 +77,15 @@ fn missing_sample_time_for_z_is_reported_not_trapped() {
     assert!(found.contains("sample time"), "{found}");
 }
 
-/// A bicycle recording (the preset's `recording` block) with `trajectory.x` one sample
-/// short when `short` is set.
+/// The bicycle preset's `recording` block, with `trajectory.x` one sample short when
+/// `short` is set.
 fn bicycle_recording(short: bool) -> JsValue {
-    let x = if short { "[0]" } else { "[0, 0.2]" };
-    let text = format!(
-        r#"{{"kind": "bicycle", "plan": {{"x": [0, 1], "y": [0, 0]}}, "metrics": {{"roll_limit_deg": 20}},
-            "trajectory": {{"t": [0, 0.02], "x": {x}, "y": [0, 0], "psi": [0, 0], "roll": [0, 0], "steer": [0, 0]}}}}"#
-    );
-    js_sys::JSON::parse(&text).expect("JSON")
+    let preset: Value = serde_json::from_str(include_str!("../../www/presets/bicycle-chicane.json")).expect("JSON");
+    let mut recording = preset["recording"].clone();
+    if short {
+        recording["trajectory"]["x"].as_array_mut().expect("a series").pop();
+    }
+    js_sys::JSON::parse(&recording.to_string()).expect("JSON")
 }
 
 #[wasm_bindgen_test]
@@ -100,5 +100,5 @@ fn draw_bicycle_rejects_a_malformed_recording_with_a_message() {
     let rig = bicycle_recording(false);
     js_sys::Reflect::set(&rig, &"kind".into(), &"rig".into()).unwrap();
     let kind = message(preview_wasm::draw_bicycle(&canvas, rig, 0.0).unwrap_err());
-    assert!(kind.contains("recording.kind"), "{kind}");
+    assert!(kind.starts_with("recording") && kind.contains("rig") && kind.contains("bicycle"), "{kind}");
 }

@@ -8,8 +8,8 @@ use plotters::prelude::*;
 use plotters_svg::SVGBackend;
 use preview_core::design::Design;
 use preview_core::view::View;
-use preview_core::view::reference::SimulationSpec;
 use preview_core::view::simulation::Run;
+use preview_core::view::simulation::Simulation;
 use preview_wasm::charts::{Style, bode, gauge, palette, pole_zero, simulation, step_response};
 
 mod common;
@@ -125,7 +125,9 @@ fn gauge_fills_to_gamma_imp_and_marks_99_percent() {
 fn simulation_chart_draws_reference_output_and_control() {
     let p = read("toolbox_demo.json");
     let design = Design::from_value(&p["design"]).unwrap();
-    let spec: SimulationSpec = serde_json::from_value(p["simulation"].clone()).unwrap();
+    let Simulation::Reference(spec) = Simulation::from_value(&p["simulation"]).unwrap() else {
+        panic!("toolbox_demo simulates a reference")
+    };
     let mut run = Run::new(&design, &spec).unwrap();
     let trace = run.advance(3000);
     let out = render(|a| simulation::draw(a, &trace, Style::default()).unwrap());

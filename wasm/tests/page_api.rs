@@ -8,8 +8,8 @@ use preview_core::design::Design;
 use preview_core::rig::{
     ForceControl, ForceLoop, RigDesign, RigLoop, RigModel, RigSimulation, RotaryLoop, force_control, preprocessor,
 };
-use preview_core::view::reference::SimulationSpec;
 use preview_core::view::simulation::Run;
+use preview_core::view::simulation::Simulation;
 use preview_wasm::{Simulator, compute, controller_json, design_json};
 use serde_json::{Value, json};
 use wasm_bindgen::{JsCast, JsValue};
@@ -114,7 +114,9 @@ fn errors_are_javascript_errors_with_their_field() {
     assert!(m.contains("not achievable") && m.contains("choose γ above"), "{m}");
     let (_, f) = thrown(compute(JsValue::from_str("not a design")).expect_err("not an object"));
     assert_eq!(f, "design");
-    let (m, f) = thrown(Simulator::new(js(&base), js(&json!({"reference": {"kind": "saw"}}))).err().expect("bad"));
+    let (m, f) = thrown(
+        Simulator::new(js(&base), js(&json!({"kind": "reference", "reference": {"kind": "saw"}}))).err().expect("bad"),
+    );
     assert_eq!(f, "simulation");
     assert!(m.contains("saw"), "{m}");
 }
@@ -124,7 +126,9 @@ fn simulator_reproduces_the_native_run() {
     let p = preset("toolbox_demo");
     let mut sim = Simulator::new(js(&p["design"]), js(&p["simulation"])).expect("simulator");
     let design = Design::from_value(&p["design"]).unwrap();
-    let spec: SimulationSpec = serde_json::from_value(p["simulation"].clone()).unwrap();
+    let Simulation::Reference(spec) = Simulation::from_value(&p["simulation"]).unwrap() else {
+        panic!("toolbox_demo simulates a reference")
+    };
     let mut native = Run::new(&design, &spec).unwrap();
     for chunk in [1, 99, 400] {
         let got = sim.advance(chunk).unwrap();

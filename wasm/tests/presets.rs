@@ -4,11 +4,11 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use preview_core::design::Design;
-use preview_core::view::simulation::Playback;
-use preview_wasm::charts::bicycle::BicycleRun;
+use preview_core::presets::Preset;
+use preview_core::view::simulation::{Playback, Simulation};
 
 mod common;
-use common::{names, read, view_of};
+use common::{names, read, simulation, view_of};
 
 /// Every preset listed in `index.json` has its fields and computes to finite numbers, a
 /// settling loop, one step response per listed N and a simulation over its reference (or,
@@ -32,15 +32,13 @@ fn every_preset_computes() {
                 - tail.iter().cloned().fold(f64::INFINITY, f64::min);
             assert!(spread < 0.05, "{name}, N = {}: output still moving at the end ({spread})", s.preview);
         }
-        if let Some(recording) = p.get("recording") {
-            // A recorded run to play back (the bicycle) instead of a simulation spec.
-            let run: BicycleRun = serde_json::from_value(recording.clone()).unwrap_or_else(|e| panic!("{name}: {e}"));
-            run.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert!(p.get("simulation").is_none(), "{name}: a recording or a simulation, not both");
+        let typed = Preset::from_json(&p.to_string()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        if typed.recording.is_some() {
+            // A recorded run to play back (the bicycle), checked by `from_json`.
             continue;
         }
         let design = Design::from_value(&p["design"]).unwrap();
-        let mut run = Playback::new(&design, &p["simulation"]).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut run = Playback::new(&design, &simulation(&p)).unwrap_or_else(|e| panic!("{name}: {e}"));
         let trace = run.advance(run.total()).unwrap();
         assert_eq!(trace.t.as_slice().len(), run.total());
         assert!(trace.z.as_slice().iter().all(|x| x.is_finite()), "{name}: simulation");
@@ -122,7 +120,7 @@ fn rig_presets_play_the_scenario_runs() {
     {
         let p = read(name);
         let design = Design::from_value(&p["design"]).unwrap();
-        let mut run = Playback::new(&design, &p["simulation"]).unwrap();
+        let mut run = Playback::new(&design, &simulation(&p)).unwrap();
         let trace = run.advance(run.total()).unwrap();
         let (r, z, u) = (trace.r.as_slice(), trace.z.as_slice(), trace.u.as_slice());
         assert_eq!(r.len(), 90_000, "{name}: 90 s at 1 kHz");
@@ -148,7 +146,7 @@ fn rig_simulation_uses_the_pages_design_and_refuses_others() {
     let p = read("rig-preprocessor.json");
     let error_at = |d: &serde_json::Value| {
         let design = Design::from_value(d).unwrap();
-        let mut run = Playback::new(&design, &p["simulation"]).unwrap();
+        let mut run = Playback::new(&design, &simulation(&p)).unwrap();
         let t = run.advance(20_000).unwrap();
         t.r.as_slice().iter().zip(t.z.as_slice()).map(|(a, b)| (a - b).abs()).sum::<f64>()
     };
@@ -159,11 +157,13 @@ fn rig_simulation_uses_the_pages_design_and_refuses_others() {
         let mut d = p["design"].clone();
         d[key] = value;
         let design = Design::from_value(&d).unwrap();
-        let e = Playback::new(&design, &p["simulation"]).err().expect("refused");
+        let e = Playback::new(&design, &simulation(&p)).err().expect("refused");
         assert!(e.to_string().starts_with(field), "{e}");
     }
     let mut ripple = p["simulation"].clone();
     ripple["ripple"] = true.into();
-    let e = Playback::new(&Design::from_value(&p["design"]).unwrap(), &ripple).err().expect("refused");
+    let e = Playback::new(&Design::from_value(&p["design"]).unwrap(), &Simulation::from_value(&ripple).unwrap())
+        .err()
+        .expect("refused");
     assert!(e.to_string().starts_with("simulation.ripple"), "{e}");
 }

@@ -17,7 +17,7 @@ use crate::vehicle::linearise::TrackingWeights;
 use crate::vehicle::path_plan::{Limits, PathBuilder, TimePlan, plan};
 use crate::vehicle::simulate::{Recording, simulate};
 use crate::vehicle::tracker::{PreviewTracker, YawReference};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Path sample spacing (m).
@@ -78,10 +78,11 @@ pub fn scenario(name: &str) -> Result<Scenario> {
 }
 
 /// The headline numbers of a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Metrics {
     /// The simulation model: the multibody bicycle with relaxed tyres of [`super::Bicycle`].
-    pub model: &'static str,
+    pub model: String,
     pub max_tracking_error_m: f64,
     pub rms_tracking_error_m: f64,
     pub max_roll_deg: f64,
@@ -125,12 +126,13 @@ pub fn run_with(scenario: Scenario, bike: &Bicycle, schedule: &GainSchedule, yaw
     Ok(ScenarioRun { scenario, plan: time_plan, closed_loop, metrics })
 }
 
-/// Runs the scenario called `name` with the thesis' bicycle and schedule, ψ̄ measured.
-pub fn run_named(name: &str) -> Result<ScenarioRun> {
+/// Runs the scenario called `name` with the thesis' bicycle and schedule, ψ̄ measured;
+/// the run and the schedule it ran under.
+pub fn run_named(name: &str) -> Result<(ScenarioRun, GainSchedule)> {
     let scenario = scenario(name)?;
     let bike = Bicycle::thesis();
     let schedule = GainSchedule::thesis(&bike, &TrackingWeights::bicycle())?;
-    run_with(scenario, &bike, &schedule, YawReference::Measured)
+    Ok((run_with(scenario, &bike, &schedule, YawReference::Measured)?, schedule))
 }
 
 fn metrics(scenario: &Scenario, time_plan: &TimePlan, cl: &Recording, schedule: &GainSchedule) -> Metrics {
@@ -138,7 +140,7 @@ fn metrics(scenario: &Scenario, time_plan: &TimePlan, cl: &Recording, schedule: 
     let speeds: Vec<f64> = cl.x_b.iter().map(|x| x[index::FORWARD_SPEED]).collect();
     let largest = |input: usize| cl.u.iter().map(|u| u[input].abs()).fold(0.0, f64::max);
     Metrics {
-        model: "nonlinear-multibody",
+        model: "nonlinear-multibody".into(),
         max_tracking_error_m: errors.iter().copied().fold(0.0, f64::max),
         rms_tracking_error_m: (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt(),
         max_roll_deg: cl.x_b.iter().map(|x| x[index::ROLL].abs()).fold(0.0, f64::max).to_degrees(),
@@ -152,90 +154,4 @@ fn metrics(scenario: &Scenario, time_plan: &TimePlan, cl: &Recording, schedule: 
         max_steer_torque_nm: largest(1),
         max_lean_torque_nm: largest(2),
     }
-}
-
-/// A number rounded to 1e-4 for the preset's plotted series (the design keeps full
-/// precision).
-fn round(v: f64) -> f64 {
-    (v * 1e4).round() / 1e4
-}
-
-/// The page's menu label of scenario `name`: "bicycle-chicane" → "Bicycle chicane".
-fn title(name: &str) -> String {
-    let words = name.replace('-', " ");
-    let mut chars = words.chars();
-    chars.next().map(|first| first.to_uppercase().chain(chars).collect()).unwrap_or_default()
-}
-
-/// The previews N of the preset's step-response chart: none, 2 s and the design's 6 s.
-pub const PRESET_STEPS: [usize; 3] = [0, 100, 300];
-
-/// The page's walkthrough of the chicane preset: what to try and what to look for.
-const WALKTHROUGH: [&str; 4] = [
-    "Fig. 9.9: a straight, two semicircular bends of radius 10 m in opposite directions, and a straight, tracked by the gain-scheduled full-information H2 preview controller (N = 300 samples, 6 s at Ts = 0.02 s).",
-    "Press Play: the recorded run of the nonlinear multibody bicycle with relaxed tyres, seen from above, with its roll and steer angles.",
-    "Watch the steer ahead of each bend: with 6 s of preview the controller starts the manoeuvre before the bend arrives.",
-    "`preview scenario bicycle-chicane` prints the same run's numbers (docs/bicycle.md).",
-];
-
-/// The page preset of a run (`www/presets/<name>.json`): `{name, description, design,
-/// steps, recording, walkthrough}` (the walkthrough: [`WALKTHROUGH`]). `design` is the `preview synth` design (docs/cli.md) for Σt at the design
-/// point nearest 6 m/s (full information, N = 300); `steps` lists the previews of the
-/// page's step-response chart ([`PRESET_STEPS`]); `recording` (`"kind": "bicycle"`)
-/// holds the planned path (every 0.5 m, with its planned speed) and the closed-loop run
-/// at Ts (x, y, ψ, roll, steer, speed, and the reference point), which the page plays
-/// back as an animated top view. There is no `simulation` block: the run is of the
-/// nonlinear model under the whole gain schedule, not of the linear design.
-pub fn preset(run: &ScenarioRun, schedule: &GainSchedule) -> Result<serde_json::Value> {
-    let point = schedule
-        .points
-        .iter()
-        .min_by(|a, b| (a.speed - 6.0).abs().total_cmp(&(b.speed - 6.0).abs()))
-        .expect("a schedule has points");
-    let problem = point.sigma.preview_problem(&schedule.weights, schedule.preview)?;
-    let rows = |m: &crate::linalg::Matrix| crate::linalg::to_rows(m.as_ref());
-    let g = &problem.g;
-    let design = serde_json::json!({
-        "Ts": schedule.ts,
-        "plant": { "A": rows(&g.a), "B": rows(&g.b), "C": rows(&g.c), "D": rows(&g.d),
-                   "inputs": {"r": 2, "w": 0, "u": 3}, "outputs": {"z": 5, "y": 0} },
-        "preview": schedule.preview,
-        "norm": "h2",
-        "information": "full",
-        "method": "efficient",
-    });
-    let stride = 5;
-    let plan_points: Vec<usize> = (0..run.plan.points.len()).step_by(stride).collect();
-    let cl = &run.closed_loop;
-    let series = |f: &dyn Fn(usize) -> f64| (0..cl.t.len()).map(|k| round(f(k))).collect::<Vec<_>>();
-    let recording = serde_json::json!({
-        "kind": "bicycle",
-        "ts": schedule.ts,
-        "duration_s": round(cl.t[cl.t.len() - 1]),
-        "metrics": run.metrics,
-        "plan": {
-            "x": plan_points.iter().map(|&i| round(run.plan.points[i].x)).collect::<Vec<_>>(),
-            "y": plan_points.iter().map(|&i| round(run.plan.points[i].y)).collect::<Vec<_>>(),
-            "speed": plan_points.iter().map(|&i| round(run.plan.speed[i])).collect::<Vec<_>>(),
-        },
-        "trajectory": {
-            "t": series(&|k| cl.t[k]),
-            "x": series(&|k| cl.p[k].x),
-            "y": series(&|k| cl.p[k].y),
-            "psi": series(&|k| cl.psi[k]),
-            "roll": series(&|k| cl.x_b[k][index::ROLL]),
-            "steer": series(&|k| cl.x_b[k][index::STEER]),
-            "speed": series(&|k| cl.x_b[k][index::FORWARD_SPEED]),
-            "reference_x": series(&|k| cl.reference[k].x),
-            "reference_y": series(&|k| cl.reference[k].y),
-        },
-    });
-    Ok(serde_json::json!({
-        "name": title(run.scenario.name),
-        "description": format!("{} — gain-scheduled full-information H2 preview tracking (thesis §9.7–§9.9, N = 300, Ts = 0.02 s) of the nonlinear multibody bicycle with relaxed tyres", run.scenario.description),
-        "design": design,
-        "steps": PRESET_STEPS,
-        "recording": recording,
-        "walkthrough": WALKTHROUGH,
-    }))
 }

@@ -16,7 +16,6 @@
 //! | `simulation.rs` | the 1 kHz loops ([`ForceLoop`], [`RotaryLoop`]), whole runs and their Table 10.5 / 10.7 metrics ([`RunResult`]) |
 //! | `runs.rs` | [`RigRuns`]: the runs `preview scenario rig-force` and `rig-preprocessor` print |
 //! | `playback.rs` | [`RigSimulation`]: a rig preset's `"simulation"`, what the page plays |
-//! | `presets.rs` | [`presets`]: the page presets built from the designs and runs |
 //!
 //! The two designs are modules of their own ([`force_control`], [`preprocessor`]): each
 //! has its plant, weights, channels and preview length under the same names.
@@ -28,7 +27,6 @@ mod parameters;
 mod pid;
 mod playback;
 pub mod preprocessor;
-mod presets;
 mod ripple;
 mod runs;
 mod simulation;
@@ -39,7 +37,6 @@ pub use model::{RigModel, Signal};
 pub use parameters::RigParameters;
 pub use pid::{RotaryPid, SAMPLE_TIME, closed_loop};
 pub use playback::{RigLoop, RigSimulation};
-pub use presets::presets;
 pub use ripple::{ForceRipple, frozen_ripple_loop};
 pub use runs::RigRuns;
 pub use simulation::{

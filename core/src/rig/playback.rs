@@ -16,12 +16,14 @@ pub enum RigLoop {
     Preprocessor,
 }
 
-/// A rig preset's `"simulation"`: the test data, regenerated from its seed, played at
+/// A rig preset's `"simulation"` (`"kind": "rig"`): the test data, regenerated from its seed, played at
 /// 1 kHz through the rig with the controller designed on the page.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigSimulation {
-    pub rig: RigLoop,
+    /// The loop played.
+    #[serde(rename = "loop")]
+    pub rig_loop: RigLoop,
     /// The test data's seed ([`STANDARD_SEED`] for the standard data).
     pub seed: u64,
     /// Its length (s).
@@ -33,9 +35,9 @@ pub struct RigSimulation {
 }
 
 impl RigSimulation {
-    /// The standard test data through `rig`, without ripple.
-    pub fn standard(rig: RigLoop) -> Self {
-        RigSimulation { rig, seed: STANDARD_SEED, duration_s: STANDARD_DURATION, ripple: false }
+    /// The standard test data through `rig_loop`, without ripple.
+    pub fn standard(rig_loop: RigLoop) -> Self {
+        RigSimulation { rig_loop, seed: STANDARD_SEED, duration_s: STANDARD_DURATION, ripple: false }
     }
 
     /// The test data held to 1 kHz with `preview` extra samples (the last preview window).

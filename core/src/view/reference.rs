@@ -1,5 +1,6 @@
 //! The reference signals of the page's closed-loop simulation (a preset's
-//! `"simulation": {"reference": …, "duration_s": …}`), as a function of time.
+//! `"simulation": {"kind": "reference", "reference": …, "duration_s": …}`), as a function
+//! of time.
 //!
 //! ```text
 //! {"kind": "square", "amplitude": 1, "period_s": 4}        // starts high, 50 % duty
@@ -21,10 +22,10 @@ pub enum Reference {
     Samples { sample_time_s: f64, values: Vec<f64> },
 }
 
-/// A preset's simulation: the reference and how long to run.
+/// A `"kind": "reference"` simulation: the reference and how long to run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct SimulationSpec {
+pub struct ReferenceSimulation {
     pub reference: Reference,
     pub duration_s: f64,
 }
@@ -37,7 +38,7 @@ fn positive(x: f64, field: &str) -> Result<()> {
     }
 }
 
-impl SimulationSpec {
+impl ReferenceSimulation {
     /// Checks the numbers (`simulation.…` names them).
     pub fn validate(&self) -> Result<()> {
         positive(self.duration_s, "simulation.duration_s")?;
@@ -119,9 +120,10 @@ mod tests {
     #[test]
     fn bad_numbers_name_their_field() {
         let spec =
-            SimulationSpec { reference: Reference::Steps { times_s: vec![1.0], values: vec![] }, duration_s: 1.0 };
+            ReferenceSimulation { reference: Reference::Steps { times_s: vec![1.0], values: vec![] }, duration_s: 1.0 };
         assert!(spec.validate().unwrap_err().to_string().starts_with("simulation.reference.values"));
-        let spec = SimulationSpec { reference: Reference::Sine { amplitude: 1.0, frequency_hz: 1.0 }, duration_s: 0.0 };
+        let spec =
+            ReferenceSimulation { reference: Reference::Sine { amplitude: 1.0, frequency_hz: 1.0 }, duration_s: 0.0 };
         assert!(spec.validate().unwrap_err().to_string().starts_with("simulation.duration_s"));
     }
 }

@@ -59,7 +59,7 @@ fn check_design(design: &Design, spec: &RigSimulation) -> Result<()> {
             "choose H2 and output feedback to play the rig's test data",
         ));
     }
-    let (want, got) = (channels_of(spec.rig), design.channels());
+    let (want, got) = (channels_of(spec.rig_loop), design.channels());
     if (want.r, want.u, want.y) != (got.r, got.u, got.y) {
         return Err(Error::input(
             "plant.inputs",
@@ -70,11 +70,11 @@ fn check_design(design: &Design, spec: &RigSimulation) -> Result<()> {
             "keep the rig preset's plant (change N or the weights, not its channels)",
         ));
     }
-    if spec.ripple && spec.rig == RigLoop::Preprocessor {
+    if spec.ripple && spec.rig_loop == RigLoop::Preprocessor {
         return Err(Error::input(
             "simulation.ripple",
             "the pre-processor runs drive the linear motors open loop, without ripple",
-            "set \"ripple\": false for \"rig\": \"preprocessor\"",
+            "set \"ripple\": false for \"loop\": \"preprocessor\"",
         ));
     }
     Ok(())
@@ -87,7 +87,7 @@ impl RigRun {
         let k = RigDesign { design: design.clone() }.synthesise()?.controller;
         let model = RigModel::thesis();
         let data = spec.data(k.preview)?;
-        let rig = match spec.rig {
+        let rig = match spec.rig_loop {
             RigLoop::Force => {
                 let ripple = spec.ripple.then(ForceRipple::thesis);
                 let gc = force_control::force_closed_loop()?;

@@ -1,7 +1,8 @@
 //! The page's closed-loop simulation: the design's plant and controller run sample by
 //! sample at the design's Ts over a preset's reference, in pieces (so the page can play
-//! and pause in real time); or, for the rig presets, the rig's test data through the rig
-//! ([`crate::rig`]). [`Playback`] is either, as a preset's `"simulation"` asks.
+//! and pause in real time); for the rig presets, the rig's test data through the rig
+//! ([`crate::rig`]); for the ZMP walk, a footstep plan ([`crate::walking`]). A preset's
+//! [`Simulation`] says which; [`Playback`] runs it.
 //!
 //! The controller receives r(k) = ref((k + N)·Ts), N samples ahead of the plant, whose
 //! reference is r_d(k) = ref(k·Ts). The reference is zero before t = 0 and the run starts
@@ -10,13 +11,14 @@
 use crate::design::{Design, Levels, Synthesis};
 use crate::error::{Error, Result};
 use crate::rig::RigSimulation;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::closed_loop::{ClosedLoop, OutputSignal};
-use super::reference::{Reference, SimulationSpec};
+use super::reference::{Reference, ReferenceSimulation};
 use super::rig::RigRun;
 pub use super::trace::{Trace, TraceLabels};
-use super::walk::WalkRun;
+use super::walk::{WalkRun, WalkSimulation};
 
 /// A running simulation.
 #[derive(Debug, Clone)]
@@ -35,7 +37,7 @@ pub struct Run {
 
 impl Run {
     /// Synthesises the design's controller and prepares the run.
-    pub fn new(design: &Design, spec: &SimulationSpec) -> Result<Self> {
+    pub fn new(design: &Design, spec: &ReferenceSimulation) -> Result<Self> {
         spec.validate()?;
         let k = Synthesis::of(design, Levels::AsAsked)?;
         let total = k.preview() + (spec.duration_s / design.ts).round() as usize + 1;
@@ -86,8 +88,46 @@ impl Run {
     }
 }
 
-/// A preset's simulation running: a reference through the design's loop ([`Run`]), or
-/// the rig's test data through the rig ([`RigRun`]).
+/// A preset's `"simulation"`, tagged by `kind`: a reference through the design's loop,
+/// the rig's test data through the rig, or a footstep plan walked by the servo design.
+///
+/// ```text
+/// {"kind": "reference", "reference": {"kind": "square", …}, "duration_s": 10}
+/// {"kind": "rig", "loop": "force", "seed": 537399383, "duration_s": 90, "ripple": false}
+/// {"kind": "walk", "plan": {"stride_m": 0.3, …}, "duration_s": 8}
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Simulation {
+    Reference(ReferenceSimulation),
+    Rig(RigSimulation),
+    Walk(WalkSimulation),
+}
+
+impl Simulation {
+    /// Reads a `"simulation"` object; the error names the field and the kinds there are.
+    pub fn from_value(simulation: &Value) -> Result<Self> {
+        Simulation::deserialize(simulation).map_err(|e| {
+            Error::input(
+                "simulation",
+                format!("is not a simulation ({e})"),
+                "write {\"kind\": \"reference\", \"reference\": {…}, \"duration_s\": …}, {\"kind\": \"rig\", \"loop\": \"force\" or \"preprocessor\", \"seed\": …, \"duration_s\": …} or {\"kind\": \"walk\", \"plan\": {…}, \"duration_s\": …}",
+            )
+        })
+    }
+
+    /// How long the run lasts (s).
+    pub fn duration_s(&self) -> f64 {
+        match self {
+            Simulation::Reference(s) => s.duration_s,
+            Simulation::Rig(s) => s.duration_s,
+            Simulation::Walk(s) => s.duration_s,
+        }
+    }
+}
+
+/// A preset's simulation running: a reference through the design's loop ([`Run`]), the
+/// rig's test data through the rig ([`RigRun`]) or a walk ([`WalkRun`]).
 pub enum Playback {
     Reference(Box<Run>),
     Rig(Box<RigRun>),
@@ -95,31 +135,13 @@ pub enum Playback {
 }
 
 impl Playback {
-    /// `simulation` is `{"reference": {…}, "duration_s": …}`, a rig preset's
-    /// `{"rig": "force" | "preprocessor", "seed": …, "duration_s": …, "ripple": …}` or the
-    /// ZMP walk's `{"walk": {footstep plan}}` ([`WalkRun`]).
-    pub fn new(design: &Design, simulation: &Value) -> Result<Self> {
-        let unreadable = |what: &str, fix: &str, e: serde_json::Error| {
-            Error::input("simulation", format!("is not {what} ({e})"), fix)
-        };
-        if simulation.get("rig").is_some() {
-            let spec: RigSimulation = serde_json::from_value(simulation.clone()).map_err(|e| {
-                let fix =
-                    "write {\"rig\": \"force\" or \"preprocessor\", \"seed\": …, \"duration_s\": …, \"ripple\": false}";
-                unreadable("a rig simulation", fix, e)
-            })?;
-            return Ok(Playback::Rig(Box::new(RigRun::new(design, &spec)?)));
-        }
-        if let Some(walk) = simulation.get("walk") {
-            let plan = serde_json::from_value(walk.clone()).map_err(|e| {
-                let fix = "write {\"walk\": {\"stride_m\", \"width_m\", \"period_s\", \"steps\", \"stand_s\"}}";
-                unreadable("a footstep plan", fix, e)
-            })?;
-            return Ok(Playback::Walk(Box::new(WalkRun::new(design, &plan)?)));
-        }
-        let spec: SimulationSpec = serde_json::from_value(simulation.clone())
-            .map_err(|e| unreadable("a simulation", "write {\"reference\": {\"kind\": …}, \"duration_s\": …}", e))?;
-        Ok(Playback::Reference(Box::new(Run::new(design, &spec)?)))
+    /// The run `simulation` asks for, of `design`'s controller.
+    pub fn new(design: &Design, simulation: &Simulation) -> Result<Self> {
+        Ok(match simulation {
+            Simulation::Reference(spec) => Playback::Reference(Box::new(Run::new(design, spec)?)),
+            Simulation::Rig(spec) => Playback::Rig(Box::new(RigRun::new(design, spec)?)),
+            Simulation::Walk(spec) => Playback::Walk(Box::new(WalkRun::new(design, spec)?)),
+        })
     }
 
     /// The next `steps` samples (fewer at the end of the run, none after it).

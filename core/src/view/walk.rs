@@ -14,12 +14,38 @@ use crate::error::{Error, Result};
 use crate::preview::Information;
 use crate::setups::{ServoGains, Setup};
 use crate::walking::{FootstepPlan, WalkTrace, walk};
+use serde::{Deserialize, Serialize};
 
 use super::series::Series;
 use super::trace::{Trace, TraceLabels};
 
 /// The sideways axis of the walk's `[forward, sideways]` traces.
 const SIDEWAYS: usize = 1;
+
+/// A `"kind": "walk"` simulation: the footstep plan and how long it lasts
+/// ([`FootstepPlan::duration_s`], which the page shows before the walk is computed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WalkSimulation {
+    pub plan: FootstepPlan,
+    pub duration_s: f64,
+}
+
+impl WalkSimulation {
+    /// An error naming the field unless the plan is valid and `duration_s` is its length.
+    pub fn validate(&self) -> Result<()> {
+        self.plan.validate("simulation.plan")?;
+        let lasts = self.plan.duration_s();
+        if !((self.duration_s - lasts).abs() <= 1e-9 * lasts) {
+            return Err(Error::input(
+                "simulation.duration_s",
+                format!("is {} s but the footstep plan lasts {lasts} s", self.duration_s),
+                format!("set it to {lasts}"),
+            ));
+        }
+        Ok(())
+    }
+}
 
 /// A walk being played.
 pub struct WalkRun {
@@ -53,9 +79,10 @@ fn servo_plant(design: &Design) -> Result<crate::lti::StateSpace> {
 }
 
 impl WalkRun {
-    /// Synthesises `design` (a servo design) and walks `plan`.
-    pub fn new(design: &Design, plan: &FootstepPlan) -> Result<Self> {
-        plan.validate("simulation.walk")?;
+    /// Synthesises `design` (a servo design) and walks the simulation's plan.
+    pub fn new(design: &Design, simulation: &WalkSimulation) -> Result<Self> {
+        simulation.validate()?;
+        let plan = &simulation.plan;
         let g = servo_plant(design)?;
         let k = Synthesis::of(design, Levels::AsAsked)?;
         let gain = k

@@ -3,10 +3,10 @@
 //! (an outline oriented by its yaw ψ), beside the roll and steer angle traces with a
 //! cursor at t.
 //!
-//! The data is the `recording` block that `preview_core::bicycle::scenarios::preset`
-//! writes into `www/presets/bicycle-chicane.json` (`"kind": "bicycle"`): the planned path (`plan.x`, `plan.y`)
-//! and the trajectory sampled at Ts (`trajectory.t`, `x`, `y`, `psi`, `roll`, `steer`,
-//! angles in radians), with `metrics.roll_limit_deg` marking ±φ_max on the roll trace.
+//! The data is the preset's recorded run ([`BicycleRun`], `www/presets/bicycle-chicane.json`):
+//! the planned path (`plan.x`, `plan.y`) and the trajectory sampled at Ts
+//! (`trajectory.t`, `x`, `y`, `psi`, `roll`, `steer`, angles in radians), with
+//! `metrics.roll_limit_deg` marking ±φ_max on the roll trace.
 //! Drawing is a pure function of that data and t, so the page animates by calling it
 //! with a moving t and the native tests read the geometry back out of an SVG.
 
@@ -15,7 +15,7 @@ use std::ops::Range;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use serde::Deserialize;
+use preview_core::presets::{BicycleRun, Pose};
 
 use super::{Style, palette};
 
@@ -51,109 +51,6 @@ pub mod colours {
     pub const LIMIT: RGBColor = SERIES[4];
     /// The time cursor (dark grey, apart from the ink of the axes and the outline).
     pub const CURSOR: RGBColor = BOUNDARY;
-}
-
-/// The planned path: points every few decimetres along it.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct PlannedPath {
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-}
-
-/// The closed-loop trajectory sampled at Ts (angles in radians).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct Trajectory {
-    pub t: Vec<f64>,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub psi: Vec<f64>,
-    pub roll: Vec<f64>,
-    pub steer: Vec<f64>,
-}
-
-/// The one metric the chart shows: φ_max (degrees).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct RollLimit {
-    pub roll_limit_deg: f64,
-}
-
-/// A preset's `recording` block (other fields are ignored).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct BicycleRun {
-    /// What was recorded: `"bicycle"`.
-    pub kind: String,
-    pub plan: PlannedPath,
-    pub trajectory: Trajectory,
-    pub metrics: RollLimit,
-}
-
-/// The bicycle's pose and angles at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    pub t: f64,
-    pub x: f64,
-    pub y: f64,
-    pub psi: f64,
-    pub roll: f64,
-    pub steer: f64,
-}
-
-impl BicycleRun {
-    /// Checks what drawing relies on: the kind, a path of at least two points, a trajectory of at
-    /// least two samples with strictly increasing times, equal lengths, finite numbers.
-    /// The message names the field and the fix.
-    pub fn validate(&self) -> Result<(), String> {
-        if self.kind != "bicycle" {
-            return Err(format!(
-                "recording.kind is {:?}, not \"bicycle\": pass a bicycle preset's recording",
-                self.kind
-            ));
-        }
-        let (p, tr) = (&self.plan, &self.trajectory);
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if p.x.len() < 2 || p.x.len() != p.y.len() || !finite(&p.x) || !finite(&p.y) {
-            return Err(format!(
-                "recording.plan: x and y must be equally long lists of at least two finite numbers (got {} and {}); regenerate the preset",
-                p.x.len(),
-                p.y.len()
-            ));
-        }
-        let n = tr.t.len();
-        let series = [&tr.x, &tr.y, &tr.psi, &tr.roll, &tr.steer];
-        if n < 2 || series.iter().any(|s| s.len() != n) || !finite(&tr.t) || series.iter().any(|s| !finite(s)) {
-            return Err(format!(
-                "recording.trajectory: t, x, y, psi, roll and steer must be equally long lists of at least two finite numbers (t has {n}); regenerate the preset"
-            ));
-        }
-        if tr.t.windows(2).any(|w| !(w[1] > w[0])) {
-            return Err("recording.trajectory.t must increase strictly; regenerate the preset".into());
-        }
-        if !(self.metrics.roll_limit_deg.is_finite() && self.metrics.roll_limit_deg > 0.0) {
-            return Err(format!(
-                "recording.metrics.roll_limit_deg = {} is not a positive angle; regenerate the preset",
-                self.metrics.roll_limit_deg
-            ));
-        }
-        Ok(())
-    }
-
-    /// The time span [t_0, t_end] of the trajectory (s).
-    pub fn span(&self) -> Range<f64> {
-        let t = &self.trajectory.t;
-        t[0]..t[t.len() - 1]
-    }
-
-    /// The pose at `t`, linear between samples; t is clamped to [`Self::span`] (a NaN t
-    /// is the start).
-    pub fn pose(&self, t: f64) -> Pose {
-        let tr = &self.trajectory;
-        let span = self.span();
-        let t = if t.is_nan() { span.start } else { t.clamp(span.start, span.end) };
-        let i = tr.t.partition_point(|&ti| ti <= t).clamp(1, tr.t.len() - 1);
-        let f = (t - tr.t[i - 1]) / (tr.t[i] - tr.t[i - 1]);
-        let at = |s: &[f64]| s[i - 1] + (s[i] - s[i - 1]) * f;
-        Pose { t, x: at(&tr.x), y: at(&tr.y), psi: at(&tr.psi), roll: at(&tr.roll), steer: at(&tr.steer) }
-    }
 }
 
 /// The top view's window: the planned path and the track with [`PADDING`], with equal

@@ -2,6 +2,7 @@
 #![allow(dead_code)] // each test file uses its own subset
 
 use preview_core::design::Design;
+use preview_core::view::simulation::Simulation;
 use preview_core::view::{View, compute};
 use serde_json::Value;
 
@@ -26,4 +27,9 @@ pub fn view_of(preset: &Value) -> View {
     let design = Design::from_json(&preset["design"].to_string()).unwrap_or_else(|e| panic!("{e}"));
     let steps: Vec<usize> = preset["steps"].as_array().unwrap().iter().map(|n| n.as_u64().unwrap() as usize).collect();
     compute(&design, &steps, &|| 0.0).unwrap_or_else(|e| panic!("{}: {e}", preset["name"]))
+}
+
+/// A preset's `simulation`, typed.
+pub fn simulation(preset: &Value) -> Simulation {
+    Simulation::from_value(&preset["simulation"]).unwrap_or_else(|e| panic!("{}: {e}", preset["name"]))
 }
