@@ -161,6 +161,71 @@ mod tests {
         assert_eq!((p.b1gr.clone(), p.b1gw.clone(), p.c1g.clone()), (original.b1gr, original.b1gw, original.c1g));
     }
 
+    /// Three controls and two measurements, each channel's norm a power of two set by one
+    /// block: control 0 by B2 (2^8), control 1 by D12 (2^-4), control 2 by both (1 = |(0.6,
+    /// 0.8)|); measurement 0 by C2 (2^6), measurement 1 by D21 (2^-6); Wr = 1. The r and
+    /// w columns and the z rows have norms of their own, so a channel read from the
+    /// wrong column or row changes the units.
+    fn three_controls() -> PreviewProblem {
+        Design::from_value(&json!({
+            "Ts": 0.1, "preview": 1, "norm": "h2", "information": "output",
+            "plant": {"A": [[0.5, 0.0], [0.0, 0.25]],
+                      "B": [[3.0, 5.0, 256.0, 0.0, 0.6], [7.0, 0.0, 0.0, 0.0, 0.0]],
+                      "C": [[9.0, 0.0], [0.0, 11.0], [64.0, 0.0], [0.0, 0.0]],
+                      "D": [[0.0, 0.0, 0.0, 0.0, 0.8], [0.0, 0.0, 0.0, 0.0625, 0.0],
+                            [0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.015625, 0.0, 0.0, 0.0]],
+                      "inputs": {"r": 1, "w": 1, "u": 3}, "outputs": {"z": 2, "y": 2}}
+        }))
+        .unwrap()
+        .to_problem()
+        .unwrap()
+    }
+
+    #[test]
+    fn each_channel_is_read_from_its_own_column_and_row() {
+        let s = IoScaling::of(&three_controls());
+        // Controls: log2 norms 8, −4, 0, mean 4/3: units 2^round(4/3 − 8) = 2^−7,
+        // 2^round(4/3 + 4) = 2^5, 2^round(4/3) = 2. Measurements with r: log2 norms 6, −6
+        // and 0, mean 0: units 2^−6 and 2^6.
+        let p = |e: i32| 2f64.powi(e);
+        assert_eq!(s, IoScaling { u: vec![p(-7), p(5), p(1)], y: vec![p(-6), p(6)] });
+        // In the working units every control's column has norm 2 and every measurement's
+        // row norm 1, exactly; the r and w columns and the z rows are as they were.
+        let problem = three_controls();
+        let g = s.apply(&problem).g;
+        for j in 2..5 {
+            assert_eq!(column_norm(&g.b, j).hypot(column_norm(&g.d, j)), 2.0, "control {}", j - 2);
+        }
+        for i in 2..4 {
+            assert_eq!(row_norm(&g.c, i).hypot(row_norm(&g.d, i)), 1.0, "measurement {}", i - 2);
+        }
+        let kept = |m: &Matrix, rows: usize, cols: usize| Matrix::from_fn(rows, cols, |i, j| m[(i, j)]);
+        assert_eq!(kept(&g.b, 2, 2), kept(&problem.g.b, 2, 2));
+        assert_eq!(kept(&g.c, 2, 2), kept(&problem.g.c, 2, 2));
+    }
+
+    #[test]
+    fn a_preview_controller_is_brought_back_like_a_state_space_one() {
+        let s = IoScaling { u: vec![2.0, 0.5], y: vec![4.0] };
+        let m = |r, c, v: &[f64]| crate::linalg::from_row_slice(r, c, v);
+        let k = PreviewController {
+            a: m(1, 1, &[0.5]),
+            b: m(1, 2, &[1.0, 3.0]),
+            c: m(2, 1, &[1.0, 1.0]),
+            d: m(2, 2, &[1.0, 2.0, 3.0, 4.0]),
+            fir: m(2, 1, &[5.0, 6.0]),
+            measurements: 1,
+            previewed: 1,
+            preview: 1,
+            domain: crate::lti::TimeDomain::Discrete { ts: 0.1 },
+        };
+        let back = s.restore_preview_controller(&k);
+        assert_eq!(back.b, m(1, 2, &[4.0, 3.0]));
+        assert_eq!(back.c, m(2, 1, &[2.0, 0.5]));
+        assert_eq!(back.d, m(2, 2, &[8.0, 4.0, 6.0, 2.0]));
+        assert_eq!((back.a, back.fir), (k.a, k.fir));
+    }
+
     #[test]
     fn a_controller_is_brought_back_exactly() {
         let s = IoScaling { u: vec![2.0, 0.5], y: vec![4.0] };
