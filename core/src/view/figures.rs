@@ -13,6 +13,10 @@ use serde::{Deserialize, Serialize};
 pub const SETTLING_BAND: f64 = 0.02;
 /// The control "moves" once |u| exceeds this share of its peak.
 pub const MOVING_SHARE: f64 = 0.01;
+/// An output whose final value is below this share of the reference's does not follow
+/// the step (an error signal, or a disturbance the loop rejects): rise time, overshoot
+/// and settling, which are shares of the final value, are not defined for it.
+pub const TRACKING_SHARE: f64 = 1e-3;
 
 /// The figures of one step response (module documentation); a figure that does not
 /// exist for the response (e.g. the rise time of a response that never reaches 90 %) is
@@ -36,12 +40,14 @@ pub struct StepFigures {
 }
 
 /// The figures of the step response with samples at times `t` (s; the step at t = 0),
-/// reference `r`, output `y` and control `u` (all the same length).
+/// reference `r`, output `y` and control `u` (all the same length). The figures relative
+/// to the final value are `None` for an output that does not follow the step
+/// ([`TRACKING_SHARE`]).
 pub fn step_figures(t: &[f64], r: &[f64], y: &[f64], u: &[f64]) -> StepFigures {
     let last = |s: &[f64]| s.last().copied().unwrap_or(0.0);
     let y_final = last(y);
     let peak_control = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let usable = y_final.is_finite() && y_final != 0.0;
+    let usable = y_final.is_finite() && y_final != 0.0 && !(y_final.abs() < TRACKING_SHARE * last(r).abs());
     let crossing = |share: f64| first_crossing(t, y, share * y_final);
     StepFigures {
         rise_time: if usable { crossing(0.9).zip(crossing(0.1)).map(|(t90, t10)| t90 - t10) } else { None },
@@ -158,5 +164,21 @@ mod tests {
         let none = step_figures(&t, &r, &zero, &zero);
         assert_eq!((none.rise_time, none.overshoot_percent, none.settling_time), (None, None, None));
         assert_eq!((none.steady_state_error, none.anticipation_samples), (1.0, 0));
+    }
+
+    /// An error-like output (a transient of −100 that dies away to 1e-5 of the unit
+    /// step) has no overshoot or settling time relative to its final value; one that
+    /// settles at 1 % of the reference still has them.
+    #[test]
+    fn an_output_that_does_not_follow_the_step_has_no_relative_figures() {
+        let (t, r) = grid(0.01, 0, 10.0);
+        let transient = |end: f64| -> Vec<f64> {
+            t.iter().map(|&s| -100.0 * (-3.0 * s).exp() * (1.0 - (-30.0 * s).exp()) + end).collect()
+        };
+        let error = step_figures(&t, &r, &transient(1e-5), &r);
+        assert_eq!((error.rise_time, error.overshoot_percent, error.settling_time), (None, None, None));
+        assert!((error.steady_state_error - (1.0 - 1e-5)).abs() < 1e-9);
+        let small = step_figures(&t, &r, &transient(1e-2), &r);
+        assert!(small.overshoot_percent.is_some() && small.settling_time.is_some());
     }
 }
