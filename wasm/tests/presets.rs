@@ -64,6 +64,9 @@ fn siso_presets_meet_the_closed_forms() {
     assert!(hinf.gamma_low.unwrap() <= found * (1.0 + 1e-9));
     // Fig. 1.2/1.3: the feedforward K(Z) has N zeros from preview plus the plant's pole.
     assert!(hinf.zeros_computed && hinf.zeros.len() >= 20, "{} zeros", hinf.zeros.len());
+    // The page does not run the O(n³) checks of `preview synth`, and says so for H∞ only.
+    let uncertified = |notes: &[String]| notes.iter().any(|n| n.contains("existence tests alone"));
+    assert!(uncertified(&hinf.notes) && !uncertified(&h2.notes), "{:?}", hinf.notes);
 }
 
 /// Table 8.1 at N = 50 (docs/formulation.md): 995.368 / 76.59 % and 282.026 / 97.19 %.

@@ -206,6 +206,10 @@ impl Session {
         if design.norm == Norm::Hinf {
             notes
                 .push("γ%,imp and the H2 norms are those of the H2 full-information design of the same problem".into());
+            notes.push(
+                "γ and γopt here are decided by the O(N) existence tests alone; `preview synth` also checks them independently (the closed loop's own norm and the brute force, up to augmented order 40)"
+                    .into(),
+            );
         }
         let analysis = self.analysis(design, &main);
         let preview_for99 = self.preview_for99(analysis.as_ref());
