@@ -5,6 +5,7 @@
 //! zero-pole-gain forms, discretisation, interconnection, analysis, norms and simulation
 //! live in the submodules and are methods on [`StateSpace`] where that reads naturally.
 
+mod aberth;
 mod analysis;
 mod balanced;
 mod connect;
@@ -21,12 +22,15 @@ mod test_support;
 mod tf;
 mod zpk;
 
+pub(crate) use aberth::roots as aberth_roots;
 pub use analysis::{Bode, BodeChannel, STABILITY_MARGIN, log_frequency_grid};
 pub use connect::{FeedbackSign, append, feedback, lft, parallel, series, stack_inputs, stack_outputs};
 pub use discretise::DiscretisationMethod;
 pub use factored::{GainLock, round_significant};
 pub use norms::HinfNorm;
 pub use simulate::Simulation;
+#[cfg(test)]
+pub(crate) use test_support::assert_same_roots;
 pub use tf::TransferFunction;
 pub use zpk::ZeroPoleGain;
 

@@ -32,3 +32,16 @@ pub(crate) fn distance(a: &Mat<c64>, b: &Mat<c64>) -> f64 {
 pub(crate) fn scalar(v: f64) -> Matrix {
     from_row_slice(1, 1, &[v])
 }
+
+/// Each of `want` has its own one of `got` within `tol` (relative to its modulus above
+/// 1), and there are as many: two lists of roots or zeros equal as multisets.
+pub(crate) fn assert_same_roots(got: &[c64], want: &[c64], tol: f64, what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}: {} roots, {} expected", got.len(), want.len());
+    let mut left = got.to_vec();
+    for w in want {
+        let (i, distance) =
+            left.iter().enumerate().map(|(i, g)| (i, (g - w).norm())).min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+        assert!(distance <= tol * w.norm().max(1.0), "{what}: {w} expected, nearest {} ({distance:e})", left[i]);
+        left.swap_remove(i);
+    }
+}

@@ -194,7 +194,7 @@ impl Session {
         let (poles, zeros, zeros_computed) = pole_zero::pole_zero(&main.controller)?;
         if !zeros_computed {
             notes.push(format!(
-                "zeros of the preview path are not shown: they are computed for a square r → u path up to order {}",
+                "zeros of the preview path are not shown: they are found for a square r → u path up to order {} (nk + N·lr), where they take a few milliseconds; their cost grows as the order squared",
                 pole_zero::MAX_ZERO_ORDER
             ));
         }
