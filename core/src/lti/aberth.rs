@@ -131,6 +131,36 @@ mod tests {
         }
     }
 
+    /// Roots outside the unit circle, where the Newton step runs on the reversed
+    /// polynomial, to full accuracy.
+    #[test]
+    fn finds_roots_outside_the_unit_circle_to_full_accuracy() {
+        let want =
+            [c64::new(2.0, 0.0), c64::new(-3.0, 0.0), c64::new(0.0, 1.5), c64::new(0.0, -1.5), c64::new(4.0, 0.0)];
+        assert_same_roots(&roots(&from_roots(&want)).expect("converged"), &want, 1e-13, "outside");
+    }
+
+    /// p/p' of z − 3 is z − 3 on both sides of the unit circle (Horner inside, the
+    /// reversed polynomial outside); the iteration converges even with a wrong step
+    /// outside, so the step is checked on its own.
+    #[test]
+    fn the_newton_step_is_p_over_p_prime_inside_and_outside() {
+        let c = [c64::new(-3.0, 0.0), c64::new(1.0, 0.0)];
+        for z in [c64::new(0.5, 0.25), c64::new(2.0, 0.0), c64::new(-4.0, 1.0)] {
+            let (step, _) = newton_step(&c, z);
+            assert!((step - (z - 3.0)).norm() < 1e-14, "at {z}: {step}");
+        }
+    }
+
+    /// A root at the origin (c₀ = 0) makes the starting circle's radius 0, where every
+    /// start would coincide: the unit circle is used instead.
+    #[test]
+    fn finds_roots_at_the_origin() {
+        let c = [0.0, -0.5, 1.0].map(|x| c64::new(x, 0.0));
+        let want = [c64::new(0.0, 0.0), c64::new(0.5, 0.0)];
+        assert_same_roots(&roots(&c).expect("converged"), &want, 1e-14, "z(z − 0.5)");
+    }
+
     #[test]
     fn refuses_what_is_not_a_polynomial_of_degree_one_or_more() {
         let one = c64::new(1.0, 0.0);
