@@ -4,8 +4,9 @@
 use super::Complex;
 use crate::error::Result;
 use crate::h2::PreviewController;
-use crate::linalg::{block, c64, eigenvalues, eye, sub, zeros};
+use crate::linalg::{block, c64, eigenvalues, sub, zeros};
 use crate::lti::{StateSpace, aberth_roots};
+use crate::preview::shift_register;
 
 /// The preview path's zeros are found up to this order nk + N·lr. Finding them costs
 /// O(d²) a sweep of the root finder at order d (about 3 ms at 150 on the development
@@ -111,11 +112,7 @@ fn realisation(kb: &StateSpace, q: usize, nk: usize, lr: usize, n: usize) -> Res
     let (b_p, b_r) = window(&kb.b, nk);
     let (d_p, d_r) = window(&kb.d, m);
     // The shift register: block i ← block i + 1, the last ← r(k).
-    let mut shift = zeros(np, np);
-    for i in lr..np {
-        shift[(i - lr, i)] = 1.0;
-    }
-    let entry = if np == 0 { zeros(0, lr) } else { block(&[&[&zeros(np - lr, lr)], &[&eye(lr)]]) };
+    let (shift, entry, _) = shift_register(n, lr);
     StateSpace::new(
         block(&[&[&kb.a, &b_p], &[&zeros(np, nk), &shift]]),
         block(&[&[&b_r], &[&entry]]),
