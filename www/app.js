@@ -4,7 +4,7 @@
 // shows its message in #error and beside the field that caused it, and the last good plots
 // stay. The design lives in the URL's hash and in local storage (www/state.js).
 import init, {
-  drawPoleZero, drawStepResponse, drawBode, drawGauge, drawSimulation, drawBicycle,
+  drawPoleZero, drawStepResponse, drawBode, drawGauge, drawSimulation, drawBicycle, parseView,
 } from './pkg/preview_wasm.js';
 import { LatestOnly } from './latest.js';
 import { WorkerClient } from './worker-client.js';
@@ -352,7 +352,7 @@ const simulation = new Simulation(worker, {
 const latencies = [];
 
 const synthesis = new LatestOnly(
-  (job) => worker.call('compute', { design: forCompute(job.design) }),
+  (job) => worker.call('computeText', { design: forCompute(job.design) }),
   (job, { value, error }) => {
     queueMicrotask(showBusy); // after the next job (if any) has started
     plantMap.result(job.design, error);
@@ -360,7 +360,13 @@ const synthesis = new LatestOnly(
       showError(error);
       return;
     }
-    const view = value.value;
+    let view;
+    try {
+      view = parseView(value.value);
+    } catch (e) {
+      showError(e);
+      return;
+    }
     if (job.source !== ui.gamma && typeof view.gammaOpt === 'number') {
       gammaScale = new GammaScale(view.gammaLow, view.gammaOpt);
     }

@@ -6,7 +6,8 @@
 //!
 //! - `compute(design) → View`: synthesis and everything the page shows, in one session
 //!   per module instance that keeps what the next edit does not change
-//!   ([`preview_core::view::Session`]).
+//!   ([`preview_core::view::Session`]); `computeText` gives it as JSON text, which the
+//!   page's worker sends and the page reads with `parseView`, one pass each way.
 //! - `drawPoleZero`, `drawStepResponse`, `drawBode`, `drawGauge`, `drawPreviewGains` (canvas, view) and
 //!   `drawSimulation(canvas, trace)`: the charts ([`charts`]), sharp on HiDPI.
 //! - `new Simulator(design, simulation)`: the closed loop at the design's Ts over a
@@ -190,12 +191,33 @@ fn design_arg(design: JsValue) -> Result<(Design, Option<Vec<usize>>), JsValue> 
 /// `"steps": [N, …]`) and returns everything the page shows: a [`View`].
 #[wasm_bindgen]
 pub fn compute(design: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&session_view(design)?).map(typed_series)
+}
+
+/// [`compute`] as JSON text, which crosses from the worker to the page and back into
+/// WebAssembly ([`parse_view`]) in one pass each way instead of a call per number.
+#[wasm_bindgen(js_name = computeText)]
+pub fn compute_text(design: JsValue) -> Result<String, JsValue> {
+    let v = session_view(design)?;
+    serde_json::to_string(&v).map_err(|e| js_sys::Error::new(&format!("cannot write the view as JSON: {e}")).into())
+}
+
+/// A [`compute_text`] result as the object [`compute`] gives (its series plain arrays),
+/// kept with its [`View`] so that the charts drawn from the object read nothing again.
+#[wasm_bindgen(js_name = parseView)]
+pub fn parse_view(text: &str) -> Result<JsValue, JsValue> {
+    let v: View = serde_json::from_str(text)
+        .map_err(|e| js_sys::Error::new(&format!("cannot read the view from the worker: {e}")))?;
+    let object = js_sys::JSON::parse(text)?;
+    DRAWN.with(|d| *d.borrow_mut() = Some((object.clone(), Rc::new(v))));
+    Ok(object)
+}
+
+/// The view of `design` in this module instance's session.
+fn session_view(design: JsValue) -> Result<View, JsValue> {
     let (design, steps) = design_arg(design)?;
     let steps = steps.unwrap_or_else(|| view::default_steps(design.preview));
-    let v = SESSION
-        .with(|s| s.borrow_mut().compute(&design, &steps, &now_ms))
-        .map_err(|e| js_error(&e, design.setup.is_some()))?;
-    to_js(&v).map(typed_series)
+    SESSION.with(|s| s.borrow_mut().compute(&design, &steps, &now_ms)).map_err(|e| js_error(&e, design.setup.is_some()))
 }
 
 /// Draws `chart` into `canvas` or throws.

@@ -1,16 +1,18 @@
 //! The page's API compiled to WebAssembly and run in Node.js (`wasm-pack test --node
-//! wasm`): `compute` on every preset gives plain objects with typed-array series, every
-//! error is a JavaScript `Error` with the `field` it is about, the `Simulator` reproduces
-//! the native run sample for sample, and the exports read back.
+//! wasm`): `compute` on every preset gives plain objects with typed-array series, and
+//! `computeText` read back by `parseView` gives the same view exactly; every error is a
+//! JavaScript `Error` with the `field` it is about, the `Simulator` reproduces the native
+//! run sample for sample, and the exports read back.
 #![cfg(target_arch = "wasm32")]
 
 use preview_core::design::Design;
 use preview_core::rig::{
     ForceControl, ForceLoop, RigDesign, RigLoop, RigModel, RigSimulation, RotaryLoop, force_control, preprocessor,
 };
+use preview_core::view::View;
 use preview_core::view::simulation::Run;
 use preview_core::view::simulation::Simulation;
-use preview_wasm::{Simulator, compute, controller_json, design_json};
+use preview_wasm::{Simulator, compute, compute_text, controller_json, design_json, parse_view};
 use serde_json::{Value, json};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -79,6 +81,28 @@ fn compute_gives_plain_objects_with_typed_series_for_every_preset() {
         let poles = js_sys::Array::from(&get(&view, "poles"));
         assert!(get(&poles.get(0), "re").as_f64().is_some(), "{name}: poles are {{re, im}}");
     }
+}
+
+/// The view of `compute` read back from JavaScript (its time stamp set to `ms`).
+fn view_of(object: JsValue, ms: f64) -> View {
+    let mut v: View = serde_wasm_bindgen::from_value(object).expect("a view");
+    v.synthesis_ms = ms;
+    v
+}
+
+#[wasm_bindgen_test]
+fn the_view_as_text_is_the_computed_view_exactly() {
+    for (name, _) in PRESETS {
+        let design = js(&design_with_steps(&preset(name)));
+        let text = compute_text(design.clone()).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        let object = parse_view(&text).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        let from_text = view_of(object, 0.0);
+        assert_eq!(from_text, view_of(compute(design).expect("computes"), 0.0), "{name}");
+        assert!(from_text.steps.iter().all(|s| s.t.as_slice().len() > 10), "{name}: the series came along");
+    }
+    let e = parse_view("{\"norm\": \"h2\"}").expect_err("not a view");
+    let message: String = e.dyn_into::<js_sys::Error>().expect("an Error").message().into();
+    assert!(message.starts_with("cannot read the view from the worker: missing field"), "{message}");
 }
 
 /// The message and `field` of the `Error` a binding threw.
