@@ -1,6 +1,7 @@
 // The page's behaviour. Every edit builds the design from the controls and sends it to the
 // synthesis worker (www/worker.js, the same WebAssembly build); only the newest design is
-// computed (www/latest.js), and its view is drawn here on the main thread. A failed design
+// computed (www/latest.js; one that runs long while a newer edit waits is given up and
+// its worker restarted), and its view is drawn here on the main thread. A failed design
 // shows its message in #error and beside the field that caused it, and the last good plots
 // stay. The design lives in the URL's hash and in local storage (www/state.js).
 import init, {
@@ -335,6 +336,8 @@ function showGammaMarks(view, d) {
 // Synthesis in the worker, newest design only; the edit-to-redrawn time on the page.
 
 const worker = new WorkerClient(new URL('./worker.js', import.meta.url));
+/** The designs' own worker, restarted to give up a slow design when a newer edit waits. */
+const synthesisWorker = new WorkerClient(new URL('./worker.js', import.meta.url));
 const simulation = new Simulation(worker, {
   canvas: $('simulation'),
   draw: drawSimulation,
@@ -350,11 +353,18 @@ const simulation = new Simulation(worker, {
 });
 
 const latencies = [];
+/** How long a design may run with a newer edit waiting before it is given up. */
+const SYNTHESIS_PATIENCE_MS = 400;
+/** From when the busy note shows how long the design has taken. */
+const SLOW_SYNTHESIS_MS = 500;
+/** Refreshes the busy note while a design runs. */
+let busyTimer = 0;
 
 const synthesis = new LatestOnly(
-  (job) => worker.call('computeText', { design: forCompute(job.design) }),
+  (job) => synthesisWorker.call('computeText', { design: forCompute(job.design) }),
   (job, { value, error }) => {
     queueMicrotask(showBusy); // after the next job (if any) has started
+    if (error?.cancelled) return;
     plantMap.result(job.design, error);
     if (error) {
       showError(error);
@@ -383,6 +393,7 @@ const synthesis = new LatestOnly(
     job.synthesisMs = view.synthesisMs;
     recordLatency(job, performance.now() - job.started, value.workerMs, drawMs);
   },
+  { cancel: () => synthesisWorker.restart(), patienceMs: SYNTHESIS_PATIENCE_MS },
 );
 
 function recordLatency(job, ms, workerMs, drawMs) {
@@ -418,11 +429,19 @@ function submit(d, source = null, started = performance.now()) {
   showBusy();
 }
 
-/** "synthesising …" while the worker has a design (the newest one named). */
+/**
+ * "synthesising …" while the worker has a design (the newest one named), with the time
+ * the running one has taken once it is slow, refreshed until it ends.
+ */
 function showBusy() {
   const d = synthesis.pending?.design ?? synthesis.running?.design;
+  const elapsed = synthesis.elapsedMs;
+  const slow = elapsed >= SLOW_SYNTHESIS_MS
+    ? ` ${(elapsed / 1000).toFixed(1)} s; the next edit cancels it` : '';
   $('busy').textContent = synthesis.busy && d
-    ? `synthesising ${d.norm === 'hinf' ? 'H∞' : 'H₂'} at N = ${d.preview}…` : '';
+    ? `synthesising ${d.norm === 'hinf' ? 'H∞' : 'H₂'} at N = ${d.preview}…${slow}` : '';
+  clearTimeout(busyTimer);
+  if (synthesis.busy) busyTimer = setTimeout(showBusy, 250);
 }
 
 ui.form.addEventListener('input', (event) => {

@@ -3,9 +3,16 @@
 
 export class WorkerClient {
   constructor(url) {
-    this.worker = new Worker(url, { type: 'module' });
+    this.url = url;
     this.nextId = 1;
     this.waiting = new Map();
+    this.start();
+  }
+
+  /** A fresh worker; its answers resolve the waiting calls. */
+  start() {
+    this.failure = null;
+    this.worker = new Worker(this.url, { type: 'module' });
     this.worker.onmessage = ({ data }) => {
       const call = this.waiting.get(data.id);
       if (!call) return;
@@ -26,6 +33,20 @@ export class WorkerClient {
       this.waiting.clear();
       this.failure = error;
     };
+  }
+
+  /**
+   * Stops the worker mid-computation and starts a fresh one (which keeps nothing of the
+   * old one's state); the calls still waiting reject with an Error whose `cancelled` is
+   * true.
+   */
+  restart() {
+    this.worker.terminate();
+    const error = new Error('cancelled: a newer edit replaced this design');
+    error.cancelled = true;
+    for (const call of this.waiting.values()) call.reject(error);
+    this.waiting.clear();
+    this.start();
   }
 
   /** Runs `type` in the worker with `args`; resolves to `{ value, workerMs }`. */

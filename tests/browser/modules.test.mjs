@@ -181,6 +181,53 @@ test('the γ scale is logarithmic, marks both bounds, and inverts', () => {
   assert.equal(roundGamma(1234.5678), 1235);
 });
 
+test('LatestOnly gives up a job that runs too long while a newer one waits, and only then', async () => {
+  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+  const rejecters = new Map();
+  const resolvers = new Map();
+  const cancelled = [];
+  const finished = [];
+  const runner = new LatestOnly(
+    (job) => new Promise((resolve, reject) => { resolvers.set(job, resolve); rejecters.set(job, reject); }),
+    (job, outcome) => finished.push([job, outcome.error?.message ?? outcome.value]),
+    {
+      patienceMs: 40,
+      cancel: (job) => { cancelled.push(job); rejecters.get(job)(new Error(`cancelled ${job}`)); },
+    },
+  );
+  // Alone, a slow job is left to finish.
+  runner.submit('slow alone');
+  await sleep(80);
+  assert.deepEqual(cancelled, []);
+  assert.ok(runner.elapsedMs >= 40, `${runner.elapsedMs} ms`);
+  resolvers.get('slow alone')('done');
+  await sleep(0);
+  // A job that ends within its patience is not cancelled although a newer one waits.
+  runner.submit('quick');
+  runner.submit('next');
+  await sleep(10);
+  resolvers.get('quick')('done');
+  await sleep(60);
+  assert.deepEqual(cancelled, [], 'quick ended in time');
+  // A newer job waits on a slow one: the slow one is cancelled once, and the newest runs.
+  resolvers.get('next')('done');
+  await sleep(0);
+  runner.submit('slow');
+  runner.submit('newer');
+  runner.submit('newest');
+  await sleep(80);
+  assert.deepEqual(cancelled, ['slow']);
+  assert.equal(runner.cancelled, 1);
+  assert.equal(runner.running, 'newest');
+  resolvers.get('newest')('done');
+  await sleep(0);
+  assert.deepEqual(finished, [
+    ['slow alone', 'done'], ['quick', 'done'], ['next', 'done'], ['slow', 'cancelled slow'], ['newest', 'done'],
+  ]);
+  assert.equal(runner.busy, false);
+  assert.equal(runner.elapsedMs, 0);
+});
+
 test('LatestOnly runs one job at a time and only the newest of those that waited', async () => {
   const ran = [];
   const finished = [];

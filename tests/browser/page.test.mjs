@@ -14,7 +14,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
+import { SYNTHESIS_TIMEOUT, drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
 
 const url = process.env.PREVIEW_URL;
 const artifacts = new URL('./artifacts/', import.meta.url).pathname;
@@ -508,6 +508,29 @@ test('latency: H2 up to N = 1000 (printed, not asserted)', async (t) => {
 test('latency: H∞ optimal up to N = 300 (printed, not asserted)', async (t) => {
   await latencies(t, /ch\. ?8|chapter 8/i, 'hinf', [10, 50, 100, 200, 300]);
   await shot('hinf-300.png');
+});
+
+test('a slow design is given up for a newer edit: the busy note counts its time, and only the newer one is drawn', async () => {
+  await choosePreset('siso_hinf');
+  await page.evaluate(() => {
+    const latency = document.getElementById('latency');
+    window.drawnPreviews = [];
+    window.drawnObserver = new MutationObserver(() => window.drawnPreviews.push(latency.dataset.preview));
+    window.drawnObserver.observe(latency, { attributes: true, attributeFilter: ['data-count'] });
+  });
+  const count = await drawnCount();
+  await setValue('#preview-number', 100000);
+  await page.waitForFunction(() => /N = 100000….*s; the next edit cancels it/.test(document.getElementById('busy').textContent),
+    null, { timeout: SYNTHESIS_TIMEOUT });
+  await setValue('#preview-number', 7);
+  await waitDrawn(count, "d.preview === '7'");
+  const drawn = await page.evaluate(() => {
+    window.drawnObserver.disconnect();
+    return window.drawnPreviews;
+  });
+  assert.deepEqual(drawn, ['7'], 'the design at N = 100000 was given up, not drawn');
+  assert.equal(await errorShown(), false, await text('#error'));
+  assert.equal(await text('#busy'), '');
 });
 
 test('a narrow screen stacks the page into one column', async () => {
