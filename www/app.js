@@ -361,7 +361,7 @@ const SLOW_SYNTHESIS_MS = 500;
 let busyTimer = 0;
 
 const synthesis = new LatestOnly(
-  (job) => synthesisWorker.call('computeText', { design: forCompute(job.design) }),
+  (job) => synthesisWorker.call('computeJson', { design: forCompute(job.design) }),
   (job, { value, error }) => {
     queueMicrotask(showBusy); // after the next job (if any) has started
     if (error?.cancelled) return;

@@ -4,7 +4,7 @@
 //
 // Messages in: { id, type, args }; out: { id, value } or { id, error: { message, field } }.
 import init, {
-  compute, computeText, controllerJson, designJson, exportController, smallestPreview, Simulator,
+  compute, computeJson, controllerJson, designJson, exportController, smallestPreview, Simulator,
 } from './pkg/preview_wasm.js';
 
 const ready = init();
@@ -23,7 +23,7 @@ function transferables(value, found = []) {
 
 const handlers = {
   compute: ({ design }) => compute(design),
-  computeText: ({ design }) => computeText(design),
+  computeJson: ({ design }) => computeJson(design),
   controllerJson: ({ design }) => controllerJson(design),
   designJson: ({ design }) => designJson(design),
   exportController: ({ design, language, name }) => exportController(design, language, name),

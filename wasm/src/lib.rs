@@ -6,7 +6,7 @@
 //!
 //! - `compute(design) → View`: synthesis and everything the page shows, in one session
 //!   per module instance that keeps what the next edit does not change
-//!   ([`preview_core::view::Session`]); `computeText` gives it as JSON text, which the
+//!   ([`preview_core::view::Session`]); `computeJson` gives it as JSON bytes, which the
 //!   page's worker sends and the page reads with `parseView`, one pass each way.
 //! - `drawPoleZero`, `drawStepResponse`, `drawBode`, `drawGauge`, `drawPreviewGains` (canvas, view) and
 //!   `drawSimulation(canvas, trace)`: the charts ([`charts`]), sharp on HiDPI.
@@ -194,20 +194,23 @@ pub fn compute(design: JsValue) -> Result<JsValue, JsValue> {
     to_js(&session_view(design)?).map(typed_series)
 }
 
-/// [`compute`] as JSON text, which crosses from the worker to the page and back into
-/// WebAssembly ([`parse_view`]) in one pass each way instead of a call per number.
-#[wasm_bindgen(js_name = computeText)]
-pub fn compute_text(design: JsValue) -> Result<String, JsValue> {
+/// [`compute`] as UTF-8 JSON bytes, which cross from the worker to the page (a
+/// transferred buffer) and into WebAssembly ([`parse_view`]) as one copy each way instead
+/// of a call per number.
+#[wasm_bindgen(js_name = computeJson)]
+pub fn compute_json(design: JsValue) -> Result<Vec<u8>, JsValue> {
     let v = session_view(design)?;
-    serde_json::to_string(&v).map_err(|e| js_sys::Error::new(&format!("cannot write the view as JSON: {e}")).into())
+    serde_json::to_vec(&v).map_err(|e| js_sys::Error::new(&format!("cannot write the view as JSON: {e}")).into())
 }
 
-/// A [`compute_text`] result as the object [`compute`] gives (its series plain arrays),
+/// A [`compute_json`] result as the object [`compute`] gives (its series plain arrays),
 /// kept with its [`View`] so that the charts drawn from the object read nothing again.
 #[wasm_bindgen(js_name = parseView)]
-pub fn parse_view(text: &str) -> Result<JsValue, JsValue> {
-    let v: View = serde_json::from_str(text)
-        .map_err(|e| js_sys::Error::new(&format!("cannot read the view from the worker: {e}")))?;
+pub fn parse_view(json: &[u8]) -> Result<JsValue, JsValue> {
+    let unreadable =
+        |e: &dyn std::fmt::Display| js_sys::Error::new(&format!("cannot read the view from the worker: {e}"));
+    let v: View = serde_json::from_slice(json).map_err(|e| unreadable(&e))?;
+    let text = std::str::from_utf8(json).map_err(|e| unreadable(&e))?;
     let object = js_sys::JSON::parse(text)?;
     DRAWN.with(|d| *d.borrow_mut() = Some((object.clone(), Rc::new(v))));
     Ok(object)
@@ -224,13 +227,11 @@ fn session_view(design: JsValue) -> Result<View, JsValue> {
 fn draw_into<F>(canvas: &HtmlCanvasElement, chart: F) -> Result<(), JsValue>
 where
     F: FnOnce(
-        &plotters::drawing::DrawingArea<plotters_canvas::CanvasBackend, plotters::coord::Shift>,
+        &plotters::drawing::DrawingArea<canvas::Canvas, plotters::coord::Shift>,
         charts::Style,
     ) -> Result<
         (),
-        plotters::drawing::DrawingAreaErrorKind<
-            <plotters_canvas::CanvasBackend as plotters::prelude::DrawingBackend>::ErrorType,
-        >,
+        plotters::drawing::DrawingAreaErrorKind<<canvas::Canvas as plotters::prelude::DrawingBackend>::ErrorType>,
     >,
 {
     canvas::draw(canvas, chart).map_err(|e| js_sys::Error::new(&e).into())

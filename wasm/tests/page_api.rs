@@ -1,6 +1,6 @@
 //! The page's API compiled to WebAssembly and run in Node.js (`wasm-pack test --node
 //! wasm`): `compute` on every preset gives plain objects with typed-array series, and
-//! `computeText` read back by `parseView` gives the same view exactly; every error is a
+//! `computeJson` read back by `parseView` gives the same view exactly; every error is a
 //! JavaScript `Error` with the `field` it is about, the `Simulator` reproduces the native
 //! run sample for sample, and the exports read back.
 #![cfg(target_arch = "wasm32")]
@@ -12,7 +12,7 @@ use preview_core::rig::{
 use preview_core::view::View;
 use preview_core::view::simulation::Run;
 use preview_core::view::simulation::Simulation;
-use preview_wasm::{Simulator, compute, compute_text, controller_json, design_json, parse_view};
+use preview_wasm::{Simulator, compute, compute_json, controller_json, design_json, parse_view};
 use serde_json::{Value, json};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -91,16 +91,16 @@ fn view_of(object: JsValue, ms: f64) -> View {
 }
 
 #[wasm_bindgen_test]
-fn the_view_as_text_is_the_computed_view_exactly() {
+fn the_view_as_json_is_the_computed_view_exactly() {
     for (name, _) in PRESETS {
         let design = js(&design_with_steps(&preset(name)));
-        let text = compute_text(design.clone()).unwrap_or_else(|e| panic!("{name}: {e:?}"));
-        let object = parse_view(&text).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        let json = compute_json(design.clone()).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        let object = parse_view(&json).unwrap_or_else(|e| panic!("{name}: {e:?}"));
         let from_text = view_of(object, 0.0);
         assert_eq!(from_text, view_of(compute(design).expect("computes"), 0.0), "{name}");
         assert!(from_text.steps.iter().all(|s| s.t.as_slice().len() > 10), "{name}: the series came along");
     }
-    let e = parse_view("{\"norm\": \"h2\"}").expect_err("not a view");
+    let e = parse_view(br#"{"norm": "h2"}"#).expect_err("not a view");
     let message: String = e.dyn_into::<js_sys::Error>().expect("an Error").message().into();
     assert!(message.starts_with("cannot read the view from the worker: missing field"), "{message}");
 }

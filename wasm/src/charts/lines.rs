@@ -7,6 +7,7 @@ use std::ops::Range;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::legend::{self, Swatch};
 use super::{Style, palette};
 
 /// Margin around each panel, CSS pixels.
@@ -225,28 +226,16 @@ fn draw_panel<DB: DrawingBackend>(
         ))?;
     }
     let plot_width = chart.plotting_area().dim_in_pixel().0;
+    let mut entries = Vec::with_capacity(panel.lines.len());
     for line in &panel.lines {
         let width = style.px(if line.faint { 1.0 } else { 1.8 });
         let colour = if line.faint { line.colour.mix(0.6) } else { line.colour.to_rgba() };
         let stroke = ShapeStyle::from(colour).stroke_width(width);
         let points = line.x.iter().zip(line.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y));
-        chart
-            .draw_series(LineSeries::new(thin_to_pixels(points, &x_range, plot_width), stroke))?
-            .label(line.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], stroke));
+        chart.draw_series(LineSeries::new(thin_to_pixels(points, &x_range, plot_width), stroke))?;
+        entries.push((line.label.clone(), Swatch::Line(stroke)));
     }
-    if panel.lines.iter().any(|l| !l.label.is_empty()) {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .margin(style.px(4.0))
-            .legend_area_size(style.px(22.0))
-            .label_font(text(11.0))
-            .background_style(WHITE.mix(0.85))
-            .border_style(palette::AXIS)
-            .draw()?;
-    }
-    Ok(())
+    legend::draw(&chart.plotting_area().strip_coord_spec(), &entries, &text(11.0), 4.0, style)
 }
 
 #[cfg(test)]

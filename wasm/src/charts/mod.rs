@@ -8,6 +8,7 @@ pub mod bicycle;
 pub mod bode;
 pub mod compare;
 pub mod gauge;
+pub mod legend;
 pub mod lines;
 pub mod pole_zero;
 pub mod preview_gains;

@@ -11,6 +11,7 @@ use preview_core::Result;
 use preview_core::linalg::c64;
 use preview_core::lti::{TimeDomain, TransferFunction};
 
+use super::legend::{self, Swatch};
 use super::lines::tick;
 use super::{Style, palette};
 
@@ -146,29 +147,19 @@ pub fn draw<DB: DrawingBackend>(
     let poles = group(&map.poles, merge);
     let zeros = group(&map.zeros, merge);
 
-    chart
-        .draw_series(poles.iter().map(|(p, _)| Cross::new((p.re, p.im), marker, pole_style)))?
-        .label(format!("pole ({})", map.poles.len()))
-        .legend(move |(x, y)| Cross::new((x, y), marker, pole_style));
-    chart
-        .draw_series(zeros.iter().map(|(z, _)| Circle::new((z.re, z.im), marker, zero_style)))?
-        .label(format!("zero ({})", map.zeros.len()))
-        .legend(move |(x, y)| Circle::new((x, y), marker, zero_style));
+    chart.draw_series(poles.iter().map(|(p, _)| Cross::new((p.re, p.im), marker, pole_style)))?;
+    chart.draw_series(zeros.iter().map(|(z, _)| Circle::new((z.re, z.im), marker, zero_style)))?;
     let counts = poles.iter().chain(&zeros).filter(|(_, n)| *n > 1);
     chart.draw_series(counts.map(|(r, n)| {
         let offset = (marker + style.px(2.0) as i32, -marker - style.px(10.0) as i32);
         EmptyElement::at((r.re, r.im)) + Text::new(format!("{n}"), offset, text(12.0))
     }))?;
 
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .margin(style.px(6.0))
-        .legend_area_size(style.px(22.0))
-        .label_font(text(12.0))
-        .background_style(WHITE.mix(0.85))
-        .border_style(palette::AXIS)
-        .draw()?;
+    let entries = [
+        (format!("pole ({})", map.poles.len()), Swatch::Cross(pole_style, marker)),
+        (format!("zero ({})", map.zeros.len()), Swatch::Circle(zero_style, marker)),
+    ];
+    legend::draw(&chart.plotting_area().strip_coord_spec(), &entries, &text(12.0), 6.0, style)?;
     area.present()
 }
 

@@ -1,0 +1,55 @@
+//! A chart's legend, drawn here rather than by plotters' `configure_series_labels`, which
+//! measures each label with the font's own layout: in a browser that adds a `<span>` to
+//! the page and reads its size, a layout of the whole page per label. This one measures
+//! with the backend ([`DrawingArea::estimate_text_size`], the canvas' `measureText`).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::{Style, palette};
+
+/// What stands before a label: a stroke, or a pole's or zero's marker of a size in pixels.
+#[derive(Debug, Clone, Copy)]
+pub enum Swatch {
+    Line(ShapeStyle),
+    Cross(ShapeStyle, i32),
+    Circle(ShapeStyle, i32),
+}
+
+/// Draws the `(label, swatch)` entries with a label in a framed box in the upper right
+/// corner of `plot` (a chart's plotting area in pixels), `margin` CSS pixels inside it.
+pub fn draw<DB: DrawingBackend>(
+    plot: &DrawingArea<DB, Shift>,
+    entries: &[(String, Swatch)],
+    font: &TextStyle,
+    margin: f64,
+    style: Style,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let entries: Vec<_> = entries.iter().filter(|(label, _)| !label.is_empty()).collect();
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let sizes = entries.iter().map(|(label, _)| plot.estimate_text_size(label, font)).collect::<Result<Vec<_>, _>>()?;
+    let (pad, swatch) = (style.px(4.0) as i32, style.px(18.0) as i32);
+    let row = sizes.iter().map(|s| s.1).max().unwrap_or(0) as i32 + pad;
+    let text_width = sizes.iter().map(|s| s.0).max().unwrap_or(0) as i32;
+    let (width, height) = (3 * pad + swatch + text_width, pad + row * entries.len() as i32);
+    let x0 = plot.dim_in_pixel().0 as i32 - style.px(margin) as i32 - width;
+    let y0 = style.px(margin) as i32;
+    let corners = [(x0, y0), (x0 + width, y0 + height)];
+    plot.draw(&Rectangle::new(corners, WHITE.mix(0.85).filled()))?;
+    plot.draw(&Rectangle::new(corners, ShapeStyle::from(&palette::AXIS).stroke_width(style.px(1.0))))?;
+    let label_font = font.pos(Pos::new(HPos::Left, VPos::Center));
+    for (i, (label, kind)) in entries.iter().enumerate() {
+        let y = y0 + pad / 2 + row * i as i32 + row / 2;
+        let (left, middle) = (x0 + pad, x0 + pad + swatch / 2);
+        match *kind {
+            Swatch::Line(stroke) => plot.draw(&PathElement::new(vec![(left, y), (left + swatch, y)], stroke))?,
+            Swatch::Cross(stroke, size) => plot.draw(&Cross::new((middle, y), size, stroke))?,
+            Swatch::Circle(stroke, size) => plot.draw(&Circle::new((middle, y), size, stroke))?,
+        }
+        plot.draw(&Text::new(label.clone(), (left + swatch + pad, y), label_font.clone()))?;
+    }
+    Ok(())
+}
