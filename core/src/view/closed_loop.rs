@@ -42,9 +42,14 @@ impl OutputSignal {
 
     /// The plotted value of a sample.
     pub fn value(self, s: &Sample) -> f64 {
+        self.value_of(&s.r_delayed, &s.z)
+    }
+
+    /// The plotted value of a sample with r(k − N) = `r_delayed` and z = `z`.
+    pub fn value_of(self, r_delayed: &[f64], z: &[f64]) -> f64 {
         match self {
-            OutputSignal::Tracked => s.r_delayed[0] - s.z[0],
-            OutputSignal::FirstRegulated => s.z[0],
+            OutputSignal::Tracked => r_delayed[0] - z[0],
+            OutputSignal::FirstRegulated => z[0],
         }
     }
 }
@@ -194,8 +199,9 @@ impl LoopCore {
     }
 
     /// One sample: the plant receives `r_old` = r(k−N); the controller `r_old`, `r_new`
-    /// = r(k) and the FIR output `v`.
-    pub(crate) fn step(&mut self, r_old: &[f64], r_new: &[f64], v: &[f64]) -> Sample {
+    /// = r(k) and the FIR output `v`. Its z and u are [`Self::z`] and [`Self::u`] until
+    /// the next step; nothing is allocated.
+    pub(crate) fn step(&mut self, r_old: &[f64], r_new: &[f64], v: &[f64]) {
         let (q, lr, nz) = (self.q, self.lr, self.nz);
         let s = &mut self.scratch;
         // The plant's outputs without u, then u from the loop equation, then with u.
@@ -221,10 +227,18 @@ impl LoopCore {
         self.a.apply(&self.x, &mut s.x_next);
         self.b_r.apply(r_old, &mut s.x_next);
         self.b_u.apply(&s.u, &mut s.x_next);
-        let sample = Sample { r_delayed: r_old.to_vec(), z: s.out[..nz].to_vec(), u: s.u.clone() };
         std::mem::swap(&mut self.x, &mut s.x_next);
         std::mem::swap(&mut self.xi, &mut s.xi_next);
-        sample
+    }
+
+    /// The regulated output z (before weighting) of the last step.
+    pub(crate) fn z(&self) -> &[f64] {
+        &self.scratch.out[..self.nz]
+    }
+
+    /// The control u of the last step.
+    pub(crate) fn u(&self) -> &[f64] {
+        &self.scratch.u
     }
 }
 
@@ -272,7 +286,8 @@ impl ClosedLoop {
         self.v.fill(0.0);
         self.fir.apply(window, &mut self.v);
         let r_old = if n == 0 { r_new } else { &window[..lr] };
-        let sample = self.core.step(r_old, r_new, &self.v);
+        self.core.step(r_old, r_new, &self.v);
+        let sample = Sample { r_delayed: r_old.to_vec(), z: self.core.z().to_vec(), u: self.core.u().to_vec() };
         if n > 0 {
             self.ring[start..start + lr].copy_from_slice(r_new);
             self.ring[start + n * lr..start + (n + 1) * lr].copy_from_slice(r_new);

@@ -74,23 +74,29 @@ impl Runner {
         })
     }
 
-    /// Sample i: the window slot j holds r(i − N + j) = [i + j ≥ lead].
+    /// Sample i: the window slot j holds r(i − N + j) = [i + j ≥ lead]. Before the
+    /// controller sees the step (i + N < lead) the loop is at rest, its state and inputs
+    /// zero, so the sample is zero without running it.
     fn step(&mut self) {
         let i = self.run.t.len();
         let (n, lead, h) = (self.preview, self.lead, self.h);
-        self.r_old[0] = if i >= lead { 1.0 } else { 0.0 };
-        self.r_new[0] = if i + n >= lead { 1.0 } else { 0.0 };
-        let from = lead.saturating_sub(i).min(n);
-        let s = self.core.step(&self.r_old, &self.r_new, &self.suffix[from * h..(from + 1) * h]);
-        let out = self.output.value(&s);
+        let (reference, out, u) = if i + n < lead {
+            (0.0, 0.0, 0.0)
+        } else {
+            self.r_old[0] = if i >= lead { 1.0 } else { 0.0 };
+            self.r_new[0] = 1.0;
+            let from = lead.saturating_sub(i).min(n);
+            self.core.step(&self.r_old, &self.r_new, &self.suffix[from * h..(from + 1) * h]);
+            (self.r_old[0], self.output.value_of(&self.r_old, self.core.z()), self.core.u()[0])
+        };
         let moved = |prev: Option<&f64>, now: f64| prev.is_none_or(|p| (now - p).abs() > 1e-6 * (1.0 + now.abs()));
-        if moved(self.run.output.last(), out) || moved(self.run.control.last(), s.u[0]) {
+        if moved(self.run.output.last(), out) || moved(self.run.control.last(), u) {
             self.last_change = i;
         }
         self.run.t.push((i as f64 - lead as f64) * self.ts);
-        self.run.reference.push(s.r_delayed[0]);
+        self.run.reference.push(reference);
         self.run.output.push(out);
-        self.run.control.push(s.u[0]);
+        self.run.control.push(u);
     }
 
     /// Runs until output and control have settled (or the sample limit).
