@@ -14,34 +14,28 @@ use crate::lti::{StateSpace, lft};
 /// The staircase tolerance of the loop's minimal realisation (relative to ‖[A B]‖_F).
 const MINIMAL_TOLERANCE: f64 = 1e-10;
 
-/// The FIR taps of K̄ laid out for Horner's rule: tap j's (h × lr) block, column-major,
-/// one after the other.
+/// The FIR taps of K̄ on the first previewed channel r₁, laid out for Horner's rule:
+/// tap j's column of h values, one after the other (the frequency response is of r₁
+/// alone, so the other channels' columns are never summed).
 #[derive(Debug, Clone)]
 pub struct Taps {
     h: usize,
-    lr: usize,
     n: usize,
-    blocks: Vec<f64>,
+    columns: Vec<f64>,
 }
 
 impl Taps {
     pub fn new(k: &PreviewController) -> Self {
         let (h, lr, n) = (k.fir.nrows(), k.previewed, k.preview);
-        let mut blocks = Vec::with_capacity(h * lr * n);
-        for j in 0..n {
-            for col in 0..lr {
-                blocks.extend((0..h).map(|row| k.fir[(row, j * lr + col)]));
-            }
-        }
-        Taps { h, lr, n, blocks }
+        let columns = (0..n).flat_map(|j| (0..h).map(move |row| k.fir[(row, j * lr)])).collect();
+        Taps { h, n, columns }
     }
 
-    /// V(z) = Σ_j F_j z^−(N−j) (h × lr, column-major) by Horner's rule in w = z⁻¹:
+    /// V(z) = Σ_j F_j z^−(N−j) on r₁ (h values) by Horner's rule in w = z⁻¹:
     /// acc ← (acc + F_j)·w for j = 0 … N − 1.
     pub fn at(&self, w: c64) -> Vec<c64> {
-        let size = self.h * self.lr;
-        let mut acc = vec![c64::new(0.0, 0.0); size];
-        for tap in self.blocks.chunks_exact(size.max(1)).take(self.n) {
+        let mut acc = vec![c64::new(0.0, 0.0); self.h];
+        for tap in self.columns.chunks_exact(self.h.max(1)).take(self.n) {
             for (a, &f) in acc.iter_mut().zip(tap) {
                 *a = (*a + f) * w;
             }
