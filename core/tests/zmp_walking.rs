@@ -169,7 +169,8 @@ fn design_json(preview: usize) -> String {
 }
 
 /// The page's design (the `servo` setup in JSON) shows the classical gains on its
-/// preview-gain chart: the taps on Δr(k − N + j) are Gi at j = 0 and −Gp(j) after.
+/// preview-gain chart: the gains on Δr(k − N + j) are Gi at j = 0 and −Gp(j) for
+/// j = 1 … N.
 #[test]
 fn the_servo_design_shows_the_classical_preview_gains() {
     let reference = katayama(&ZmpWalking::kajita());
@@ -178,10 +179,11 @@ fn the_servo_design_shows_the_classical_preview_gains() {
     let lines = &view.preview_gains.lines;
     assert_eq!(lines.len(), 1, "one control, one previewed channel");
     let taps = lines[0].gains.as_slice();
-    assert_eq!(taps.len(), 320);
+    assert_eq!(taps.len(), 321, "j = 0 … N");
     let largest = reference.gp.iter().fold(0.0_f64, |m, g| m.max(g.abs()));
     assert!(relative(taps[0], reference.gi, reference.gi) < 1e-8, "tap 0 {} vs Gi {}", taps[0], reference.gi);
-    // Tap j pairs with Gp(j), the gp[j − 1] of the reference.
+    // Tap j pairs with Gp(j), the gp[j − 1] of the reference, up to the newest, Gp(N).
+    assert_eq!(taps.len() - 1, reference.gp.len());
     for (i, (tap, gp)) in taps.iter().skip(1).zip(&reference.gp).enumerate() {
         assert!(relative(*tap, -gp, largest) < 1e-8, "tap {}: {tap} vs −Gp = {}", i + 1, -gp);
     }
