@@ -306,15 +306,17 @@ fn check_view(name: &str, design: &Design, steps: &[usize], view: &View) {
         let mut cl = OldLoop::new(design, k.clone());
         let min_after = (2 * lead).max(50);
         let (mut y, mut u) = (Vec::new(), Vec::new());
-        let mut last_change = 0;
+        let (mut last_change, mut previous_z1) = (0, 0.0);
         for i in 0..length.unwrap_or(lead + 20_000) {
             let mut r_new = vec![0.0; design.channels().r];
             r_new[0] = if i + n >= lead { 1.0 } else { 0.0 };
             let (r_d, z, uu) = cl.step(&r_new);
             let out = match output {
                 OutputSignal::Tracked => r_d[0] - z[0],
+                OutputSignal::TrackedFromIncrements => r_d[0] + z[0] - previous_z1,
                 OutputSignal::FirstRegulated => z[0],
             };
+            previous_z1 = z[0];
             let moved = |prev: Option<&f64>, now: f64| prev.is_none_or(|p| (now - p).abs() > 1e-6 * (1.0 + now.abs()));
             if moved(y.last(), out) || moved(u.last(), uu[0]) {
                 last_change = i;

@@ -12,6 +12,7 @@
 //! the cart-table model, against the library's summed-form walk.
 
 use nalgebra::{Matrix1, Matrix3, Matrix4, Vector3, Vector4};
+use preview_core::view::closed_loop::OutputSignal;
 use preview_core::walking::{FootstepPlan, ZmpWalking};
 
 /// The Katayama solution for the Kajita parameters, derived independently.
@@ -102,12 +103,11 @@ fn gains_equal_the_classical_katayama_solution() {
     assert!(tail < 1e-2 * largest, "Gp(N) = {tail:e} is not small against max |Gp| = {largest:e}");
 }
 
-/// The walk of the incremental law with the independent gains, axis by axis: the ZMP at
-/// each sample.
-fn incremental_walk(k: &Katayama, plan: &FootstepPlan, ts: f64, axis: usize) -> Vec<f64> {
-    let samples = (plan.duration_s() / ts).round() as usize + 1;
+/// The ZMP of the incremental law with the independent gains for the ZMP reference `r`
+/// (N samples longer than the run), from rest.
+fn incremental_law(k: &Katayama, r: &[f64]) -> Vec<f64> {
     let n = k.gp.len();
-    let r: Vec<f64> = (0..samples + n).map(|i| plan.zmp(i as f64 * ts)[axis]).collect();
+    let samples = r.len() - n;
     // Δu sums to u from u(−1), the law at k = −1 at rest with nothing summed: the preview
     // window then already held r(0) … r(N − 1).
     let mut u: f64 = -(1..=n).map(|j| k.gp[j - 1] * r[j - 1]).sum::<f64>();
@@ -123,6 +123,13 @@ fn incremental_walk(k: &Katayama, plan: &FootstepPlan, ts: f64, axis: usize) -> 
         x = k.a * x + k.b * Matrix1::new(u);
     }
     zmp
+}
+
+/// The walk of the incremental law, axis by axis: the ZMP at each sample.
+fn incremental_walk(k: &Katayama, plan: &FootstepPlan, ts: f64, axis: usize) -> Vec<f64> {
+    let samples = (plan.duration_s() / ts).round() as usize + 1;
+    let r: Vec<f64> = (0..samples + k.gp.len()).map(|i| plan.zmp(i as f64 * ts)[axis]).collect();
+    incremental_law(k, &r)
 }
 
 #[test]
@@ -208,4 +215,45 @@ fn the_page_preset_walks_the_scenario() {
     assert!(worst(trace.extra.as_slice(), &expected.com) < 1e-9, "CoM");
     assert!(worst(trace.r.as_slice(), &expected.zmp_reference) == 0.0, "reference");
     assert_eq!(run.labels().extra, "centre of mass (m)");
+}
+
+fn preset_design() -> preview_core::design::Design {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../www/presets/zmp_walking.json")).unwrap();
+    let preset = preview_core::presets::Preset::from_json(&text).unwrap();
+    preview_core::design::Design::from_value(&preset.design).unwrap()
+}
+
+/// The step chart of the preset shows the ZMP's response to a unit step of the ZMP
+/// reference (not the error for a unit increment): at N = 320 it is the independent
+/// incremental law's, sample by sample, and its figures are a servo's for every N (no
+/// steady-state error, finite overshoot, a rise time that preview changes).
+#[test]
+fn the_preset_step_chart_is_the_zmp_following_a_reference_step() {
+    let design = preset_design();
+    assert_eq!(OutputSignal::of(&design), OutputSignal::TrackedFromIncrements);
+    let synthesis = preview_core::design::Synthesis::of(&design, preview_core::design::Levels::AsAsked).unwrap();
+    let run = &preview_core::view::step::step_runs(&design, &[&synthesis], OutputSignal::of(&design)).unwrap()[0];
+    let lead = run.t.iter().position(|&t| t >= 0.0).unwrap();
+    let reference = katayama(&ZmpWalking::kajita());
+    let r: Vec<f64> = (0..run.t.len() + 320).map(|i| if i >= lead { 1.0 } else { 0.0 }).collect();
+    let expected = incremental_law(&reference, &r);
+    let worst = expected.iter().zip(&run.output).map(|(e, p)| (e - p).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-7, "the step chart's ZMP departs from the incremental law's by {worst:e} m");
+    assert!(run.reference.iter().zip(&r).all(|(a, b)| a == b), "the plotted reference is the unit step");
+
+    let steps = [0, 40, 320];
+    let view = preview_core::view::compute(&design, &steps, &|| 0.0).unwrap();
+    assert_eq!(view.output_label, "zg");
+    assert!(view.notes.iter().any(|n| n.starts_with("servo setup")), "{:?}", view.notes);
+    let rise: Vec<f64> = view.steps.iter().map(|s| s.figures.rise_time.expect("the ZMP rises")).collect();
+    for s in &view.steps {
+        let f = &s.figures;
+        assert!(f.steady_state_error.abs() < 1e-6, "N = {}: steady-state error {}", s.preview, f.steady_state_error);
+        let overshoot = f.overshoot_percent.expect("overshoot of the ZMP");
+        assert!(overshoot.is_finite() && overshoot < 50.0, "N = {}: overshoot {overshoot} %", s.preview);
+        assert!(f.settling_time.is_some_and(f64::is_finite), "N = {}: {f:?}", s.preview);
+    }
+    assert!(view.steps[2].figures.anticipation_samples > view.steps[1].figures.anticipation_samples);
+    assert!(rise.windows(2).all(|w| w[0] != w[1]), "the rise time does not change with N: {rise:?}");
 }

@@ -13,37 +13,48 @@ use crate::error::{Error, Result};
 use crate::h2::PreviewController;
 use crate::linalg::{Lu, Matrix, eye, sub, zeros};
 use crate::lti::StateSpace;
+use crate::setups::SetupKind;
 
 /// Which signal of the loop the page plots as "the output".
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OutputSignal {
     /// Tracking setups: zg = r_d − e (Fig. 8.2), w = 0.
     Tracked,
+    /// The servo setup ([`crate::setups::servo`]): the loop's previewed input is the
+    /// reference's increment Δr_d and its first regulated output the error e = zg − r_d.
+    /// The loop is linear and time-invariant, so when it is fed a sequence ρ as Δr_d, the
+    /// sequence Δρ(k) = ρ(k) − ρ(k−1) would give the error e(k) − e(k−1): with r_d = ρ,
+    /// the tracked output is zg(k) = ρ(k) + e(k) − e(k−1), and the plant's control is the
+    /// loop's Δu(k) itself (the sum of its differences). Reading a run this way shows
+    /// the response to the reference ρ.
+    TrackedFromIncrements,
     /// Otherwise: the first regulated output before weighting (e for a disturbance setup).
     FirstRegulated,
 }
 
 impl OutputSignal {
     pub fn of(design: &Design) -> Self {
-        if design.setup_kind().is_some_and(|k| k.tracks_reference()) {
-            OutputSignal::Tracked
-        } else {
-            OutputSignal::FirstRegulated
+        match design.setup_kind() {
+            Some(SetupKind::Servo) => OutputSignal::TrackedFromIncrements,
+            Some(k) if k.tracks_reference() => OutputSignal::Tracked,
+            _ => OutputSignal::FirstRegulated,
         }
     }
 
     /// The label of the signal on the page.
     pub fn label(self) -> &'static str {
         match self {
-            OutputSignal::Tracked => "zg",
+            OutputSignal::Tracked | OutputSignal::TrackedFromIncrements => "zg",
             OutputSignal::FirstRegulated => "z₁",
         }
     }
 
-    /// The plotted value of a sample.
-    pub fn value(self, s: &Sample) -> f64 {
+    /// The plotted value of a sample `s`, whose previous sample's first regulated output
+    /// was `previous_z1` (0 before the first sample of a run from rest).
+    pub fn value(self, s: &Sample, previous_z1: f64) -> f64 {
         match self {
             OutputSignal::Tracked => s.r_delayed[0] - s.z[0],
+            OutputSignal::TrackedFromIncrements => s.r_delayed[0] + s.z[0] - previous_z1,
             OutputSignal::FirstRegulated => s.z[0],
         }
     }

@@ -203,6 +203,11 @@ impl Session {
                 "full information: K̄ runs the gain on a copy of the weighted plant and of Wr, exact for w = 0".into(),
             );
         }
+        if output == OutputSignal::TrackedFromIncrements {
+            notes.push(
+                "servo setup: the step responses show the tracked output zg and the control u for a unit step of the reference, read from the loop, whose previewed input is the reference's increment; the Bode magnitudes are from that increment".into(),
+            );
+        }
         if design.norm == Norm::Hinf {
             notes
                 .push("γ%,imp and the H2 norms are those of the H2 full-information design of the same problem".into());

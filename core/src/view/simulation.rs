@@ -29,6 +29,8 @@ pub struct Run {
     preview: usize,
     lr: usize,
     output: OutputSignal,
+    /// The first regulated output of the previous sample ([`OutputSignal::value`]).
+    previous_z1: f64,
     /// Samples done, counted from t = −N·Ts.
     done: usize,
     /// Samples in the whole run.
@@ -48,6 +50,7 @@ impl Run {
             preview: k.preview(),
             lr: k.controller.previewed,
             output: OutputSignal::of(design),
+            previous_z1: 0.0,
             done: 0,
             total,
         })
@@ -65,7 +68,8 @@ impl Run {
             let s = self.loop_.step(&r_new);
             trace.t.0.push(k * self.ts);
             trace.r.0.push(s.r_delayed[0]);
-            trace.z.0.push(self.output.value(&s));
+            trace.z.0.push(self.output.value(&s, self.previous_z1));
+            self.previous_z1 = s.z[0];
             trace.u.0.push(s.u[0]);
             self.done += 1;
         }
@@ -75,6 +79,7 @@ impl Run {
     /// Back to the start, at rest.
     pub fn reset(&mut self) {
         self.loop_.reset();
+        self.previous_z1 = 0.0;
         self.done = 0;
     }
 

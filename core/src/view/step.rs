@@ -36,6 +36,8 @@ struct Runner {
     run: StepRun,
     /// The last sample at which the output or u moved.
     last_change: usize,
+    /// The first regulated output of the previous sample ([`OutputSignal::value`]).
+    previous_z1: f64,
     /// r(k−N) and r(k) of the current sample (only channel 1 steps).
     r_old: Vec<f64>,
     r_new: Vec<f64>,
@@ -69,6 +71,7 @@ impl Runner {
             output,
             run,
             last_change: 0,
+            previous_z1: 0.0,
             r_old: vec![0.0; lr],
             r_new: vec![0.0; lr],
         })
@@ -82,7 +85,8 @@ impl Runner {
         self.r_new[0] = if i + n >= lead { 1.0 } else { 0.0 };
         let from = lead.saturating_sub(i).min(n);
         let s = self.core.step(&self.r_old, &self.r_new, &self.suffix[from * h..(from + 1) * h]);
-        let out = self.output.value(&s);
+        let out = self.output.value(&s, self.previous_z1);
+        self.previous_z1 = s.z[0];
         let moved = |prev: Option<&f64>, now: f64| prev.is_none_or(|p| (now - p).abs() > 1e-6 * (1.0 + now.abs()));
         if moved(self.run.output.last(), out) || moved(self.run.control.last(), s.u[0]) {
             self.last_change = i;
