@@ -139,6 +139,60 @@ mod tests {
         assert!(Requirements::default().met_by(&figures(50.0, None, 1e9)));
     }
 
+    /// The toolbox demonstration preset (H2 output feedback): preview shortens its
+    /// settling and lowers its overshoot and, from N ≈ 6 on, its peak control.
+    fn demo() -> Design {
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../www/presets/toolbox_demo.json")).unwrap();
+        let preset = crate::presets::Preset::from_json(&text).unwrap();
+        Design::from_value(&preset.design).unwrap()
+    }
+
+    /// The figures of the design's step response at preview `n` as the page's view
+    /// computes them, in a session of its own.
+    fn figures_at(design: &Design, n: usize) -> StepFigures {
+        let at = Design { preview: n, ..design.clone() };
+        crate::view::compute(&at, &[n], &|| 0.0).unwrap().steps[0].figures
+    }
+
+    /// For each kind of bound, and all three, set at the figures of N = 11: the search finds
+    /// an N ≤ 11 that meets them while N − 1 does not, and reports that N's figures.
+    #[test]
+    fn the_smallest_preview_meets_each_bound_and_the_one_before_does_not() {
+        let design = demo();
+        let at11 = figures_at(&design, 11);
+        let bounds = [
+            Requirements { overshoot_percent: at11.overshoot_percent, ..Requirements::default() },
+            Requirements { settling_time: at11.settling_time, ..Requirements::default() },
+            Requirements { peak_control: Some(at11.peak_control), ..Requirements::default() },
+            Requirements {
+                overshoot_percent: at11.overshoot_percent,
+                settling_time: at11.settling_time,
+                peak_control: Some(at11.peak_control),
+            },
+        ];
+        for r in bounds {
+            let found = Session::default().smallest_preview_meeting(&design, &r, 20).unwrap();
+            let n = found.preview.unwrap_or_else(|| panic!("{r:?}: none found, though N = 11 meets it"));
+            assert!((1..=11).contains(&n), "{r:?}: N = {n}, while N = 0 should fail and N = 11 meets it");
+            let f = figures_at(&design, n);
+            assert!(r.met_by(&f), "{r:?}: N = {n} does not meet it: {f:?}");
+            assert_eq!(found.figures, Some(f), "{r:?}: the reported figures are not N = {n}'s");
+            let before = figures_at(&design, n - 1);
+            assert!(!r.met_by(&before), "{r:?}: N = {} meets it already: {before:?}", n - 1);
+        }
+    }
+
+    /// A bound no N meets (|u| ≤ 0 while the loop follows a step) gives no N, with the limit.
+    #[test]
+    fn a_bound_no_preview_meets_gives_none_up_to_the_limit() {
+        let r = Requirements { peak_control: Some(0.0), ..Requirements::default() };
+        let found = Session::default().smallest_preview_meeting(&demo(), &r, 5).unwrap();
+        assert_eq!(found, RequirementSearch { preview: None, limit: 5, figures: None });
+        let e = Session::default().smallest_preview_meeting(&demo(), &Requirements::default(), 5).unwrap_err();
+        assert!(e.to_string().contains("requirements"), "{e}");
+    }
+
     #[test]
     fn bad_bounds_name_their_field() {
         let r = Requirements { settling_time: Some(-1.0), ..Requirements::default() };
