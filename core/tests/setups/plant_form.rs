@@ -6,9 +6,10 @@ use crate::designs::{design, rel, synth};
 use preview_core::design::{Controller, Design};
 use preview_core::linalg::{sub, to_rows};
 use preview_core::rig::preprocessor::rotary_closed_loop;
-use serde_json::Value;
+use serde_json::{Value, json};
 use std::path::PathBuf;
 
+/// The setup presets, named by their kind.
 const PRESETS: [&str; 6] =
     ["tracking-integral", "uncertain-preview", "robust-tracking", "mixed-sensitivity", "preprocessing", "smoothing"];
 
@@ -21,14 +22,31 @@ fn preset(name: &str) -> Value {
     serde_json::from_str::<Value>(&text).unwrap()["design"].clone()
 }
 
+/// A design of every setup kind, with its kind: the setup presets, the ZMP preset
+/// (`servo`), the §1.2 SISO preset (`tracking`) and a disturbance-rejection design.
+fn designs() -> Vec<(&'static str, Value)> {
+    let mut all: Vec<(&str, Value)> = PRESETS.iter().map(|&name| (name, preset(name))).collect();
+    all.push(("servo", preset("zmp_walking")));
+    all.push(("tracking", preset("siso_h2")));
+    all.push((
+        "disturbance",
+        json!({
+            "Ts": 0.1,
+            "setup": {"kind": "disturbance", "G": {"tf": [["1/(z-0.5)", "1/(z-0.8)"]]}, "We": 2, "noise": 0.1},
+            "preview": 5, "norm": "h2", "information": "output"
+        }),
+    ));
+    all
+}
+
 fn same_controller(a: &Controller, b: &Controller) -> bool {
     serde_json::to_value(a).unwrap() == serde_json::to_value(b).unwrap()
 }
 
 #[test]
 fn general_form_synthesises_to_the_same_optimum() {
-    for name in PRESETS {
-        let d = design(&preset(name));
+    for (name, v) in designs() {
+        let d = design(&v);
         assert_eq!(d.setup_kind().map(|k| k.name()), Some(name));
         let general = d.general_form();
         assert!(general.get("setup").is_none() && general.get("plant").is_some(), "{name}");
@@ -47,21 +65,31 @@ fn general_form_synthesises_to_the_same_optimum() {
 #[test]
 fn command_line_prints_the_plant_form() {
     let bin = env!("CARGO_BIN_EXE_preview");
-    for name in PRESETS {
+    for (name, v) in designs() {
         let dir = std::env::temp_dir().join(format!("preview-plant-{}-{name}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let file = dir.join("design.json");
-        std::fs::write(&file, preset(name).to_string()).unwrap();
+        std::fs::write(&file, v.to_string()).unwrap();
         let out = std::process::Command::new(bin).arg("plant").arg(&file).output().unwrap();
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let printed: Value = serde_json::from_slice(&out.stdout).unwrap();
         for key in ["Ts", "plant", "weights", "preview"] {
             assert!(printed.get(key).is_some(), "{name}: no {key}");
         }
-        let inputs = &printed["plant"]["inputs"];
-        assert!(inputs.get("r").is_some() && inputs.get("w").is_some() && inputs.get("u").is_some());
+        // The channel counts: the setup's, and they partition the printed matrices.
+        let ch = design(&v).channels();
+        let count = |block: &str, key: &str| printed["plant"][block][key].as_u64().map(|c| c as usize);
+        let (inputs, outputs) = ([("r", ch.r), ("w", ch.w), ("u", ch.u)], [("z", ch.z), ("y", ch.y)]);
+        for (block, keys) in [("inputs", &inputs[..]), ("outputs", &outputs[..])] {
+            for &(key, want) in keys {
+                assert_eq!(count(block, key), Some(want), "{name}: plant.{block}.{key}");
+            }
+        }
+        let d_rows: Vec<Vec<f64>> = serde_json::from_value(printed["plant"]["D"].clone()).unwrap();
+        assert_eq!(d_rows.len(), ch.z + ch.y, "{name}: D's rows are z and y");
+        assert!(d_rows.iter().all(|row| row.len() == ch.r + ch.w + ch.u), "{name}: D's columns are r, w and u");
         let via_cli = synth(&Design::from_value(&printed).unwrap()).closed_loop_norm;
-        let direct = synth(&design(&preset(name))).closed_loop_norm;
+        let direct = synth(&design(&v)).closed_loop_norm;
         assert!(rel(via_cli, direct) < 1e-12, "{name}: {via_cli} vs {direct}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -1,16 +1,15 @@
 //! Robust preview tracking (Fig. 1.9): the H∞ design's margin γ⁻¹ holds for hundreds of
-//! random coprime-factor perturbations with ‖[ΔM ΔN]‖∞ = 0.99·γ⁻¹, the closed loop's
-//! norm (computed independently, by `hinf_norm` on the loop) is within the reported γ,
-//! and preview does not cost margin.
+//! random coprime-factor perturbations with ‖[ΔM ΔN]‖∞ = 0.99·γ⁻¹, at the reported
+//! optimum and just above it; the closed loop's norm (computed independently, by
+//! `hinf_norm` on the loop) is within γ; the optimum is the brute-force regulator's on
+//! the augmented plant; and preview does not cost margin.
 //!
-//! No brute-force comparison: w enters the state and the measurement through the
-//! innovations form of M⁻¹, so the state is exactly reconstructable from y and the
-//! estimation DARE's solution Y is zero up to rounding; the brute-force regulator's
-//! Y ≥ 0 test, relative to Y's own size, rejects it (e.g. −9e-15) at every level and
-//! reports a far too high optimum.
+//! w enters the state and the measurement through the innovations form of M⁻¹, so the
+//! state is exactly reconstructable from y and the estimation DARE's solution Y is zero
+//! up to rounding: the brute force's Y ≥ 0 test has to accept it, and does.
 
-use crate::designs::{closed_loop_with, design, synth};
-use preview_core::hinf::{hinf_output_feedback, optimal_hinf_output_feedback};
+use crate::designs::{closed_loop_with, design, synth, with};
+use preview_core::hinf::{GAMMA_RELATIVE_TOLERANCE, hinf_output_feedback, optimal_hinf_output_feedback};
 use preview_core::linalg::{from_row_slice, spectral_radius, sub, vstack};
 use preview_core::lti::{StateSpace, TimeDomain, lft, stack_inputs};
 use preview_core::random::SplitMix64;
@@ -44,13 +43,10 @@ fn random_stable(rng: &mut SplitMix64) -> StateSpace {
     StateSpace::new(a, b, c, from_row_slice(1, 1, &[u()]), TimeDomain::Discrete { ts: TS }).unwrap()
 }
 
-#[test]
-fn closed_loop_survives_perturbations_within_the_margin() {
-    let d = design(&robust(5));
-    let problem = d.to_problem().unwrap();
-    let optimum = optimal_hinf_output_feedback(&problem).unwrap().design.gamma;
-    // Slightly above the optimum, where the central controller is well conditioned.
-    let gamma = 1.02 * optimum;
+/// The loop of the robust design at N = 5 with the central controller at level `gamma`
+/// survives 300 random perturbations of size 0.99·γ⁻¹, and its norm is below γ.
+fn survives_perturbations_within_the_margin(gamma: f64) {
+    let problem = design(&robust(5)).to_problem().unwrap();
     let k = hinf_output_feedback(&problem, gamma).unwrap().controller;
     let cl = closed_loop_with(&problem, &k);
     assert!(spectral_radius(&cl.a).unwrap() < 1.0);
@@ -79,9 +75,40 @@ fn closed_loop_survives_perturbations_within_the_margin() {
         let perturbed = lft(&with_q, &delta, 2, 1).unwrap();
         let radius = spectral_radius(&perturbed.a).unwrap();
         worst = worst.max(radius);
-        assert!(radius < 1.0, "sample {sample}: perturbed loop unstable (spectral radius {radius})");
+        assert!(radius < 1.0, "γ = {gamma}, sample {sample}: perturbed loop unstable (spectral radius {radius})");
     }
     assert!(worst > 0.5, "the perturbations barely moved the loop ({worst})");
+}
+
+/// At the optimum the synthesis reports (the upper end of its bracket, the margin the
+/// page and `preview synth` print) the central controller holds the margin it claims.
+#[test]
+fn closed_loop_survives_perturbations_within_the_reported_margin() {
+    let reported = synth(&design(&robust(5))).hinf.unwrap().gamma;
+    survives_perturbations_within_the_margin(reported);
+}
+
+/// Slightly above the optimum, where the central controller is well conditioned.
+#[test]
+fn closed_loop_survives_perturbations_within_the_margin_above_the_optimum() {
+    let problem = design(&robust(5)).to_problem().unwrap();
+    survives_perturbations_within_the_margin(1.02 * optimal_hinf_output_feedback(&problem).unwrap().design.gamma);
+}
+
+/// The efficient optimum against the brute-force regulator's on the augmented plant.
+/// Each search stops once its bracket [lower, γ] is narrower than
+/// GAMMA_RELATIVE_TOLERANCE·γ, and both brackets hold the same γ_opt, so they overlap and
+/// their upper ends differ by less than that share.
+#[test]
+fn optimum_is_the_brute_force_optimum() {
+    for n in [0, 2, 5] {
+        let efficient = synth(&design(&robust(n))).hinf.unwrap();
+        let brute = synth(&design(&with(&robust(n), "method", json!("brute-force")))).hinf.unwrap();
+        let (ge, gb) = (efficient.gamma, brute.gamma);
+        let (le, lb) = (efficient.lower.unwrap(), brute.lower.unwrap());
+        assert!(lb <= ge && le <= gb, "N = {n}: efficient [{le}, {ge}] and brute force [{lb}, {gb}] do not overlap");
+        assert!((ge - gb).abs() <= GAMMA_RELATIVE_TOLERANCE * ge.max(gb), "N = {n}: γ {ge} vs brute force {gb}");
+    }
 }
 
 /// The margin γ⁻¹ against N: preview cannot lower it (γ_opt non-increasing).
