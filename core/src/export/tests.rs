@@ -96,6 +96,25 @@ fn every_kind_of_controller_runs_as_the_synthesis_result_says() {
     }
 }
 
+/// The full-information presets, Wr's states x_r (the ch. 8 low-pass Wr) and the servo's
+/// η_r among their measured blocks, run as their synthesis results say.
+#[test]
+fn full_information_presets_run_as_the_synthesis_result_says() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../www/presets");
+    let mut with_wr_states = 0;
+    for name in ["ch8_we1000", "ch8_we_integral", "ch8_wr_lowpass", "zmp_walking", "smoothing", "bicycle-chicane"] {
+        let text = std::fs::read_to_string(dir.join(format!("{name}.json"))).unwrap();
+        let design = Design::from_value(&crate::presets::Preset::from_json(&text).unwrap().design).unwrap();
+        assert_eq!(design.information, crate::preview::Information::Full, "{name}");
+        let Controller::FullInformation { inputs, .. } = synthesise(&design, &|| 0.0).unwrap().controller else {
+            panic!("{name}: not a full-information controller")
+        };
+        with_wr_states += usize::from(inputs[2].size > 0);
+        check_against_synthesis(&design);
+    }
+    assert!(with_wr_states > 0, "no preset has Wr states");
+}
+
 #[test]
 fn the_h2_controller_keeps_the_fir_part_m_rows_wide() {
     let r = Runnable::new(&siso("h2", "output", "efficient", 6)).unwrap();

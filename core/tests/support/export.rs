@@ -1,5 +1,5 @@
 //! Shared support of the export tests: the designs exported (every preset and stored
-//! design that synthesises, and random designs from committed seeds), the export into a
+//! design, and the random designs from committed seeds that synthesise), the export into a
 //! scratch directory, the test-vector reader, the comparison, and the tools (the C
 //! compiler, the project's Python with numpy, octave-cli), which must be present: a
 //! missing tool fails the test with how to install it.
@@ -95,21 +95,30 @@ pub fn random_design(seed: u64) -> Case {
 /// The committed seeds of the random designs.
 pub const RANDOM_SEEDS: std::ops::Range<u64> = 1..13;
 
-/// Every case that synthesises, with its runnable controller; fails unless most do.
+/// Every stored design, each of which must synthesise, and the random designs that do
+/// (a random plant may have no solution, e.g. a γ search that fails), with their
+/// runnable controllers; fails unless at least three in four random designs synthesise.
 pub fn cases() -> Vec<(Case, Runnable)> {
-    let all: Vec<Case> = stored_designs().into_iter().chain(RANDOM_SEEDS.map(random_design)).collect();
-    let total = all.len();
-    let ok: Vec<(Case, Runnable)> = all
+    let runnable = |c: &Case| Runnable::new(&c.design);
+    let mut ok: Vec<(Case, Runnable)> = stored_designs()
         .into_iter()
-        .filter_map(|c| match Runnable::new(&c.design) {
-            Ok(r) => Some((c, r)),
-            Err(e) => {
-                eprintln!("{}: does not synthesise, not exported ({e})", c.label);
-                None
-            }
+        .map(|c| match runnable(&c) {
+            Ok(r) => (c, r),
+            Err(e) => panic!("{}: a stored design does not synthesise ({e})", c.label),
         })
         .collect();
-    assert!(ok.len() * 4 >= total * 3, "only {} of {total} designs synthesise", ok.len());
+    let (mut dropped, total) = (0, RANDOM_SEEDS.count());
+    for c in RANDOM_SEEDS.map(random_design) {
+        match runnable(&c) {
+            Ok(r) => ok.push((c, r)),
+            Err(e) => {
+                eprintln!("{}: does not synthesise, not exported ({e})", c.label);
+                dropped += 1;
+            }
+        }
+    }
+    eprintln!("{dropped} of {total} random designs do not synthesise");
+    assert!(dropped * 4 <= total, "{dropped} of {total} random designs do not synthesise");
     ok
 }
 
