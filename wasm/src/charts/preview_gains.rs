@@ -1,6 +1,6 @@
 //! The preview gains (the classic curve of Katayama 1985 and Kajita 2003): the
 //! controller's gain on the reference j samples ahead, one line per previewed channel
-//! and row of K̄'s FIR part ([`preview_core::view::preview_gains`]).
+//! and control ([`preview_core::view::preview_gains`]).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
