@@ -4,7 +4,7 @@
 # drives it in headless Chromium (tests/browser/bench-page.mjs), which prints a markdown
 # table per preset and N. Arguments go to the driver:
 #
-#   scripts/bench-page.sh [--edits 15] [--sizes 10,100,300,1000] [--only siso_h2,rig-force]
+#   scripts/bench-page.sh [--edits 15] [--sizes 10,100,300,1000] [--only siso_h2,rig-force] [--walk]
 #       [--drag siso_h2,toolbox_demo | none] [--drag-moves 120]   (dragging a plant root)
 #
 # Needs scripts/setup.sh to have run once (wasm-pack, Chromium, tests/browser/node_modules).

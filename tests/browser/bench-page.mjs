@@ -2,13 +2,15 @@
 // #latency counter, for every preset at several preview lengths N.
 //
 //   PREVIEW_URL=http://127.0.0.1:PORT/ node tests/browser/bench-page.mjs [--edits 15] [--sizes 10,100,300,1000] [--only id,id]
-//       [--drag siso_h2,ch8_we1000,toolbox_demo | none] [--drag-moves 120]
+//       [--walk] [--drag siso_h2,ch8_we1000,toolbox_demo | none] [--drag-moves 120]
 //
 // scripts/bench-page.sh builds the release page, serves it and runs this. For each preset
 // and N the page is first moved to N (not counted), then N is edited `--edits` times,
 // alternating N and N − 1 through #preview-number as a user typing would (one input event
 // each); each edit waits for its redraw and one animation frame before the next, so no
-// edit queues behind another. Prints markdown: the median and 95th percentile of the
+// edit queues behind another. The page keeps the syntheses of recent N, so after the
+// first two edits the alternation redoes only the view; with --walk each edit is a new
+// N instead (N + 1, N + 2, …), as a slow drag gives, and nothing is reused. Prints markdown: the median and 95th percentile of the
 // edit → redraw time per cell, then the median breakdown at each N (worker, of which
 // synthesis, the rest of the view, and drawing). The numbers are the page's own:
 // #latency's data-last-ms, data-worker-ms, data-draw-ms and the view's synthesis time.
@@ -28,6 +30,9 @@ if (!url) {
 const edits = Number(option('edits', '15'));
 const sizes = option('sizes', '10,100,300,1000').split(',').map(Number);
 const only = option('only', '').split(',').filter(Boolean);
+const walk = args.includes('--walk');
+/** The N of edit i at a cell of length n. */
+const editedPreview = (n, i) => (walk ? n + i + 1 : (i % 2 === 0 ? n - 1 : n));
 const TIMEOUT = 600_000;
 
 const { page, close } = await launch('bench-page');
@@ -97,7 +102,7 @@ for (const preset of presets) {
     const samples = [];
     let failure = null;
     for (let i = 0; i < edits; i++) {
-      const s = await editPreview(i % 2 === 0 ? n - 1 : n);
+      const s = await editPreview(editedPreview(n, i));
       if (s.error) failure = s.error;
       else samples.push(s);
     }
@@ -182,7 +187,8 @@ await close();
 const norm = (d) => `${d.norm === 'hinf' ? 'H∞' : 'H2'}, ${d.information}`;
 if (rows.length) {
   console.log(`Edit → redraw (ms), median / 95th percentile of ${edits} edits of N per cell`
-    + ' (the page\'s #latency, release build, headless Chromium):\n');
+    + ` (${walk ? 'each a new N: N + 1, N + 2, …' : 'N − 1 and N in turn'};`
+    + ' the page\'s #latency, release build, headless Chromium):\n');
   console.log(`| preset | norm, information | ${sizes.map((n) => `N = ${n}`).join(' | ')} |`);
   console.log(`|---|---|${sizes.map(() => '---:').join('|')}|`);
   for (const { preset, design, cells } of rows) {
