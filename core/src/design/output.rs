@@ -34,27 +34,13 @@ impl SynthesisResult {
     /// An error naming the first number of the result that is not finite (JSON would
     /// print it as `null`): the answer is refused rather than printed with a NaN.
     pub fn check_finite(&self) -> crate::Result<()> {
-        let rows = |m: &Rows| m.iter().flatten().all(|x| x.is_finite());
-        let mut numbers = vec![("closed_loop_norm", self.closed_loop_norm)];
-        if let Some(h2) = &self.h2 {
-            numbers.push(("h2.zero_preview", h2.zero_preview));
-            numbers.extend(h2.infinite_preview.map(|x| ("h2.infinite_preview", x)));
-            numbers.extend(h2.gamma_imp_percent.map(|x| ("h2.gamma_imp_percent", x)));
-        }
-        if let Some(h) = &self.hinf {
-            numbers.push(("hinf.gamma", h.gamma));
-            numbers.extend(h.gamma_low.map(|x| ("hinf.gamma_low", x)));
-        }
-        let controller = match &self.controller {
-            Controller::FullInformation { d, .. } => rows(d),
-            Controller::OutputFeedback { a, b, c, d, .. } => rows(a) && rows(b) && rows(c) && rows(d),
-        };
-        for r in &self.riccati {
-            numbers.push(("riccati.relative_residual", r.relative_residual));
-            numbers.push(("riccati.closed_loop_spectral_radius", r.closed_loop_spectral_radius));
-        }
-        let bad = numbers.iter().find(|(_, x)| !x.is_finite()).map(|(name, _)| *name);
-        match bad.or((!controller).then_some("controller")) {
+        let mut bad = None;
+        self.visit_numbers(&mut |name, x| {
+            if bad.is_none() && !x.is_finite() {
+                bad = Some(name.to_string());
+            }
+        });
+        match bad {
             None => Ok(()),
             Some(name) => Err(crate::Error::numerical(
                 "the synthesis",
@@ -63,6 +49,49 @@ impl SynthesisResult {
                 ),
             )),
         }
+    }
+
+    /// Calls `visit` with every floating-point number the result prints and the JSON
+    /// path of its field (a matrix's entries all under the matrix's path, e.g.
+    /// `controller.D`).
+    fn visit_numbers(&self, visit: &mut dyn FnMut(&str, f64)) {
+        visit("closed_loop_norm", self.closed_loop_norm);
+        visit("seconds", self.seconds);
+        if let Some(h2) = &self.h2 {
+            visit("h2.zero_preview", h2.zero_preview);
+            visit_some(visit, "h2.infinite_preview", h2.infinite_preview);
+            visit_some(visit, "h2.gamma_imp_percent", h2.gamma_imp_percent);
+        }
+        if let Some(h) = &self.hinf {
+            visit("hinf.gamma", h.gamma);
+            visit_some(visit, "hinf.gamma_low", h.gamma_low);
+            visit_some(visit, "hinf.lower", h.lower);
+            visit_some(visit, "hinf.checked_norm", h.checked_norm);
+            for (i, p) in h.point_set_failures.iter().enumerate() {
+                visit(&format!("hinf.point_set_failures[{i}].gamma"), p.gamma);
+            }
+        }
+        let matrices: Vec<(&str, &Rows)> = match &self.controller {
+            Controller::FullInformation { d, .. } => vec![("controller.D", d)],
+            Controller::OutputFeedback { a, b, c, d, .. } => {
+                vec![("controller.A", a), ("controller.B", b), ("controller.C", c), ("controller.D", d)]
+            }
+        };
+        for (name, m) in matrices {
+            m.iter().flatten().for_each(|&x| visit(name, x));
+        }
+        for (i, r) in self.riccati.iter().enumerate() {
+            visit(&format!("riccati[{i}].relative_residual"), r.relative_residual);
+            visit(&format!("riccati[{i}].closed_loop_spectral_radius"), r.closed_loop_spectral_radius);
+            visit_some(visit, &format!("riccati[{i}].condition_estimate"), r.condition_estimate);
+        }
+    }
+}
+
+/// `visit(name, x)` when the optional number is printed.
+fn visit_some(visit: &mut dyn FnMut(&str, f64), name: &str, x: Option<f64>) {
+    if let Some(x) = x {
+        visit(name, x);
     }
 }
 
@@ -206,5 +235,100 @@ impl Controller {
             order: k.order(),
             inputs,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::Value;
+
+    /// A result with every optional part present, so that every kind of number is printed.
+    fn every_part() -> SynthesisResult {
+        SynthesisResult {
+            closed_loop_norm: 1.5,
+            h2: Some(H2Summary { zero_preview: 2.0, infinite_preview: Some(1.0), gamma_imp_percent: Some(50.0) }),
+            hinf: Some(HinfSummary {
+                gamma: 3.0,
+                gamma_low: Some(0.5),
+                lower: Some(2.5),
+                checked_norm: Some(2.9),
+                lower_confirmed: Some(true),
+                point_set_failures: vec![PointSetLevel { gamma: 2.7, detail: "singular".into() }],
+            }),
+            controller: Controller::OutputFeedback {
+                a: vec![vec![0.5]],
+                b: vec![vec![0.25, 0.75]],
+                c: vec![vec![1.25]],
+                d: vec![vec![0.125, 0.625]],
+                order: 1,
+                inputs: vec![SignalBlock::new("y", 1), SignalBlock::new("r", 1)],
+            },
+            riccati: vec![RiccatiSummary {
+                equation: "(4.10)".into(),
+                order: 1,
+                method: "schur".into(),
+                relative_residual: 1e-16,
+                closed_loop_spectral_radius: 0.4,
+                condition_estimate: Some(10.0),
+            }],
+            seconds: 0.01,
+            notes: vec![],
+        }
+    }
+
+    /// The JSON path of every floating-point number in `v` (integers such as `order`
+    /// are not floating point: they print without a fraction).
+    fn float_paths(v: &Value, path: String, out: &mut Vec<String>) {
+        let join = |key: &str| if path.is_empty() { key.to_string() } else { format!("{path}.{key}") };
+        match v {
+            Value::Number(n) if n.is_f64() => out.push(path),
+            Value::Array(items) => {
+                items.iter().enumerate().for_each(|(i, x)| float_paths(x, format!("{path}[{i}]"), out))
+            }
+            Value::Object(map) => map.iter().for_each(|(k, x)| float_paths(x, join(k), out)),
+            _ => {}
+        }
+    }
+
+    fn pointer(path: &str) -> String {
+        path.split(['.', '[']).map(|p| format!("/{}", p.trim_end_matches(']'))).collect()
+    }
+
+    #[test]
+    fn every_printed_number_is_checked_under_its_own_name() {
+        const MARK: f64 = 7.0625e-7;
+        let printed = serde_json::to_value(every_part()).unwrap();
+        let mut paths = Vec::new();
+        float_paths(&printed, String::new(), &mut paths);
+        assert!(paths.len() >= 19, "{paths:?}");
+        for path in paths {
+            let mut marked = printed.clone();
+            *marked.pointer_mut(&pointer(&path)).unwrap() = MARK.into();
+            let result: SynthesisResult = serde_json::from_value(marked).unwrap();
+            let mut names = Vec::new();
+            result.visit_numbers(&mut |name, x| {
+                if x == MARK {
+                    names.push(name.to_string());
+                }
+            });
+            let matrix = path.split('[').next().unwrap();
+            assert!(names == [path.as_str()] || names == [matrix], "{path} is checked as {names:?}");
+        }
+    }
+
+    #[test]
+    fn a_nan_among_the_h_infinity_levels_is_refused_by_name() {
+        let mut result = every_part();
+        assert!(result.check_finite().is_ok());
+        let hinf = result.hinf.as_mut().unwrap();
+        hinf.lower = Some(f64::NAN);
+        let e = result.check_finite().unwrap_err().to_string();
+        assert!(e.contains("hinf.lower came out infinite or NaN"), "{e}");
+        let hinf = result.hinf.as_mut().unwrap();
+        hinf.lower = None;
+        hinf.point_set_failures[0].gamma = f64::INFINITY;
+        let e = result.check_finite().unwrap_err().to_string();
+        assert!(e.contains("hinf.point_set_failures[0].gamma came out"), "{e}");
     }
 }
