@@ -9,9 +9,10 @@
 //!   recursion of Lemma 6.7, the H2 preview gains of chapter 4) and the controller's
 //!   input matrices of width (N + 1)·lr: memory and time O(N), times ng³ per step.
 //!
-//! The constants were measured on the release build (docs/robustness.md has the table)
-//! and rounded up; a design is refused only when the estimate exceeds the budget, so
-//! an estimate that is a little high errs on the side of a clear message.
+//! The constants count what each method stores and computes, rounded up
+//! (docs/robustness.md has the table and where each comes from); a design is refused
+//! only when the estimate exceeds the budget, so an estimate that is a little high errs
+//! on the side of a clear message.
 
 use super::{Design, Method, Norm, Weight};
 use crate::error::{Error, Result, short};
@@ -242,17 +243,38 @@ mod tests {
         assert!(((e2.bytes - BASE_BYTES) / (e1.bytes - BASE_BYTES) - 2.0).abs() < 0.05);
     }
 
+    /// The largest preview `refusal` names, after checking that it fits `budget` and
+    /// one sample more does not.
+    fn named_preview_fits(refusal: &str, method: &str, budget: &Budget) -> u64 {
+        let named: u64 = refusal.split("at most ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+        assert!(estimate(&siso(named, method)).within(budget).is_ok(), "{refusal}");
+        assert!(estimate(&siso(named + 1, method)).within(budget).is_err(), "{refusal}");
+        named
+    }
+
     #[test]
-    fn a_design_that_does_not_fit_is_refused_with_the_preview_that_would() {
+    fn a_design_that_does_not_fit_in_memory_is_refused_with_the_preview_that_fits() {
         let big = estimate(&siso(20_000, "brute-force"));
         let e = big.within(&Budget::DEFAULT).unwrap_err();
         let text = e.to_string();
         assert!(matches!(e, Error::TooLarge { .. }), "{text}");
+        assert!(text.contains("would need about") && text.contains("of memory"), "{text}");
         assert!(text.contains("preview of at most") && text.contains("efficient"), "{text}");
-        // The preview it names fits, and one more does not.
-        let named: u64 = text.split("at most ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
-        assert!(estimate(&siso(named, "brute-force")).within(&Budget::DEFAULT).is_ok());
-        assert!(estimate(&siso(named + 1, "brute-force")).within(&Budget::DEFAULT).is_err());
+        named_preview_fits(&text, "brute-force", &Budget::DEFAULT);
         assert!(estimate(&siso(1000, "efficient")).within(&Budget::DEFAULT).is_ok());
+    }
+
+    #[test]
+    fn a_design_that_would_take_too_long_is_refused_with_the_preview_that_fits() {
+        // Brute force at N = 1500: about 1 GiB (within the budget) but O(n³) time.
+        let slow = estimate(&siso(1500, "brute-force"));
+        assert!(slow.bytes < Budget::DEFAULT.bytes && slow.seconds > Budget::DEFAULT.seconds, "{slow:?}");
+        let e = slow.within(&Budget::DEFAULT).unwrap_err();
+        let text = e.to_string();
+        assert!(matches!(e, Error::TooLarge { .. }), "{text}");
+        assert!(text.contains("would take about") && text.contains("more than the 300 s allowed"), "{text}");
+        assert!(text.contains("preview N = 1500"), "{text}");
+        let named = named_preview_fits(&text, "brute-force", &Budget::DEFAULT);
+        assert!((1..1500).contains(&named), "{text}");
     }
 }
