@@ -21,6 +21,10 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 use std::time::Instant;
 
+mod support;
+
+use support::cli::has_long_decimal;
+
 /// What a case may cost by the estimate before it is run (the rest count as refused):
 /// small enough that a debug build runs a few thousand cases a minute.
 const CASE_BUDGET: Budget = Budget { bytes: 64e6, seconds: 0.05 };
@@ -98,7 +102,32 @@ fn replace(v: &mut Value, rng: &mut SplitMix64, keep: impl Fn(&Value) -> bool, m
     true
 }
 
-const EXTREMES: [f64; 12] = [1e308, -1e308, 1e300, -1e300, 5e-324, -5e-324, 1e-300, 1e154, 5e149, 1e-154, 0.0, -0.0];
+/// Numbers far outside the accepted range, and on either side of its limits
+/// (`design/range.rs`: entries up to 1e75 in size, no subnormals, Wr's D at least 1e-75).
+const EXTREMES: [f64; 22] = [
+    1e308,
+    -1e308,
+    1e300,
+    -1e300,
+    5e-324,
+    -5e-324,
+    1e-300,
+    1e154,
+    5e149,
+    1e-154,
+    0.0,
+    -0.0,
+    1e74,
+    -1e74,
+    1e75,
+    1.01e75,
+    1e-74,
+    -1e-74,
+    1e-75,
+    9.9e-76,
+    f64::MIN_POSITIVE,
+    2.225e-308,
+];
 
 /// The design text of one case of `class`.
 fn mutate(class: &str, mut v: Value, rng: &mut SplitMix64) -> String {
@@ -310,11 +339,6 @@ fn outcome(text: &str) -> Result<String, String> {
             Ok(format!("refused: {}", kind(&e)))
         }
     }
-}
-
-/// Whether a message holds a run of more than 24 digits (a number not in short form).
-fn has_long_decimal(message: &str) -> bool {
-    message.split(|c: char| !c.is_ascii_digit()).any(|run| run.len() > 24)
 }
 
 fn kind(e: &Error) -> &'static str {

@@ -9,7 +9,7 @@ use std::process::Output;
 
 mod support;
 
-use support::cli::{run, synth, synth_text};
+use support::cli::{has_long_decimal, run, synth, synth_text};
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
@@ -187,6 +187,55 @@ fn messages_quote_little_of_the_input_and_numbers_in_short_form() {
     let err = assert_refused(&synth(&d), &["1e-300"]);
     assert!(!err.contains("0.0000000000"), "{err}");
     assert_refused(&synth_text(b"{\"Ts\": \xff\xfe}"), &["UTF-8"]);
+}
+
+/// The design of a preset of `www/presets/`.
+fn preset(name: &str) -> Value {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../www/presets").join(name);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v["design"].clone()
+}
+
+#[test]
+fn setup_readers_quote_extreme_numbers_in_short_form() {
+    let extremes = [1e300, -1e300, 1e-300, -1e-300, 5e-324, 1e308, 1.01e75, 2.225e-308];
+    let cases = [
+        ("robust-tracking.json", vec!["/setup/rho", "/setup/Wr"]),
+        (
+            "uncertain-preview.json",
+            vec![
+                "/setup/previewed_inputs",
+                "/setup/We",
+                "/setup/Wu",
+                "/setup/Wr",
+                "/setup/Wmu",
+                "/setup/noise",
+                "/setup/G/A/0/0",
+                "/setup/G/B/0/1",
+            ],
+        ),
+    ];
+    for (file, pointers) in cases {
+        for pointer in pointers {
+            for x in extremes {
+                let out = synth(&with(preset(file), pointer, json!(x)));
+                if out.status.code() == Some(0) {
+                    assert_finite_answer(&out);
+                    continue;
+                }
+                let err = assert_refused(&out, &[]);
+                assert!(!has_long_decimal(&err), "{file} {pointer} = {x:e}: {err}");
+            }
+        }
+    }
+    // The numbers a setup reader refuses itself are quoted as written.
+    let err = assert_refused(&synth(&with(preset("robust-tracking.json"), "/setup/rho", json!(-1e-300))), &["rho"]);
+    assert!(err.contains("-1e-300 is not a non-negative number"), "{err}");
+    let d = with(preset("uncertain-preview.json"), "/setup/previewed_inputs", json!(1e300));
+    assert_refused(&synth(&d), &["previewed_inputs", "1e300 is larger than"]);
+    let tf = json!({"tf": "1e300/(z - 1.1)"});
+    let err = assert_refused(&synth(&with(preset("robust-tracking.json"), "/setup/G", tf)), &[]);
+    assert!(!has_long_decimal(&err), "{err}");
 }
 
 #[test]

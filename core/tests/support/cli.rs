@@ -27,3 +27,9 @@ pub fn synth_text(text: impl AsRef<[u8]>) -> Output {
 pub fn synth(design: &Value) -> Output {
     synth_text(design.to_string())
 }
+
+/// Whether a message holds a run of more than 24 digits (a number not in short form,
+/// e.g. 1e300 written out as 301 digits).
+pub fn has_long_decimal(message: &str) -> bool {
+    message.split(|c: char| !c.is_ascii_digit()).any(|run| run.len() > 24)
+}
