@@ -16,6 +16,21 @@ pub fn short(x: f64) -> String {
     if x == 0.0 || !x.is_finite() || (1e-3..1e6).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
 }
 
+/// A number for a message with six decimals: fixed below 10⁶ in size (`0.612364`), in
+/// scientific notation beyond (`3.123945e35`), never dozens of digits.
+fn six_decimals(x: f64) -> String {
+    if x.abs() < 1e6 { format!("{x:.6}") } else { format!("{x:.6e}") }
+}
+
+/// A complex number for a message (an eigenvalue, a zero): `0.612364-0.250000j`, or
+/// the real part alone when it is real, each part as [`six_decimals`] writes it.
+pub fn short_complex(re: f64, im: f64) -> String {
+    match im {
+        0.0 => six_decimals(re),
+        _ => format!("{}{}{}j", six_decimals(re), if im < 0.0 { '-' } else { '+' }, six_decimals(im.abs())),
+    }
+}
+
 /// The standard assumptions of the generalised regulator (thesis §6.2.1, §6.3.1, and
 /// their H2 counterparts in §4.2.1, §4.3.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

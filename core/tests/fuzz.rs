@@ -3,7 +3,9 @@
 //! keys, wrong types, ragged and empty matrices, extreme and subnormal numbers, NaN and
 //! Infinity as text, odd preview lengths and levels γ, unstable plants, damaged text,
 //! repeated keys, deep nesting, long strings) and run through `Design::from_json` and
-//! `synthesise` in this process. Every case must end in a finite answer or an error;
+//! then, case by case in turn, `synthesise` (what `preview synth` prints) or
+//! `view::compute` (what the page shows), in this process. Every case must end in a
+//! finite answer or an error;
 //! a panic, a NaN in an answer, an error message that echoes more than a short quote of
 //! the input, or a case far slower than the resource estimate fails the test.
 //!
@@ -13,8 +15,11 @@
 //! mutation class and outcome.
 
 use preview_core::Error;
-use preview_core::design::{Budget, Controller, Design, SynthesisResult, estimate, synthesise};
+use preview_core::design::{Budget, Design, estimate, synthesise};
 use preview_core::random::SplitMix64;
+use preview_core::view::{self, default_steps};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -301,13 +306,26 @@ fn floor_char(s: &str, mut i: usize) -> usize {
     i
 }
 
+/// The entry points a case is run through after the design is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Route {
+    /// `synthesise`, what `preview synth` prints.
+    Synth,
+    /// `view::compute` with the page's default step lengths, what the page shows.
+    View,
+}
+
 /// How a case ended.
-fn outcome(text: &str) -> Result<String, String> {
+fn outcome(text: &str, route: Route) -> Result<String, String> {
     let started = Instant::now();
-    let run = catch_unwind(AssertUnwindSafe(|| -> Result<Option<SynthesisResult>, Error> {
+    // Ok(Some(where)): an answer with a number that is not finite.
+    let run = catch_unwind(AssertUnwindSafe(|| -> Result<Option<String>, Error> {
         let design = Design::from_json(text)?;
         estimate(&design).within(&CASE_BUDGET)?;
-        synthesise(&design, &|| 0.0).map(Some)
+        match route {
+            Route::Synth => synthesise(&design, &|| 0.0).map(|r| non_finite(&r)),
+            Route::View => view::compute(&design, &default_steps(design.preview), &|| 0.0).map(|v| non_finite(&v)),
+        }
     }));
     let seconds = started.elapsed().as_secs_f64();
     if seconds > HANG_SECONDS {
@@ -322,8 +340,8 @@ fn outcome(text: &str) -> Result<String, String> {
                 .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
                 .unwrap_or_default()
         )),
-        Ok(Ok(Some(result))) if !finite(&result) => Err("an answer with a NaN or infinite number".into()),
-        Ok(Ok(_)) => Ok("answer".into()),
+        Ok(Ok(Some(at))) => Err(format!("an answer with a NaN or infinite number: {at}")),
+        Ok(Ok(None)) => Ok("answer".into()),
         Ok(Err(e)) => {
             let message = e.to_string();
             if message.len() > MESSAGE_LIMIT {
@@ -355,23 +373,29 @@ fn kind(e: &Error) -> &'static str {
     }
 }
 
-/// Whether every number of the answer is finite.
-fn finite(r: &SynthesisResult) -> bool {
-    let rows = |m: &Vec<Vec<f64>>| m.iter().flatten().all(|x| x.is_finite());
-    let mut numbers = vec![r.closed_loop_norm];
-    if let Some(h2) = &r.h2 {
-        numbers.extend([Some(h2.zero_preview), h2.infinite_preview, h2.gamma_imp_percent].into_iter().flatten());
+/// Where an answer holds a number that is not finite, if it does. JSON has no NaN or
+/// infinity: serde writes them as `null`, as it writes an absent optional number. So an
+/// answer whose every number is finite reads back from its JSON unchanged, and one with
+/// a NaN does not (a `null` where a number is due fails to read, a NaN in an optional
+/// number reads back as absent, and NaN ≠ NaN); the answer's `null`s say where to look.
+fn non_finite<T: Serialize + DeserializeOwned + PartialEq>(answer: &T) -> Option<String> {
+    let json = serde_json::to_value(answer).expect("an answer is JSON");
+    if serde_json::from_value::<T>(json.clone()).ok().as_ref() == Some(answer) {
+        return None;
     }
-    if let Some(h) = &r.hinf {
-        numbers.push(h.gamma);
-        numbers.extend(h.gamma_low);
-        numbers.extend(h.point_set_failures.iter().map(|p| p.gamma));
+    let mut nulls = Vec::new();
+    null_paths(&json, String::new(), &mut nulls);
+    Some(format!("it does not read back from its JSON; its nulls: {}", nulls.join(", ")))
+}
+
+/// The JSON pointers of the `null`s in `v`.
+fn null_paths(v: &Value, at: String, out: &mut Vec<String>) {
+    match v {
+        Value::Null => out.push(at),
+        Value::Object(m) => m.iter().for_each(|(k, c)| null_paths(c, format!("{at}/{}", escape(k)), out)),
+        Value::Array(a) => a.iter().enumerate().for_each(|(i, c)| null_paths(c, format!("{at}/{i}"), out)),
+        _ => {}
     }
-    let controller = match &r.controller {
-        Controller::FullInformation { d, .. } => rows(d),
-        Controller::OutputFeedback { a, b, c, d, .. } => rows(a) && rows(b) && rows(c) && rows(d),
-    };
-    controller && numbers.iter().all(|x| x.is_finite())
 }
 
 fn env(name: &str, default: u64) -> u64 {
@@ -384,27 +408,69 @@ fn mutated_designs_give_a_finite_answer_or_a_reason() {
     let max_cases = env("PREVIEW_FUZZ_CASES", u64::MAX);
     let seeds = seeds();
     let mut rng = SplitMix64::new(seed);
-    let mut counts: BTreeMap<(&str, String), usize> = BTreeMap::new();
+    let mut counts: BTreeMap<(&str, Route, String), usize> = BTreeMap::new();
     let mut failures = Vec::new();
     let started = Instant::now();
     let mut cases = 0u64;
     while started.elapsed().as_secs_f64() < seconds && cases < max_cases {
-        let class = CLASSES[(cases % CLASSES.len() as u64) as usize];
+        let classes = CLASSES.len() as u64;
+        let class = CLASSES[(cases % classes) as usize];
+        // Each round of the classes takes the other route.
+        let route = if (cases / classes) % 2 == 0 { Route::Synth } else { Route::View };
         let (name, design) = rng.pick(&seeds);
         let text = mutate(class, design, &mut rng);
-        let result = outcome(&text);
+        let result = outcome(&text, route);
         let label = result.clone().unwrap_or_else(|e| format!("FAILED: {}", e.split(':').next().unwrap_or("")));
-        *counts.entry((class, label)).or_default() += 1;
+        *counts.entry((class, route, label)).or_default() += 1;
         if let Err(why) = result {
             let shown = if text.len() > 600 { format!("{}…", &text[..floor_char(&text, 600)]) } else { text };
-            failures.push(format!("case {cases} ({class}, from {name}): {why}\n  design: {shown}"));
+            failures.push(format!("case {cases} ({class}, {route:?}, from {name}): {why}\n  design: {shown}"));
         }
         cases += 1;
     }
     println!("{cases} cases in {:.0} s (seed {seed})", started.elapsed().as_secs_f64());
-    for ((class, label), n) in &counts {
-        println!("  {class:34} {label:28} {n:6}");
+    for ((class, route, label), n) in &counts {
+        println!("  {class:34} {:6} {label:28} {n:6}", format!("{route:?}"));
     }
-    assert!(cases >= CLASSES.len() as u64, "only {cases} cases ran");
+    assert!(cases >= 2 * CLASSES.len() as u64, "only {cases} cases ran");
     assert!(failures.is_empty(), "{} failing cases:\n{}", failures.len(), failures.join("\n"));
+}
+
+/// The view of a design, checked to hold finite numbers only.
+fn finite_view(design: Value) -> preview_core::view::View {
+    let design = Design::from_json(&design.to_string()).unwrap();
+    let view = view::compute(&design, &default_steps(design.preview), &|| 0.0).unwrap();
+    assert_eq!(non_finite(&view), None);
+    view
+}
+
+#[test]
+fn step_responses_that_leave_the_range_of_doubles_stop_there_with_a_note() {
+    // A full-information K̄ on a copy of a strongly unstable plant (|λ| ≈ 20): its
+    // rounding errors grow as 20^k and the simulated u overflows after a few hundred
+    // samples; and a smoothing design, whose unstable plant no control acts on.
+    let unstable = json!({"Ts": 0.01, "information": "full", "norm": "hinf", "preview": 5,
+        "plant": {"A": [[-8.3, -21.3, 6.3], [7.8, -3.2, 3.8], [17.9, 11.1, 7.4]],
+            "B": [[-0.86, 0.96, -1.65], [-0.33, -0.44, -1.73], [-0.11, 1.64, -0.34]],
+            "C": [[-1.21, -0.09, 0.85], [0.19, 0.0, -1.41], [0.5, 0.49, 1.34]],
+            "D": [[0.0, 0.15, 0.0], [0.0, 0.07, 1.0], [0.0, 0.84, 0.0]],
+            "inputs": {"r": 1, "u": 1, "w": 1}, "outputs": {"y": 1, "z": 2}}});
+    let smoothing = json!({"Ts": 1, "information": "full", "norm": "h2", "preview": 10,
+        "setup": {"kind": "smoothing", "G": {"A": [[9.5, 1.0], [-1.0, 9.0]], "B": [[1.0, 0.0], [0.3, 0.5]],
+            "C": [[1.0, 0.5], [0.5, 1.0]], "D": [[0.0, 0.0], [0.0, 0.0]]}, "estimated": 1, "noise": 1.0}});
+    for design in [unstable, smoothing] {
+        let view = finite_view(design);
+        let note = view.notes.iter().find(|n| n.contains("grows beyond the range of doubles"));
+        assert!(note.is_some(), "{:?}", view.notes);
+        assert!(view.steps.iter().all(|s| !s.t.is_empty()));
+    }
+}
+
+#[test]
+fn a_plant_with_entries_at_the_smallest_normal_double_has_finite_poles() {
+    let design = json!({"Ts": 0.1, "information": "output", "norm": "h2", "preview": 10,
+        "setup": {"kind": "uncertain-preview", "G": {"A": [[2.2250738585072014e-308]], "B": [[1.0, 0.5]],
+            "C": [[1.0]], "D": [[0.0, 0.0]]}, "We": 1, "Wmu": 0.5, "Wr": 1, "Wu": 0.3, "noise": 0.1,
+            "previewed_inputs": 1}});
+    assert!(!finite_view(design).poles.is_empty());
 }

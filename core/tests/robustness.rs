@@ -239,6 +239,15 @@ fn setup_readers_quote_extreme_numbers_in_short_form() {
 }
 
 #[test]
+fn an_uncontrollable_mode_of_a_huge_plant_is_quoted_in_short_form() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/designs/of_ng3_n5_unstable.json");
+    let d: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let d = with_key(with(d, "/plant/A/0/2", json!(1e74)), "method", json!("brute-force"));
+    let err = assert_refused(&synth(&d), &["uncontrollable", "λ = "]);
+    assert!(!has_long_decimal(&err), "{err}");
+}
+
+#[test]
 fn messages_say_in_plain_words_before_internal_names() {
     // Every message that names an internal symbol explains it first.
     let d = with_key(with_key(test_design(), "norm", json!("hinf")), "method", json!("efficient"));

@@ -230,11 +230,12 @@ pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
     }
     let d = balance::osborne(a, &[], &[]);
     let a = balance::scale_rows(&balance::scale_columns(a, &d), &d);
-    // The QR iteration squares entries: a matrix near the overflow threshold is first
-    // scaled by a power of two (exactly), and its eigenvalues scaled back.
+    // The QR iteration squares entries: a matrix near the overflow or underflow threshold
+    // is first scaled by a power of two (exactly), and its eigenvalues scaled back. The
+    // power stays within 2^±1000, finite even for a subnormal top (down to 2^-1074).
     let top = max_abs(&a);
     let scale = if top > 2f64.powi(100) || (top > 0.0 && top < 2f64.powi(-100)) {
-        2f64.powi(-(top.log2().round() as i32))
+        2f64.powi((-top.log2().round()).clamp(-1000.0, 1000.0) as i32)
     } else {
         1.0
     };
@@ -317,6 +318,16 @@ mod tests {
     fn eigenvalues_of_rotation() {
         let a = from_row_slice(2, 2, &[0.0, -2.0, 2.0, 0.0]);
         assert!((spectral_radius(&a).unwrap() - 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn eigenvalues_of_subnormal_and_tiny_matrices_are_finite() {
+        for (top, second) in [(5e-324, 0.0), (1e-320, 2e-321), (f64::MIN_POSITIVE, 0.5 * f64::MIN_POSITIVE)] {
+            let a = from_row_slice(2, 2, &[top, 0.0, 0.0, second]);
+            let mut ev: Vec<f64> = eigenvalues(&a).unwrap().iter().map(|l| l.re).collect();
+            ev.sort_by(f64::total_cmp);
+            assert_eq!(ev, [second, top], "{top:e}");
+        }
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! `s = jω`, a discrete one at `z = e^{jωTs}` (so the Nyquist frequency is `π/Ts`).
 
 use super::{StateSpace, TimeDomain};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, short_complex};
 use crate::linalg::{
     Lu, Matrix, c64, eigenvalues, eye, generalised_eigenvalues, hstack, norm_fro, sub, transpose, vstack, zeros,
 };
@@ -41,7 +41,10 @@ impl StateSpace {
                 };
                 Err(Error::input(
                     "system",
-                    format!("the system is unstable: its pole λ = {} ({place}), so {consequence}", fmt_c(pole)),
+                    format!(
+                        "the system is unstable: its pole λ = {} ({place}), so {consequence}",
+                        short_complex(pole.re, pole.im)
+                    ),
                     "stabilise the system first (close a feedback loop), or, if that mode is uncontrollable or unobservable, remove it with a minimal realisation",
                 ))
             }
@@ -299,10 +302,6 @@ fn unwrapped_phase_deg(values: &[c64]) -> Vec<f64> {
     out
 }
 
-fn fmt_c(l: c64) -> String {
-    if l.im == 0.0 { format!("{:.6}", l.re) } else { format!("{:.6}{:+.6}j", l.re, l.im) }
-}
-
 /// A realisation in upper Hessenberg coordinates, `(H, Q'B, CQ, D)` with `A = QHQ'`
 /// (orthogonal `Q`, faer's blocked Householder reduction), so that each evaluation of
 /// `G(x)` costs `O(n²·m)` instead of the `O(n³)` of a dense LU (Laub 1981, "Efficient
@@ -432,7 +431,7 @@ fn solve_shifted_hessenberg(h: &Matrix, x: c64, b: &Matrix) -> Result<Mat<c64>> 
             "frequency",
             format!(
                 "the transfer function is not defined at {}: it is a pole to working precision (pivot ratio {:.1e})",
-                fmt_c(x),
+                short_complex(x.re, x.im),
                 min / max
             ),
             "evaluate at frequencies away from the poles on the imaginary axis / unit circle",

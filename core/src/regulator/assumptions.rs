@@ -15,7 +15,7 @@
 //! matrix X = Xr + jXi has half the rank of its real form `[Xr, −Xi; Xi, Xr]`.
 
 use super::GeneralisedPlant;
-use crate::error::{Assumption, Error, Result};
+use crate::error::{Assumption, Error, Result, short_complex};
 use crate::linalg::balance::{osborne, scale_columns, scale_rows};
 use crate::linalg::{Lu, Matrix, block, c64, eigenvalues, eye, hstack, rank, transpose, zeros};
 
@@ -130,10 +130,9 @@ fn pbh(a: &Matrix, b: &Matrix, assumption: Assumption, region: Region, what: &st
             return Err(Error::Assumption {
                 assumption,
                 detail: format!(
-                    "the mode at λ = {:.6}{:+.6}j (|λ| = {:.6}) is {what} (PBH rank {r} < {n})",
-                    lambda.re,
-                    lambda.im,
-                    lambda.norm()
+                    "the mode at λ = {} (|λ| = {}) is {what} (PBH rank {r} < {n})",
+                    short_complex(lambda.re, lambda.im),
+                    short_complex(lambda.norm(), 0.0)
                 ),
             });
         }

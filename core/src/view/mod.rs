@@ -215,7 +215,7 @@ impl Session {
         let preview_for99 = self.preview_for99(analysis.as_ref());
         let curve_max = (2 * design.preview).max(preview_for99.map_or(0, |n| n + n / 4)).clamp(50, MAX_GAUGE_PREVIEW);
         let curve = analysis.as_ref().map(|a| self.gamma_imp_curve(a, curve_max)).unwrap_or_default();
-        let step_views = self.step_responses(design, &main, steps, output)?;
+        let step_views = self.step_responses(design, &main, steps, output, &mut notes)?;
         let levels = main.hinf.as_ref();
         Ok(View {
             norm: if design.norm == Norm::H2 { "h2" } else { "hinf" }.into(),
@@ -307,20 +307,30 @@ impl Session {
 
     /// The unit step responses for each preview length in `steps` (the design's own N
     /// uses `main`; the others are the design at their N, kept in the session), on a
-    /// common time axis.
+    /// common time axis; a response that leaves the range of doubles is shown up to
+    /// there, with a note.
     fn step_responses(
         &mut self,
         design: &Design,
         main: &Rc<Synthesis>,
         steps: &[usize],
         output: OutputSignal,
+        notes: &mut Vec<String>,
     ) -> Result<Vec<StepResponse>> {
         let controllers = steps
             .iter()
             .map(|&n| if n == design.preview { Ok(main.clone()) } else { self.synthesis_for_step(design, n) })
             .collect::<Result<Vec<_>>>()?;
         let refs: Vec<&Synthesis> = controllers.iter().map(|k| &**k).collect();
-        Ok(step::step_runs(design, &refs, output)?
+        let runs = step::step_runs(design, &refs, output)?;
+        for r in runs.iter().filter(|r| r.diverged) {
+            notes.push(format!(
+                "the step response at N = {} grows beyond the range of doubles after t = {} s and is shown up to there: the simulated loop is unstable in floating point (an unstable plant amplifies the rounding errors of the copy of the plant a full-information K̄ runs on, or the design leaves a mode uncontrolled)",
+                r.preview,
+                crate::error::short(r.t.last().copied().unwrap_or(0.0))
+            ));
+        }
+        Ok(runs
             .into_iter()
             .map(|r| StepResponse {
                 preview: r.preview,

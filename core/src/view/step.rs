@@ -11,7 +11,7 @@ use crate::error::Result;
 pub const MAX_STEP_SAMPLES: usize = 20_000;
 
 /// A step response at full resolution: time (s) and the plant's reference, the output
-/// and u, sample by sample.
+/// and u, sample by sample, up to the first sample that leaves the range of doubles.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepRun {
     pub preview: usize,
@@ -20,6 +20,9 @@ pub struct StepRun {
     pub reference: Vec<f64>,
     pub output: Vec<f64>,
     pub control: Vec<f64>,
+    /// Whether the response stops early because its next sample was not finite (an
+    /// unstable loop, or rounding errors an unstable plant amplifies).
+    pub diverged: bool,
 }
 
 /// The response to r₁ = 1 from sample `lead` on (as the plant sees it) of one design,
@@ -58,6 +61,7 @@ impl Runner {
             reference: Vec::new(),
             output: Vec::new(),
             control: Vec::new(),
+            diverged: false,
         };
         Ok(Runner {
             core: LoopCore::new(design, c)?,
@@ -74,7 +78,8 @@ impl Runner {
         })
     }
 
-    /// Sample i: the window slot j holds r(i − N + j) = [i + j ≥ lead].
+    /// Sample i: the window slot j holds r(i − N + j) = [i + j ≥ lead]. A sample that
+    /// is not finite ends the run instead (`diverged`).
     fn step(&mut self) {
         let i = self.run.t.len();
         let (n, lead, h) = (self.preview, self.lead, self.h);
@@ -83,6 +88,10 @@ impl Runner {
         let from = lead.saturating_sub(i).min(n);
         let s = self.core.step(&self.r_old, &self.r_new, &self.suffix[from * h..(from + 1) * h]);
         let out = self.output.value(&s);
+        if !(out.is_finite() && s.u[0].is_finite()) {
+            self.run.diverged = true;
+            return;
+        }
         let moved = |prev: Option<&f64>, now: f64| prev.is_none_or(|p| (now - p).abs() > 1e-6 * (1.0 + now.abs()));
         if moved(self.run.output.last(), out) || moved(self.run.control.last(), s.u[0]) {
             self.last_change = i;
@@ -98,7 +107,7 @@ impl Runner {
         let min_after = (2 * self.lead).max(50);
         for i in 0..self.lead + MAX_STEP_SAMPLES {
             self.step();
-            if i > self.lead + min_after && i - self.last_change > min_after / 2 {
+            if self.run.diverged || i > self.lead + min_after && i - self.last_change > min_after / 2 {
                 break;
             }
         }
@@ -124,7 +133,7 @@ pub fn step_runs(design: &Design, ks: &[&Synthesis], output: OutputSignal) -> Re
     Ok(runners
         .into_iter()
         .map(|mut r| {
-            while r.run.t.len() < length {
+            while r.run.t.len() < length && !r.run.diverged {
                 r.step();
             }
             r.run
