@@ -62,6 +62,25 @@ impl Assumption {
         }
     }
 
+    /// What is wrong when the assumption fails, in plain words, and the part of the
+    /// design to change: what a message says before the symbols.
+    pub fn plain(self) -> &'static str {
+        match self {
+            Assumption::A1 => "an unstable mode cannot be steered by the controls u: change the plant or its weights",
+            Assumption::A2 => "a control input is not weighted in the regulated output z: change the weights",
+            Assumption::A3 => {
+                "the path from the controls u to the regulated output z has a zero on the unit circle: change the plant or the weights"
+            }
+            Assumption::A4 => {
+                "an unstable mode is not seen in the measurements y: change the plant's measurements or use full information"
+            }
+            Assumption::A5 => "a measurement has no noise on it: change the noise model",
+            Assumption::A6 => {
+                "the path from the disturbances w to the measurements y has a zero on the unit circle: change the noise model"
+            }
+        }
+    }
+
     /// What a designer typically changes to satisfy the assumption.
     pub fn fix(self) -> &'static str {
         match self {
@@ -196,7 +215,7 @@ pub enum Error {
     NonFinite { what: String },
 
     /// A standard assumption (A1)–(A6) fails for the generalised plant.
-    #[error("assumption {assumption} fails: {detail}; to fix it, {}", assumption.fix())]
+    #[error("{} (assumption {assumption} fails: {detail}); to fix it, {}", assumption.plain(), assumption.fix())]
     Assumption { assumption: Assumption, detail: String },
 
     /// The previewed-signal weight Wr is not outer (square, stable, minimum phase, Dr

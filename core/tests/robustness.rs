@@ -249,7 +249,23 @@ fn an_uncontrollable_mode_of_a_huge_plant_is_quoted_in_short_form() {
 
 #[test]
 fn messages_say_in_plain_words_before_internal_names() {
-    // Every message that names an internal symbol explains it first.
+    // An assumption that fails is said in plain words with the part of the design to
+    // change, and its symbol follows in parentheses.
+    let unreachable = with(with(small(), "/plant/A/0/0", json!(1.5)), "/plant/B/0/2", json!(0.0));
+    let unweighted = with(with(small(), "/plant/D/0/2", json!(0.0)), "/plant/D/1/2", json!(0.0));
+    let noiseless = with(small(), "/plant/D/2/1", json!(0.0));
+    for (d, symbol, part) in [
+        (unreachable, "(A1)", "change the plant"),
+        (unweighted, "(A2)", "change the weights"),
+        (noiseless, "(A5)", "change the noise model"),
+    ] {
+        let err = assert_refused(&synth(&d), &[symbol, part]);
+        let message = err.trim_start_matches("preview: ");
+        let plain = &message[..message.find('(').unwrap()];
+        assert!(plain.contains(part) && plain.split_whitespace().count() >= 8, "{symbol} not said first: {err}");
+        assert!(message[plain.len()..].starts_with(&format!("(assumption {symbol}")), "{err}");
+    }
+    // A level below the optimum says so first, whatever internal names follow.
     let d = with_key(with_key(test_design(), "norm", json!("hinf")), "method", json!("efficient"));
     for gamma in [0.5, 1e-3] {
         let err = stderr(&synth(&with_key(d.clone(), "gamma", json!(gamma))));
