@@ -176,10 +176,12 @@ impl Lu {
         let pivots = (0..n).map(|i| u[(i, i)].abs());
         let (min, max) = pivots.fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p), hi.max(p)));
         if n > 0 && !(min > max * (n as f64) * f64::EPSILON) {
-            return Err(Error::numerical(
-                what.to_string(),
-                format!("matrix is singular to working precision (pivot ratio {:.3e})", min / max),
-            ));
+            let detail = if max > 0.0 {
+                format!("matrix is singular to working precision (pivot ratio {:.3e})", min / max)
+            } else {
+                "matrix is zero to working precision (its entries are zero or underflowed)".to_string()
+            };
+            return Err(Error::numerical(what.to_string(), detail));
         }
         Ok(Lu { lu })
     }
@@ -306,6 +308,10 @@ mod tests {
     fn lu_detects_singular_and_solves_regular() {
         let s = from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]);
         assert!(Lu::new(&s, "S").is_err());
+        // The square of 1e-300 underflows to zero: said so, not as a pivot ratio of NaN.
+        let underflowed = from_row_slice(1, 1, &[1e-300 * 1e-300]);
+        let e = Lu::new(&underflowed, "D'D").err().unwrap().to_string();
+        assert!(e.contains("zero to working precision") && !e.contains("NaN"), "{e}");
         let a = from_row_slice(2, 2, &[4.0, 1.0, 2.0, 3.0]);
         let lu = Lu::new(&a, "A").unwrap();
         let x = lu.solve(&eye(2));
