@@ -16,6 +16,21 @@ pub fn short(x: f64) -> String {
     if x == 0.0 || !x.is_finite() || (1e-3..1e6).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
 }
 
+/// A number for a message with six decimals: fixed below 10⁶ in size (`0.612364`), in
+/// scientific notation beyond (`3.123945e35`), never dozens of digits.
+fn six_decimals(x: f64) -> String {
+    if x.abs() < 1e6 { format!("{x:.6}") } else { format!("{x:.6e}") }
+}
+
+/// A complex number for a message (an eigenvalue, a zero): `0.612364-0.250000j`, or
+/// the real part alone when it is real, each part as [`six_decimals`] writes it.
+pub fn short_complex(re: f64, im: f64) -> String {
+    match im {
+        0.0 => six_decimals(re),
+        _ => format!("{}{}{}j", six_decimals(re), if im < 0.0 { '-' } else { '+' }, six_decimals(im.abs())),
+    }
+}
+
 /// The standard assumptions of the generalised regulator (thesis §6.2.1, §6.3.1, and
 /// their H2 counterparts in §4.2.1, §4.3.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,6 +59,25 @@ impl Assumption {
             Assumption::A4 => "(A4) (A, C2) detectable",
             Assumption::A5 => "(A5) D21 D21' > 0",
             Assumption::A6 => "(A6) [A - e^jθ I, B1; C2, D21] full row rank for all θ",
+        }
+    }
+
+    /// What is wrong when the assumption fails, in plain words, and the part of the
+    /// design to change: what a message says before the symbols.
+    pub fn plain(self) -> &'static str {
+        match self {
+            Assumption::A1 => "an unstable mode cannot be steered by the controls u: change the plant or its weights",
+            Assumption::A2 => "a control input is not weighted in the regulated output z: change the weights",
+            Assumption::A3 => {
+                "the path from the controls u to the regulated output z has a zero on the unit circle: change the plant or the weights"
+            }
+            Assumption::A4 => {
+                "an unstable mode is not seen in the measurements y: change the plant's measurements or use full information"
+            }
+            Assumption::A5 => "a measurement has no noise on it: change the noise model",
+            Assumption::A6 => {
+                "the path from the disturbances w to the measurements y has a zero on the unit circle: change the noise model"
+            }
         }
     }
 
@@ -181,7 +215,7 @@ pub enum Error {
     NonFinite { what: String },
 
     /// A standard assumption (A1)–(A6) fails for the generalised plant.
-    #[error("assumption {assumption} fails: {detail}; to fix it, {}", assumption.fix())]
+    #[error("{} (assumption {assumption} fails: {detail}); to fix it, {}", assumption.plain(), assumption.fix())]
     Assumption { assumption: Assumption, detail: String },
 
     /// The previewed-signal weight Wr is not outer (square, stable, minimum phase, Dr

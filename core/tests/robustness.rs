@@ -9,7 +9,7 @@ use std::process::Output;
 
 mod support;
 
-use support::cli::{run, synth, synth_text};
+use support::cli::{has_long_decimal, run, synth, synth_text};
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
@@ -189,9 +189,83 @@ fn messages_quote_little_of_the_input_and_numbers_in_short_form() {
     assert_refused(&synth_text(b"{\"Ts\": \xff\xfe}"), &["UTF-8"]);
 }
 
+/// The design of a preset of `www/presets/`.
+fn preset(name: &str) -> Value {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../www/presets").join(name);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v["design"].clone()
+}
+
+#[test]
+fn setup_readers_quote_extreme_numbers_in_short_form() {
+    let extremes = [1e300, -1e300, 1e-300, -1e-300, 5e-324, 1e308, 1.01e75, 2.225e-308];
+    let cases = [
+        ("robust-tracking.json", vec!["/setup/rho", "/setup/Wr"]),
+        (
+            "uncertain-preview.json",
+            vec![
+                "/setup/previewed_inputs",
+                "/setup/We",
+                "/setup/Wu",
+                "/setup/Wr",
+                "/setup/Wmu",
+                "/setup/noise",
+                "/setup/G/A/0/0",
+                "/setup/G/B/0/1",
+            ],
+        ),
+    ];
+    for (file, pointers) in cases {
+        for pointer in pointers {
+            for x in extremes {
+                let out = synth(&with(preset(file), pointer, json!(x)));
+                if out.status.code() == Some(0) {
+                    assert_finite_answer(&out);
+                    continue;
+                }
+                let err = assert_refused(&out, &[]);
+                assert!(!has_long_decimal(&err), "{file} {pointer} = {x:e}: {err}");
+            }
+        }
+    }
+    // The numbers a setup reader refuses itself are quoted as written.
+    let err = assert_refused(&synth(&with(preset("robust-tracking.json"), "/setup/rho", json!(-1e-300))), &["rho"]);
+    assert!(err.contains("-1e-300 is not a non-negative number"), "{err}");
+    let d = with(preset("uncertain-preview.json"), "/setup/previewed_inputs", json!(1e300));
+    assert_refused(&synth(&d), &["previewed_inputs", "1e300 is larger than"]);
+    let tf = json!({"tf": "1e300/(z - 1.1)"});
+    let err = assert_refused(&synth(&with(preset("robust-tracking.json"), "/setup/G", tf)), &[]);
+    assert!(!has_long_decimal(&err), "{err}");
+}
+
+#[test]
+fn an_uncontrollable_mode_of_a_huge_plant_is_quoted_in_short_form() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/designs/of_ng3_n5_unstable.json");
+    let d: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let d = with_key(with(d, "/plant/A/0/2", json!(1e74)), "method", json!("brute-force"));
+    let err = assert_refused(&synth(&d), &["uncontrollable", "λ = "]);
+    assert!(!has_long_decimal(&err), "{err}");
+}
+
 #[test]
 fn messages_say_in_plain_words_before_internal_names() {
-    // Every message that names an internal symbol explains it first.
+    // An assumption that fails is said in plain words with the part of the design to
+    // change, and its symbol follows in parentheses.
+    let unreachable = with(with(small(), "/plant/A/0/0", json!(1.5)), "/plant/B/0/2", json!(0.0));
+    let unweighted = with(with(small(), "/plant/D/0/2", json!(0.0)), "/plant/D/1/2", json!(0.0));
+    let noiseless = with(small(), "/plant/D/2/1", json!(0.0));
+    for (d, symbol, part) in [
+        (unreachable, "(A1)", "change the plant"),
+        (unweighted, "(A2)", "change the weights"),
+        (noiseless, "(A5)", "change the noise model"),
+    ] {
+        let err = assert_refused(&synth(&d), &[symbol, part]);
+        let message = err.trim_start_matches("preview: ");
+        let plain = &message[..message.find('(').unwrap()];
+        assert!(plain.contains(part) && plain.split_whitespace().count() >= 8, "{symbol} not said first: {err}");
+        assert!(message[plain.len()..].starts_with(&format!("(assumption {symbol}")), "{err}");
+    }
+    // A level below the optimum says so first, whatever internal names follow.
     let d = with_key(with_key(test_design(), "norm", json!("hinf")), "method", json!("efficient"));
     for gamma in [0.5, 1e-3] {
         let err = stderr(&synth(&with_key(d.clone(), "gamma", json!(gamma))));

@@ -176,10 +176,12 @@ impl Lu {
         let pivots = (0..n).map(|i| u[(i, i)].abs());
         let (min, max) = pivots.fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p), hi.max(p)));
         if n > 0 && !(min > max * (n as f64) * f64::EPSILON) {
-            return Err(Error::numerical(
-                what.to_string(),
-                format!("matrix is singular to working precision (pivot ratio {:.3e})", min / max),
-            ));
+            let detail = if max > 0.0 {
+                format!("matrix is singular to working precision (pivot ratio {:.3e})", min / max)
+            } else {
+                "matrix is zero to working precision (its entries are zero or underflowed)".to_string()
+            };
+            return Err(Error::numerical(what.to_string(), detail));
         }
         Ok(Lu { lu })
     }
@@ -230,11 +232,12 @@ pub fn eigenvalues(a: &Matrix) -> Result<Vec<c64>> {
     }
     let d = balance::osborne(a, &[], &[]);
     let a = balance::scale_rows(&balance::scale_columns(a, &d), &d);
-    // The QR iteration squares entries: a matrix near the overflow threshold is first
-    // scaled by a power of two (exactly), and its eigenvalues scaled back.
+    // The QR iteration squares entries: a matrix near the overflow or underflow threshold
+    // is first scaled by a power of two (exactly), and its eigenvalues scaled back. The
+    // power stays within 2^±1000, finite even for a subnormal top (down to 2^-1074).
     let top = max_abs(&a);
     let scale = if top > 2f64.powi(100) || (top > 0.0 && top < 2f64.powi(-100)) {
-        2f64.powi(-(top.log2().round() as i32))
+        2f64.powi((-top.log2().round()).clamp(-1000.0, 1000.0) as i32)
     } else {
         1.0
     };
@@ -305,6 +308,10 @@ mod tests {
     fn lu_detects_singular_and_solves_regular() {
         let s = from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]);
         assert!(Lu::new(&s, "S").is_err());
+        // The square of 1e-300 underflows to zero: said so, not as a pivot ratio of NaN.
+        let underflowed = from_row_slice(1, 1, &[1e-300 * 1e-300]);
+        let e = Lu::new(&underflowed, "D'D").err().unwrap().to_string();
+        assert!(e.contains("zero to working precision") && !e.contains("NaN"), "{e}");
         let a = from_row_slice(2, 2, &[4.0, 1.0, 2.0, 3.0]);
         let lu = Lu::new(&a, "A").unwrap();
         let x = lu.solve(&eye(2));
@@ -317,6 +324,16 @@ mod tests {
     fn eigenvalues_of_rotation() {
         let a = from_row_slice(2, 2, &[0.0, -2.0, 2.0, 0.0]);
         assert!((spectral_radius(&a).unwrap() - 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn eigenvalues_of_subnormal_and_tiny_matrices_are_finite() {
+        for (top, second) in [(5e-324, 0.0), (1e-320, 2e-321), (f64::MIN_POSITIVE, 0.5 * f64::MIN_POSITIVE)] {
+            let a = from_row_slice(2, 2, &[top, 0.0, 0.0, second]);
+            let mut ev: Vec<f64> = eigenvalues(&a).unwrap().iter().map(|l| l.re).collect();
+            ev.sort_by(f64::total_cmp);
+            assert_eq!(ev, [second, top], "{top:e}");
+        }
     }
 
     #[test]
