@@ -557,11 +557,11 @@ $('copy-link').addEventListener('click', async () => {
 // ---------------------------------------------------------------------------------------
 // Presets.
 
-const currentPreset = () => presets.find((p) => p.id === presetId && p.preset)?.preset;
+const currentPreset = () => presets.find((p) => p.id === presetId)?.preset;
 
 /** The closed loop's reference: the preset's, else the last preset's, else the first one's. */
 const currentSimulation = () => currentPreset()?.simulation ?? lastSimulation
-  ?? presets.find((p) => p.preset?.simulation)?.preset.simulation;
+  ?? presets.find((p) => p.preset.simulation)?.preset.simulation;
 
 /** What Play shows: the preset's recorded run (the bicycle), else the closed loop's simulation. */
 const currentPlayback = () => {
@@ -593,10 +593,10 @@ async function loadPresets() {
 
 function describePreset() {
   const entry = presets.find((p) => p.id === presetId);
-  ui.preset.value = entry?.preset ? entry.id : '';
-  ui.presetDescription.textContent = entry?.preset?.description ?? '';
+  ui.preset.value = entry?.id ?? '';
+  ui.presetDescription.textContent = entry?.preset.description ?? '';
   // A preset's `walkthrough` (the rig presets'): the design in steps, as text.
-  const steps = Array.isArray(entry?.preset?.walkthrough) ? entry.preset.walkthrough : [];
+  const steps = Array.isArray(entry?.preset.walkthrough) ? entry.preset.walkthrough : [];
   const walkthrough = $('preset-walkthrough');
   walkthrough.hidden = steps.length === 0;
   walkthrough.querySelector('ol').replaceChildren(...steps.map((step) => {
@@ -613,7 +613,7 @@ function markEdited(on) {
 }
 
 function choosePreset(id) {
-  const entry = presets.find((p) => p.id === id && p.preset);
+  const entry = presets.find((p) => p.id === id);
   if (!entry) return;
   presetId = id;
   lastSimulation = entry.preset.simulation ?? lastSimulation;
@@ -695,7 +695,7 @@ if (saved) {
     saved = null;
   }
 }
-if (!saved) choosePreset(presets.find((p) => p.preset)?.id);
+if (!saved) choosePreset(presets[0]?.id);
 if (problems.length) status(`${problems.join('; ')}: opened ${saved ? 'the stored design' : 'a preset'} instead`);
 const pinProblems = [];
 compare.load(pinProblems);

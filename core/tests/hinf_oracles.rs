@@ -193,11 +193,10 @@ fn check_brute_force_output_feedback(case: usize, p: &PickProblem) {
 }
 
 /// Every problem. Their X is singular (T3's state is unobservable from z), and the DARE's
-/// state balancing scales that state by up to 2²⁶: the balanced pencil's U₁ came out
-/// singular at feasible levels and the searches returned levels 20 % to 10× above the
-/// Pick value, until the solver learnt to retry on unbalanced data (scipy's DARE passes
-/// the same existence test at 1.01·γ_opt and fails it at 0.99·γ_opt on every one of them:
-/// scripts/reference/pick_existence.py).
+/// state balancing scales that state by up to 2²⁶, so that the balanced pencil's U₁ can
+/// come out singular at feasible levels: the solver then retries on the unbalanced data
+/// (scipy's DARE passes the same existence test at 1.01·γ_opt and fails it at
+/// 0.99·γ_opt on every one of them: scripts/reference/pick_existence.py).
 #[test]
 fn brute_force_output_feedback_reaches_the_pick_value_on_every_problem() {
     for (case, p) in pick_problems().iter().enumerate() {
@@ -352,8 +351,7 @@ fn random_cases() -> usize {
 }
 
 /// Efficient routes on every shape, the brute force where neither D12 nor D21w is square
-/// (with a square one its DARE fails or returns levels up to 150× too high today: see
-/// the ignored test below).
+/// (those with a square one are the next test's).
 #[test]
 fn static_problems_reach_parrotts_value() {
     let mut rng = SplitMix64::new(0x5eed_2008);
@@ -404,9 +402,9 @@ fn static_problems_reach_parrotts_value() {
     );
 }
 
-/// The brute force on the static problems with a square D12 or D21w (its DARE reported
-/// "not disconjugate" on them, and the search returned levels 2× to 150× above Parrott's
-/// value, until solver failures stopped counting as verdicts).
+/// The brute force on the static problems with a square D12 or D21w, where its DARE can
+/// report "not disconjugate": a solver failure is not a verdict on the level, so the
+/// search still ends at Parrott's value.
 #[test]
 fn brute_force_static_problems_with_square_blocks() {
     let mut rng = SplitMix64::new(0x5eed_2008);

@@ -134,7 +134,8 @@ fn a_huge_state_matrix_with_a_dynamic_wr_is_an_answer_or_a_reason() {
 
 #[test]
 fn hinf_output_feedback_at_long_preview_runs_in_linear_memory() {
-    // N = 3000: the order-(q + (N+1)·lr) loop of the old D22 restoration needed 3.8 GB.
+    // N = 3000: closing the loop through D22 over the whole (N+1)·lr input would need
+    // gigabytes; the static feedback keeps it O(N).
     let d = with_key(
         with_key(with_key(test_design(), "norm", json!("hinf")), "method", json!("efficient")),
         "preview",

@@ -258,9 +258,8 @@ fn realisations() -> [(&'static str, StateSpace); 4] {
 /// give 1000.0 (We = 1000, N = 30), 1536.25 (We = 100/(1 − Z), N = 30; the bracket
 /// [1536.23, 1536.33] of the project's realisation) and 1331.742 (N = 50, the
 /// frequency-wise bound of `hinf_column`) to 2e-4, by the efficient search and, for
-/// N = 30, by the brute force on the augmented plant. (Before the brute force balanced
-/// the augmented plant, its (A3) test read x = 10⁻⁴·x′ as having a pencil zero at z = 1,
-/// PBH rank 33 < 34, and its γ search ended at 1536.71 in x = 10⁴·x′.)
+/// N = 30, by the brute force on the augmented plant (which balances that plant first:
+/// unbalanced, the companion form in x = 10⁻⁴·x′ reads as having a pencil zero at z = 1).
 #[test]
 fn hinf_column_in_other_realisations() {
     let realisations = realisations();

@@ -11,8 +11,8 @@ use preview_core::presets::{BicycleRun, Preset, RecordedRun};
 use preview_wasm::charts::Style;
 use preview_wasm::charts::bicycle::{self, colours};
 
-mod svg;
-use svg::{colour, filled, polyline_points as points, tags};
+mod support;
+use support::svg::{colour, filled, polyline_points as points, tags};
 
 const SIZE: (u32, u32) = (960, 480);
 const PRESET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../www/presets/bicycle-chicane.json");

@@ -12,10 +12,9 @@ use preview_core::view::simulation::Run;
 use preview_core::view::simulation::Simulation;
 use preview_wasm::charts::{Style, bode, gauge, palette, pole_zero, simulation, step_response};
 
-mod common;
-mod svg;
-use common::{read, view_of};
-use svg::{filled, polyline_points, tags, texts};
+mod support;
+use support::presets::{read, view_of};
+use support::svg::{filled, polyline_points, tags, texts};
 
 const SIZE: (u32, u32) = (800, 600);
 
@@ -144,7 +143,7 @@ fn charts_scale_their_furniture_for_hidpi() {
     let v = siso();
     let width = |scale: f64| {
         let out = render(|a| step_response::draw(a, &v, Style::new(scale)).unwrap());
-        svg::num(tags(&out, "polyline", palette::series(0))[0], "stroke-width")
+        support::svg::num(tags(&out, "polyline", palette::series(0))[0], "stroke-width")
     };
     assert_eq!(width(2.0), 2.0 * width(1.0));
 }

@@ -11,10 +11,9 @@ use preview_core::view::requirements::Requirements;
 use preview_wasm::charts::compare::{Chart, Overlay, Pinned, draw};
 use preview_wasm::charts::{Style, palette};
 
-mod common;
-mod svg;
-use common::{read, view_of};
-use svg::{filled, polyline_points, tags, texts};
+mod support;
+use support::presets::{read, view_of};
+use support::svg::{filled, polyline_points, tags, texts};
 
 fn render(chart: Chart, view: &View, overlay: &Overlay) -> String {
     let mut out = String::new();

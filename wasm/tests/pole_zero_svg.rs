@@ -10,8 +10,8 @@ use preview_core::lti::TransferFunction;
 use preview_wasm::charts::pole_zero::{self, PoleZeroMap};
 use preview_wasm::charts::{Style, palette};
 
-mod svg;
-use svg::{attr, num, polyline_points, tags, texts};
+mod support;
+use support::svg::{attr, num, polyline_points, tags, texts};
 
 const SIZE: (u32, u32) = (640, 480);
 

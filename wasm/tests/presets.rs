@@ -7,8 +7,8 @@ use preview_core::design::Design;
 use preview_core::presets::Preset;
 use preview_core::view::simulation::{Playback, Simulation};
 
-mod common;
-use common::{names, read, simulation, view_of};
+mod support;
+use support::presets::{names, read, simulation, view_of};
 
 /// Every preset listed in `index.json` has its fields and computes to finite numbers, a
 /// settling loop, one step response per listed N and a simulation over its reference (or,

@@ -28,7 +28,7 @@ pub use connect::{FeedbackSign, append, feedback, lft, parallel, series, stack_i
 pub use discretise::DiscretisationMethod;
 pub use factored::{GainLock, round_significant};
 pub use norms::HinfNorm;
-pub use simulate::Simulation;
+pub use simulate::TimeResponse;
 #[cfg(test)]
 pub(crate) use test_support::assert_same_roots;
 pub use tf::TransferFunction;

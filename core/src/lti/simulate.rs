@@ -11,7 +11,7 @@ use faer::Col;
 
 /// A simulated response: row `k` of each matrix is the sample at time `k·ts`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Simulation {
+pub struct TimeResponse {
     /// The sample time in seconds.
     pub ts: f64,
     /// `y(k)'`, samples × outputs.
@@ -23,7 +23,7 @@ pub struct Simulation {
 impl StateSpace {
     /// The response to `inputs` (row `k` is `u(k)'`, samples × inputs) from the initial
     /// state `x0` (n × 1; zero when `None`).
-    pub fn simulate(&self, inputs: &Matrix, x0: Option<&Matrix>) -> Result<Simulation> {
+    pub fn simulate(&self, inputs: &Matrix, x0: Option<&Matrix>) -> Result<TimeResponse> {
         let ts = self.sample_time_for_simulation()?;
         let (n, m) = (self.order(), self.inputs());
         if inputs.ncols() != m {
@@ -58,24 +58,24 @@ impl StateSpace {
             x = &self.a * &x + forced.row(k).transpose();
         }
         let outputs = &states * transpose(&self.c) + inputs * transpose(&self.d);
-        Ok(Simulation { ts, outputs, states })
+        Ok(TimeResponse { ts, outputs, states })
     }
 
-    /// The unit step responses from zero state, one [`Simulation`] per input
+    /// The unit step responses from zero state, one [`TimeResponse`] per input
     /// (`u_j(k) = 1` for `k ≥ 0`, the other inputs zero), `steps` samples long.
-    pub fn step(&self, steps: usize) -> Result<Vec<Simulation>> {
+    pub fn step(&self, steps: usize) -> Result<Vec<TimeResponse>> {
         self.per_input(steps, |_| 1.0)
     }
 
-    /// The unit pulse responses from zero state, one [`Simulation`] per input
+    /// The unit pulse responses from zero state, one [`TimeResponse`] per input
     /// (`u_j(0) = 1`, zero afterwards): `y(0) = D`, `y(k) = CA^{k−1}B`, the Markov
     /// parameters.
-    pub fn impulse(&self, steps: usize) -> Result<Vec<Simulation>> {
+    pub fn impulse(&self, steps: usize) -> Result<Vec<TimeResponse>> {
         self.per_input(steps, |k| if k == 0 { 1.0 } else { 0.0 })
     }
 
     /// One simulation per input `j`, driven by `signal(k)` on input `j` alone.
-    fn per_input(&self, steps: usize, signal: fn(usize) -> f64) -> Result<Vec<Simulation>> {
+    fn per_input(&self, steps: usize, signal: fn(usize) -> f64) -> Result<Vec<TimeResponse>> {
         let m = self.inputs();
         (0..m)
             .map(|j| self.simulate(&Matrix::from_fn(steps, m, |k, i| if i == j { signal(k) } else { 0.0 }), None))

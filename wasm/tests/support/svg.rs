@@ -1,5 +1,4 @@
 //! Reading chart geometry back out of plotters' SVG output (shared by the `*_svg` tests).
-#![allow(dead_code)] // each test file uses its own subset
 
 use plotters::style::RGBColor;
 

@@ -1,5 +1,4 @@
 //! The page's presets (`www/presets/`), read and computed natively (shared by the tests).
-#![allow(dead_code)] // each test file uses its own subset
 
 use preview_core::design::Design;
 use preview_core::view::simulation::Simulation;
