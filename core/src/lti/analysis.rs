@@ -305,7 +305,10 @@ fn unwrapped_phase_deg(values: &[c64]) -> Vec<f64> {
 /// A realisation in upper Hessenberg coordinates, `(H, Q'B, CQ, D)` with `A = QHQ'`
 /// (orthogonal `Q`, faer's blocked Householder reduction), so that each evaluation of
 /// `G(x)` costs `O(n²·m)` instead of the `O(n³)` of a dense LU (Laub 1981, "Efficient
-/// multivariable frequency response computations", IEEE TAC 26(2)).
+/// multivariable frequency response computations", IEEE TAC 26(2)), with `m` the
+/// smaller of the inputs and the outputs: a system with fewer outputs than inputs is
+/// evaluated through its dual, `G(x)ᵀ = Bᵀ(xI − Aᵀ)⁻¹Cᵀ + Dᵀ`, which solves for as many
+/// right-hand sides as it has outputs.
 ///
 /// The realisation is balanced first ([`StateSpace::balanced`], exact powers of two).
 /// The Hessenberg reduction and the shifted solves are backward stable relative to ‖A‖,
@@ -318,6 +321,8 @@ pub(crate) struct FrequencyEvaluator {
     c: Matrix,
     d: Matrix,
     domain: TimeDomain,
+    /// Whether `(H, Q'B, CQ, D)` realises the dual, whose response is `Gᵀ`.
+    dual: bool,
 }
 
 impl FrequencyEvaluator {
@@ -327,10 +332,16 @@ impl FrequencyEvaluator {
 
     /// [`FrequencyEvaluator::new`] of a realisation that is balanced already.
     pub(crate) fn of_balanced(sys: StateSpace) -> Self {
-        let q = hessenberg_basis(&sys.a);
-        let h = q.transpose() * &sys.a * &q;
+        let dual = sys.outputs() < sys.inputs();
+        let (a, b, c, d) = if dual {
+            (transpose(&sys.a), transpose(&sys.c), transpose(&sys.b), transpose(&sys.d))
+        } else {
+            (sys.a, sys.b, sys.c, sys.d)
+        };
+        let q = hessenberg_basis(&a);
+        let h = q.transpose() * &a * &q;
         let h = Mat::from_fn(h.nrows(), h.ncols(), |i, j| if i > j + 1 { 0.0 } else { h[(i, j)] });
-        FrequencyEvaluator { h, b: q.transpose() * &sys.b, c: &sys.c * &q, d: sys.d, domain: sys.domain }
+        FrequencyEvaluator { h, b: q.transpose() * &b, c: &c * &q, d, domain: sys.domain, dual }
     }
 
     /// `G` at frequency `omega` (rad/s).
@@ -341,9 +352,13 @@ impl FrequencyEvaluator {
     /// `C(xI − A)⁻¹B + D` = `CQ(xI − H)⁻¹Q'B + D`.
     fn at(&self, x: c64) -> Result<Mat<c64>> {
         let solved = solve_shifted_hessenberg(&self.h, x, &self.b)?;
-        Ok(Mat::from_fn(self.d.nrows(), self.d.ncols(), |i, j| {
+        let g = |i: usize, j: usize| {
             (0..self.h.nrows()).fold(c64::new(self.d[(i, j)], 0.0), |acc, k| acc + solved[(k, j)] * self.c[(i, k)])
-        }))
+        };
+        Ok(match self.dual {
+            false => Mat::from_fn(self.d.nrows(), self.d.ncols(), g),
+            true => Mat::from_fn(self.d.ncols(), self.d.nrows(), |i, j| g(j, i)),
+        })
     }
 
     /// `σ̄(G)` at frequency `omega` (rad/s).
@@ -846,29 +861,35 @@ pub(crate) mod tests {
 
     #[test]
     fn hessenberg_evaluation_matches_a_dense_complex_solve() {
-        let mut seed = 11u64;
-        let sys = StateSpace::new(
-            pseudo_random(7, 7, &mut seed),
-            pseudo_random(7, 3, &mut seed),
-            pseudo_random(2, 7, &mut seed),
-            pseudo_random(2, 3, &mut seed),
-            TimeDomain::Discrete { ts: 0.2 },
-        )
-        .unwrap();
-        let q = hessenberg_basis(&sys.a);
-        assert!(norm_fro(&(q.transpose() * &q - eye(7))) < 1e-14);
-        let h = q.transpose() * &sys.a * &q;
-        assert!((0..7).all(|j| (j + 2..7).all(|i| h[(i, j)].abs() < 1e-14)), "not Hessenberg");
-        for (w, g) in [0.0, 1.3, 9.0, 15.7].iter().zip(sys.frequency_response(&[0.0, 1.3, 9.0, 15.7]).unwrap()) {
-            let x = sys.frequency_point(*w);
-            let shifted =
-                Mat::from_fn(7, 7, |i, j| if i == j { x } else { c64::new(0.0, 0.0) } - c64::new(sys.a[(i, j)], 0.0));
-            let b = Mat::from_fn(7, 3, |i, j| c64::new(sys.b[(i, j)], 0.0));
-            let c = Mat::from_fn(2, 7, |i, j| c64::new(sys.c[(i, j)], 0.0));
-            let d = Mat::from_fn(2, 3, |i, j| c64::new(sys.d[(i, j)], 0.0));
-            let dense = c * faer::linalg::solvers::Solve::solve(&shifted.partial_piv_lu(), &b) + d;
-            let diff = Mat::from_fn(2, 3, |i, j| (g[(i, j)] - dense[(i, j)]).norm());
-            assert!(diff.norm_max() < 1e-12 * (1.0 + dense.norm_max()), "ω = {w}");
+        // Wide (evaluated through its dual) and tall (directly).
+        for (p, m) in [(2, 3), (3, 2)] {
+            let mut seed = 11u64;
+            let sys = StateSpace::new(
+                pseudo_random(7, 7, &mut seed),
+                pseudo_random(7, m, &mut seed),
+                pseudo_random(p, 7, &mut seed),
+                pseudo_random(p, m, &mut seed),
+                TimeDomain::Discrete { ts: 0.2 },
+            )
+            .unwrap();
+            assert_eq!(FrequencyEvaluator::new(&sys).dual, p < m);
+            let q = hessenberg_basis(&sys.a);
+            assert!(norm_fro(&(q.transpose() * &q - eye(7))) < 1e-14);
+            let h = q.transpose() * &sys.a * &q;
+            assert!((0..7).all(|j| (j + 2..7).all(|i| h[(i, j)].abs() < 1e-14)), "not Hessenberg");
+            let omega = [0.0, 1.3, 9.0, 15.7];
+            for (w, g) in omega.iter().zip(sys.frequency_response(&omega).unwrap()) {
+                let x = sys.frequency_point(*w);
+                let eye_x = |i: usize, j: usize| if i == j { x } else { c64::new(0.0, 0.0) };
+                let shifted = Mat::from_fn(7, 7, |i, j| eye_x(i, j) - c64::new(sys.a[(i, j)], 0.0));
+                let b = Mat::from_fn(7, m, |i, j| c64::new(sys.b[(i, j)], 0.0));
+                let c = Mat::from_fn(p, 7, |i, j| c64::new(sys.c[(i, j)], 0.0));
+                let d = Mat::from_fn(p, m, |i, j| c64::new(sys.d[(i, j)], 0.0));
+                let dense = c * faer::linalg::solvers::Solve::solve(&shifted.partial_piv_lu(), &b) + d;
+                assert_eq!((g.nrows(), g.ncols()), (p, m));
+                let diff = Mat::from_fn(p, m, |i, j| (g[(i, j)] - dense[(i, j)]).norm());
+                assert!(diff.norm_max() < 1e-12 * (1.0 + dense.norm_max()), "{p}×{m}, ω = {w}");
+            }
         }
     }
 

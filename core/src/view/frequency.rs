@@ -8,7 +8,7 @@ use super::closed_loop::plant;
 use crate::design::Design;
 use crate::error::{Error, Result};
 use crate::h2::PreviewController;
-use crate::linalg::{c64, eye, hstack, sub, vstack, zeros};
+use crate::linalg::{Matrix, c64, eye, hstack, sub, vstack, zeros};
 use crate::lti::{StateSpace, lft};
 
 /// The staircase tolerance of the loop's minimal realisation (relative to ‖[A B]‖_F).
@@ -45,9 +45,10 @@ impl Taps {
 }
 
 /// The loop of G and K̄'s IIR part as one state space, state `[x; ξ]`, from the
-/// controller's inputs other than y, `[r(k−N); r(k); v]` (lr, lr, h; the plant receives
-/// r(k−N)), to `[z; u]`: the LTI toolkit's lower LFT of K̄'s IIR part around G extended by
-/// u and those inputs as outputs, made minimal. Its poles are the closed loop's
+/// controller's inputs other than y on the first channel, `[r₁(k−N); r₁(k); v]` (1, 1,
+/// h; the plant receives r(k−N)), to `[e; u₁]` (the first regulated output and the first
+/// control): the LTI toolkit's lower LFT of K̄'s IIR part around G extended by u and
+/// those inputs as outputs, cut to these inputs and outputs and made minimal. Its poles are the closed loop's
 /// controllable and observable ones, so its frequency response stays accurate where G's
 /// poles lie on the unit circle (an integrator, the cart-table's triple pole at z = 1),
 /// which the open-loop formula `T_z = G_zr·z⁻ᴺ + G_zu·T_u` loses to cancellation; so do
@@ -73,7 +74,24 @@ fn loop_realisation(design: &Design, k: &PreviewController) -> Result<StateSpace
     ]);
     let extended = StateSpace::named("plant with its loop signals", g.a.clone(), b, c, d, g.domain)?;
     let iir = StateSpace::named("controller", k.a.clone(), k.b.clone(), k.c.clone(), k.d.clone(), g.domain)?;
-    lft(&extended, &iir, q + inputs, m)?.minimal(MINIMAL_TOLERANCE)
+    let closed = lft(&extended, &iir, q + inputs, m)?;
+    // Only what the chart shows, e and u₁ from r₁(k−N), r₁(k) and v: two outputs, so
+    // the minimal realisation keeps fewer states and each frequency solves for two
+    // right-hand sides (the LTI toolkit evaluates it through its dual).
+    let (rows, columns): (Vec<usize>, Vec<usize>) = (vec![0, nz], [0, lr].into_iter().chain(2 * lr..inputs).collect());
+    let states: Vec<usize> = (0..closed.order()).collect();
+    let pick = |x: &Matrix, rows: &[usize], columns: &[usize]| {
+        Matrix::from_fn(rows.len(), columns.len(), |i, j| x[(rows[i], columns[j])])
+    };
+    StateSpace::named(
+        "the loop from r₁ to e and u₁",
+        closed.a.clone(),
+        pick(&closed.b, &states, &columns),
+        pick(&closed.c, &rows, &states),
+        pick(&closed.d, &rows, &columns),
+        g.domain,
+    )?
+    .minimal(MINIMAL_TOLERANCE)
 }
 
 /// The closed-loop responses from the first previewed channel r₁(k) (as the controller
@@ -81,10 +99,9 @@ fn loop_realisation(design: &Design, k: &PreviewController) -> Result<StateSpace
 /// frequencies `omega` (rad/s): with d = z^−N and V(z) the taps' response, the
 /// [`loop_realisation`]'s response `T_L(z)` (the LTI toolkit's Hessenberg evaluation,
 /// O(n²) per frequency) on the input weights of r₁,
-/// `T = T_L,old·d + T_L,new + T_L,v·V(z)[:, 0]`.
+/// `T = T_L,old·d + T_L,new + T_L,v·V(z)`.
 pub fn frequency_response(design: &Design, k: &PreviewController, omega: &[f64]) -> Result<Vec<(c64, c64)>> {
-    let (nz, lr, n) = (design.channels().z, k.previewed, k.preview);
-    let h = k.fir.nrows();
+    let (n, h) = (k.preview, k.fir.nrows());
     let cl = loop_realisation(design, k)?;
     let taps = Taps::new(k);
     omega
@@ -95,10 +112,10 @@ pub fn frequency_response(design: &Design, k: &PreviewController, omega: &[f64])
             let delay = z.powi(-(n as i32));
             let v = taps.at(c64::new(1.0, 0.0) / z);
             let of_r1 = |row: usize| -> c64 {
-                let fir: c64 = (0..h).map(|i| v[i] * t[(row, 2 * lr + i)]).sum();
-                delay * t[(row, 0)] + t[(row, lr)] + fir
+                let fir: c64 = (0..h).map(|i| v[i] * t[(row, 2 + i)]).sum();
+                delay * t[(row, 0)] + t[(row, 1)] + fir
             };
-            let (e, u) = (of_r1(0), of_r1(nz));
+            let (e, u) = (of_r1(0), of_r1(1));
             if e.re.is_finite() && e.im.is_finite() && u.re.is_finite() && u.im.is_finite() {
                 Ok((e, u))
             } else {
