@@ -87,19 +87,20 @@ apt_install() {
 }
 
 # The export tests run the exported controller in GNU Octave (with its control package,
-# for ss) and in Python with numpy from the project's own virtual environment, .venv/.
+# for ss) and in Python with numpy and python-control (for ss) from the project's own
+# virtual environment, .venv/.
 if command -v octave-cli >/dev/null && octave-cli --eval "pkg load control" >/dev/null 2>&1; then
   say "octave-cli and its control package present"
 else
   say "installing Debian's octave and octave-control (about a minute)"
   apt_install --no-install-recommends octave octave-control
 fi
-if [ -x .venv/bin/python ] && .venv/bin/python -c "import numpy" 2>/dev/null; then
-  say "numpy in .venv present"
+if [ -x .venv/bin/python ] && .venv/bin/python -c "import numpy, control" 2>/dev/null; then
+  say "numpy and python-control in .venv present"
 else
-  say "creating .venv with numpy from PyPI (about a minute)"
+  say "creating .venv with numpy and python-control from PyPI (about a minute)"
   python3 -m venv .venv
-  .venv/bin/pip install --quiet --disable-pip-version-check "numpy>=1.24"
+  .venv/bin/pip install --quiet --disable-pip-version-check "numpy>=1.24" "control>=0.10"
 fi
 
 if [ -x /usr/bin/chromium ]; then

@@ -191,4 +191,4 @@ pub fn python() -> PathBuf {
 }
 
 /// How to get the project's Python and Octave.
-pub const SETUP: &str = "run scripts/setup.sh (it creates .venv with numpy and installs octave-cli)";
+pub const SETUP: &str = "run scripts/setup.sh (it creates .venv with numpy and python-control and installs octave-cli)";
