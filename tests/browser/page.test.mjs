@@ -14,6 +14,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { crc32 } from 'node:zlib';
 import { SYNTHESIS_TIMEOUT, drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
 
 const url = process.env.PREVIEW_URL;
@@ -299,6 +300,26 @@ test('the design survives a reload, through the link and through local storage',
   await other.close();
 });
 
+/** The entries of a zip of stored (uncompressed) files, `{ name: text }`, each checked. */
+function unzipStored(archive) {
+  const entries = {};
+  let at = 0;
+  while (archive.readUInt32LE(at) === 0x04034b50) {
+    const [method, crc, size, stored] = [archive.readUInt16LE(at + 8), archive.readUInt32LE(at + 14),
+      archive.readUInt32LE(at + 18), archive.readUInt32LE(at + 22)];
+    const [nameLength, extra] = [archive.readUInt16LE(at + 26), archive.readUInt16LE(at + 28)];
+    const name = archive.toString('utf8', at + 30, at + 30 + nameLength);
+    const data = archive.subarray(at + 30 + nameLength + extra, at + 30 + nameLength + extra + size);
+    assert.equal(method, 0, `${name}: stored`);
+    assert.equal(stored, size, `${name}: stored size`);
+    assert.equal(crc32(data), crc, `${name}: CRC-32`);
+    entries[name] = data.toString('utf8');
+    at += 30 + nameLength + extra + size;
+  }
+  assert.equal(archive.readUInt32LE(at), 0x02014b50, 'the central directory follows the entries');
+  return entries;
+}
+
 test('export and import the design JSON, export the controller JSON', async () => {
   const enabled = (await presetOptions()).filter((o) => !o.disabled);
   await choosePreset(enabled[0].value);
@@ -313,13 +334,25 @@ test('export and import the design JSON, export the controller JSON', async () =
   assert.equal(typeof controller, 'object');
   assert.ok(Object.keys(controller).length > 0, 'a controller object');
 
-  // The controller as C code: a stored zip of NAME.h, NAME.c and the test vectors.
-  await page.selectOption('#export-format', { label: 'C' });
-  const [cFile] = await Promise.all([page.waitForEvent('download'), page.click('#export-controller')]);
-  const archive = readFileSync(await cFile.path());
-  assert.equal(archive.readUInt32LE(0), 0x04034b50, 'a zip archive');
-  const listing = archive.toString('latin1');
-  for (const part of ['.h', '.c', '_vectors.txt', '_step(', 'static const']) assert.ok(listing.includes(part), part);
+  // The controller as code: a stored zip of the files `preview export` writes, read
+  // back entry by entry (names, sizes and CRC-32 checked against Node's zlib).
+  const name = enabled[0].value.replace(/[^A-Za-z0-9_]/g, '_');
+  const expected = {
+    C: { [`${name}.h`]: `void ${name}_step(`, [`${name}.c`]: `static const ${name}_real`, [`${name}_vectors.txt`]: '#' },
+    Python: { [`${name}.py`]: 'class Controller', [`${name}_vectors.txt`]: '#' },
+    'MATLAB/Octave': { [`${name}.m`]: `function varargout = ${name}(`, [`${name}_vectors.txt`]: '#' },
+  };
+  for (const [label, files] of Object.entries(expected)) {
+    await page.selectOption('#export-format', { label });
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-controller')]);
+    const entries = unzipStored(readFileSync(await download.path()));
+    assert.deepEqual(Object.keys(entries).sort(), Object.keys(files).sort(), `${label}: the files`);
+    for (const [file, part] of Object.entries(files)) {
+      assert.ok(entries[file].includes(part), `${label}: ${file} has ${part}`);
+    }
+    const vectors = entries[`${name}_vectors.txt`].split('\n').filter((l) => l && !l.startsWith('#'));
+    assert.equal(vectors.length, 2000, `${label}: 2000 samples of test vectors`);
+  }
   await page.selectOption('#export-format', { label: 'JSON' });
 
   const changed = { ...exported, preview: 21 };

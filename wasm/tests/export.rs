@@ -1,7 +1,7 @@
 //! `exportController` compiled to WebAssembly (`wasm-pack test --node wasm`): the files
-//! of a preset's controller reach JavaScript as the core's export returns them (names
-//! and text, vectors included), and a bad language or name is a thrown `Error` naming
-//! the option.
+//! of a preset's controller in each language reach JavaScript as the core's export
+//! returns them (names and text, vectors included), and a bad language or name is a
+//! thrown `Error` naming the option.
 #![cfg(target_arch = "wasm32")]
 
 use preview_core::design::Design;
@@ -23,14 +23,16 @@ fn js(v: &Value) -> JsValue {
 
 #[wasm_bindgen_test]
 fn exports_the_files_the_command_line_writes() {
-    let files = export_controller(js(&design()), "c", "siso").expect("exported");
-    let text: String = js_sys::JSON::stringify(&files).expect("stringify").into();
-    let files: Vec<Value> = serde_json::from_str(&text).unwrap();
-    let native = export(&Design::from_value(&design()).unwrap(), Language::C, "siso").unwrap();
-    assert_eq!(files.len(), native.len());
-    for (js_file, file) in files.iter().zip(&native) {
-        assert_eq!(js_file["name"], file.name.as_str());
-        assert_eq!(js_file["contents"], file.contents.as_str(), "{}", file.name);
+    for (option, language) in [("c", Language::C), ("python", Language::Python), ("matlab", Language::Matlab)] {
+        let files = export_controller(js(&design()), option, "siso").expect("exported");
+        let text: String = js_sys::JSON::stringify(&files).expect("stringify").into();
+        let files: Vec<Value> = serde_json::from_str(&text).unwrap();
+        let native = export(&Design::from_value(&design()).unwrap(), language, "siso").unwrap();
+        assert_eq!(files.len(), native.len(), "{option}");
+        for (js_file, file) in files.iter().zip(&native) {
+            assert_eq!(js_file["name"], file.name.as_str(), "{option}");
+            assert_eq!(js_file["contents"], file.contents.as_str(), "{option}: {}", file.name);
+        }
     }
 }
 
