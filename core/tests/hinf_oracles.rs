@@ -408,12 +408,16 @@ fn static_problems_reach_parrotts_value() {
 #[test]
 fn brute_force_static_problems_with_square_blocks() {
     let mut rng = SplitMix64::new(0x5eed_2008);
+    let mut checked = 0;
     for case in 0..12 {
         let n = [0, 1, 3][case % 3];
         let s = random_static(&mut rng, n);
         if s.has_square_block() {
             let brute = optimal_hinf_output_feedback(&brute_plant(&s.problem)).unwrap();
             assert_brackets(&format!("case {case}"), brute.lower, brute.gamma, s.parrott(true), BRUTE_TOLERANCE);
+            checked += 1;
         }
     }
+    // 6 of the 12 have one with this seed.
+    assert!(checked >= 3, "only {checked} of the 12 problems have a square block: the seed tests too little");
 }
