@@ -44,7 +44,7 @@ fn same(a: &Value, b: &Value, tol: Tolerance) -> bool {
 }
 
 #[test]
-fn every_preset_file_is_a_preset_listed_once() {
+fn every_preset_file_is_a_preset_listed_once_with_a_walkthrough() {
     let index: Value = serde_json::from_str(&text("index.json")).unwrap();
     let listed: Vec<String> =
         index["presets"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
@@ -63,6 +63,8 @@ fn every_preset_file_is_a_preset_listed_once() {
         let read: Value = serde_json::from_str(&text).unwrap();
         assert!(same(&written, &read, EXACT), "{file}: the typed preset does not hold all of the file");
         Design::from_value(&preset.design).unwrap_or_else(|e| panic!("{file}: design: {e}"));
+        let steps = preset.walkthrough.len();
+        assert!((3..=6).contains(&steps), "{file}: a walkthrough of 3 to 6 steps, not {steps}");
     }
 }
 

@@ -162,6 +162,21 @@ fn scenario_prints_the_gains_and_the_errors() {
         let e = v[key].as_f64().unwrap();
         assert!(e.is_finite() && e > 0.0 && e < 0.3, "{key} = {e}");
     }
+    // The README prints these figures: they are the scenario's, rounded as printed.
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
+    let readme = readme.split_whitespace().collect::<Vec<_>>().join(" ");
+    let gp = v["preview_gains"].as_array().unwrap();
+    let number = |key: &str| v[key].as_f64().unwrap();
+    let printed = [
+        format!("Gi = {:.3}", number("integral_gain")),
+        format!("Gp(1) = {:.3}", gp[0].as_f64().unwrap()).replace('-', "−"),
+        format!("Gp(320) = {:.3}", gp[319].as_f64().unwrap()).replace('-', "−"),
+        format!("error of {:.4} m rms", number("rms_zmp_error_m")),
+        format!("at most {:.4} m", number("max_zmp_error_m")),
+    ];
+    for text in printed {
+        assert!(readme.contains(&text), "README.md does not print \"{text}\"");
+    }
 }
 
 /// The cart-table model in the design JSON: the chain of integrators c⃛ = u, held by ZOH.

@@ -88,8 +88,15 @@ function figures({ t, r, y, u }) {
   const peak = Math.max(...u.map(Math.abs));
   const first = u.findIndex((v) => Math.abs(v) > 0.01 * peak);
   const before = t.filter((s) => s < 0).length;
+  // The last time outside ±2 % of the final value, interpolated onto the band's edge.
+  const band = 0.02 * Math.abs(yf);
+  const last = y.findLastIndex((v) => Math.abs(v - yf) > band);
+  const edge = last >= 0 && y[last] > yf ? yf + band : yf - band;
+  const settling = last < 0 ? 0
+    : Math.max(0, t[last] + ((t[last + 1] - t[last]) * (edge - y[last])) / (y[last + 1] - y[last]));
   return {
     rise: cross(0.9 * yf) - cross(0.1 * yf),
+    settling,
     overshoot: Math.max(0, ...y.map((v) => (100 * (v - yf)) / yf)),
     error: r[r.length - 1] - yf,
     peak,
@@ -113,6 +120,7 @@ test('#specs shows the figures of every step response, as the test computes them
     // responses, so times agree to the thinned spacing, magnitudes to 4 significant digits.
     assert.ok(Math.abs(value(row[1]) - own.rise) <= own.spacing + 1e-3 * own.rise, `N = ${step.preview}: rise ${row[1]} vs ${own.rise}`);
     assert.ok(Math.abs(value(row[2]) - own.overshoot) <= 0.05 + 2e-3 * own.overshoot, `overshoot ${row[2]} vs ${own.overshoot}`);
+    assert.ok(Math.abs(value(row[3]) - own.settling) <= own.spacing + 1e-3 * own.settling, `settling ${row[3]} vs ${own.settling}`);
     assert.ok(Math.abs(value(row[4]) - own.error) <= 1e-3 * Math.max(1e-3, Math.abs(own.error)) + 1e-9, `error ${row[4]} vs ${own.error}`);
     assert.ok(Math.abs(value(row[5]) - own.peak) <= 1e-3 * own.peak, `peak |u| ${row[5]} vs ${own.peak}`);
     const anticipation = Number(row[6].split(' ')[0]);
@@ -313,6 +321,41 @@ test('requirement bands are shaded and give the smallest N that meets them; N �
   // Without requirements only the anti-aliased edges of lines come near the band's colour.
   const left = await colourPixels('step-response', [250, 218, 200]);
   assert.ok(left < shaded / 100, `no band without requirements (${left} pixels)`);
+  assert.deepEqual(consoleErrors, [], 'no console errors');
+});
+
+test('a |u| bound is shaded on the control panel; a bound no N meets says so; an overshoot bound gives the smallest N', async () => {
+  await choosePreset('siso_h2');
+  const before = await specRows();
+  const band = [250, 218, 200];
+  const none = await colourPixels('step-response', band);
+  // |u| ≤ a millionth of the smallest peak: no preview length meets it.
+  const peaks = Object.values(before).map((row) => value(row.cells[5]));
+  await setRequirement('requirement-control', String(Number((1e-6 * Math.min(...peaks)).toPrecision(3))));
+  await page.waitForFunction(() => /^no N up to \d+ meets them all$/.test(document.getElementById('requirements-result').textContent),
+    null, { timeout: SYNTHESIS_TIMEOUT });
+  assert.equal(await page.getAttribute('#requirements-result', 'data-preview'), null);
+  const shaded = await colourPixels('step-response', band);
+  assert.ok(shaded > none + 1000, `the |u| band is shaded (${shaded} pixels, ${none} without)`);
+  assert.ok(Object.values(await specRows()).every((row) => row.meets === 'false'), 'no row meets the |u| bound');
+  await setRequirement('requirement-control', '');
+  // An overshoot bound between the largest and the smallest overshoot of the rows.
+  const overshoots = Object.entries(before).map(([n, row]) => [Number(n), value(row.cells[2])]);
+  const [lo, hi] = [Math.min(...overshoots.map(([, o]) => o)), Math.max(...overshoots.map(([, o]) => o))];
+  assert.ok(hi > lo, `the step responses differ in overshoot (${lo} … ${hi} %)`);
+  const bound = Number(((lo + hi) / 2).toPrecision(4));
+  await setRequirement('requirement-overshoot', String(bound));
+  await page.waitForFunction(() => document.getElementById('requirements-result').dataset.preview !== undefined,
+    null, { timeout: SYNTHESIS_TIMEOUT });
+  const found = Number(await page.getAttribute('#requirements-result', 'data-preview'));
+  await commit('#preview-number', found);
+  assert.equal((await specRows())[String(found)].meets, 'true', `N = ${found} meets overshoot ≤ ${bound} %`);
+  if (found > 0) {
+    await commit('#preview-number', found - 1);
+    const below = (await specRows())[String(found - 1)];
+    assert.equal(below.meets, 'false', `N = ${found - 1} overshoots ${below.cells[2]}`);
+  }
+  await setRequirement('requirement-overshoot', '');
   assert.deepEqual(consoleErrors, [], 'no console errors');
 });
 
