@@ -52,12 +52,16 @@ impl ZeroPoleGain {
     /// The gain `lock` holds: `k·Π(x₀ − zᵢ)/Π(x₀ − pⱼ)` at the lock's point `x₀`, or `k`
     /// at infinity. Roots at `x₀` itself (an integrator for the DC gain) are left out,
     /// so the value is the finite gain of the rest, `lim G(x)·(x − x₀)^ν` — for
-    /// `101/(s(s² + 2s + 101))` the DC lock holds 1, the velocity gain.
+    /// `101/(s(s² + 2s + 101))` the DC lock holds 1, the velocity gain. A ν-fold root
+    /// computed as eigenvalues lands on a circle of radius about ε^(1/ν) around `x₀`
+    /// (the cart-table's triple pole at s = 0 at about 6e-6), so ν roots that close count
+    /// as at `x₀` ([`roots_at`]).
     pub fn gain_at(&self, lock: GainLock) -> f64 {
         let Some(x0) = lock.point(self.domain) else { return self.gain };
         let x0 = c64::new(x0, 0.0);
         let product = |roots: &[c64]| {
-            roots.iter().filter(|r| !at_point(**r, x0)).fold(c64::new(1.0, 0.0), |acc, r| acc * (x0 - r))
+            let at = roots_at(roots, x0);
+            roots.iter().zip(at).filter(|(_, at)| !at).fold(c64::new(1.0, 0.0), |acc, (r, _)| acc * (x0 - r))
         };
         (product(&self.zeros) / product(&self.poles) * self.gain).re
     }
@@ -103,8 +107,26 @@ impl ZeroPoleGain {
 }
 
 /// Whether the root `r` is at the point `x0` (to the tolerance that pairs conjugates).
-fn at_point(r: c64, x0: c64) -> bool {
-    (r - x0).norm() <= CONJUGATE_TOL * x0.norm().max(1.0)
+/// The relative perturbation whose ν-th root bounds the spread of a computed ν-fold root
+/// (a thousand rounding errors).
+const ROOT_PERTURBATION: f64 = 1e3 * f64::EPSILON;
+
+/// Which of `roots` are a root at `x0`: the ν nearest, for the largest ν whose nearest
+/// ν all lie within [`ROOT_PERTURBATION`]^(1/ν) of it (and at least within
+/// [`CONJUGATE_TOL`]; relative to max(1, |x0|)), the spread a ν-fold root has when
+/// computed ([`ZeroPoleGain::gain_at`]).
+fn roots_at(roots: &[c64], x0: c64) -> Vec<bool> {
+    let scale = x0.norm().max(1.0);
+    let mut order: Vec<usize> = (0..roots.len()).collect();
+    order.sort_by(|&i, &j| (roots[i] - x0).norm().total_cmp(&(roots[j] - x0).norm()));
+    let spread = |nu: usize| ROOT_PERTURBATION.powf(1.0 / nu as f64).max(CONJUGATE_TOL) * scale;
+    let within = |nu: usize| (roots[order[nu - 1]] - x0).norm() <= spread(nu);
+    let nu = (1..=roots.len()).rev().find(|&nu| within(nu)).unwrap_or(0);
+    let mut at = vec![false; roots.len()];
+    for &i in &order[..nu] {
+        at[i] = true;
+    }
+    at
 }
 
 /// Each distinct factor once, as `(x - 0.5)`, `x` or `(x^2 - 1.8 x + 0.82)^2`, in the
@@ -257,5 +279,35 @@ mod tests {
         assert!((g.gain_at(GainLock::HighFrequency) - tf.evaluate(c(-1.0, 0.0)).re).abs() < 1e-14);
         let e = zpk(&[], &[c(1.0, 0.0)], 1.0, z).with_gain_at(GainLock::HighFrequency, f64::INFINITY).unwrap_err();
         assert!(e.to_string().contains("zero-pole-gain gain"), "{e}");
+    }
+
+    #[test]
+    fn a_computed_multiple_root_at_the_lock_point_counts_as_there() {
+        // The cart-table ZMP model p = (1 − (z_c/g)s²)/s³ as a chain of integrators: its
+        // triple pole at s = 0 comes out of the eigenvalue solver as a cluster of radius
+        // about ε^(1/3), and lim s³·G(s) = 1 is what the DC lock holds.
+        let zc_g: f64 = 0.814 / 9.8;
+        use crate::linalg::{Lu, Matrix, eigenvalues};
+        let chain = Matrix::from_fn(3, 3, |i, j| if j == i + 1 { 1.0 } else { 0.0 });
+        // In other state coordinates, as a minimal realisation leaves it.
+        let t = Matrix::from_fn(3, 3, |i, j| [[1.0, 0.3, -0.7], [0.2, 1.0, 0.4], [-0.5, 0.6, 1.0]][i][j]);
+        let a = Lu::new(&t, "T").unwrap().inverse() * &chain * &t;
+        let poles = eigenvalues(&a).unwrap();
+        assert!(poles.iter().all(|p| p.norm() > 1e-8 && p.norm() < 1e-4), "a spread cluster: {poles:?}");
+        let zero = (1.0 / zc_g).sqrt();
+        let g = zpk(&[c(zero, 0.0), c(-zero, 0.0)], &poles, -zc_g, TimeDomain::Continuous);
+        assert!((g.gain_at(GainLock::Dc) - 1.0).abs() < 1e-9, "{}", g.gain_at(GainLock::Dc));
+        // A single slow pole near the point is not an integrator, nor are three slow
+        // poles spread wider than a computed triple root (a discrete pole at z = 0.9995,
+        // s = −0.5 sampled at 1 ms, thrice).
+        let slow = zpk(&[], &[c(-1e-5, 0.0)], 1.0, TimeDomain::Continuous);
+        assert!((slow.gain_at(GainLock::Dc) - 1e5).abs() < 1e-6);
+        let z = TimeDomain::Discrete { ts: 1e-3 };
+        let g = zpk(&[], &[c(0.9995, 0.0); 3], 1.0, z);
+        assert!((g.gain_at(GainLock::Dc) - 5e-4f64.powi(-3)).abs() <= 1e-9 * 5e-4f64.powi(-3));
+        let wide = [c(2e-4, 0.0), c(-1e-4, 1.7e-4), c(-1e-4, -1.7e-4)];
+        let g = zpk(&[], &wide, 1.0, TimeDomain::Continuous);
+        let exact = 1.0 / wide.iter().fold(c(1.0, 0.0), |acc, p| acc * (c(0.0, 0.0) - p)).re;
+        assert!((g.gain_at(GainLock::Dc) - exact).abs() <= 1e-9 * exact.abs());
     }
 }
