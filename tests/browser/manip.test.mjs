@@ -340,7 +340,7 @@ test('a zero dragged onto the stability boundary turns red with the assumption, 
   await waitSettled();
   const kept = await stepHash();
   const message = await text('.plant-map-error');
-  assert.match(message, /assumption \(A\d\)/, message);
+  assert.match(message, /assumption \(A1\)/, message);
   assert.match(await plantText(), /s/);
   assert.match(await page.locator(`#plant-root-${zero}`).getAttribute('class'), /^zero selected ill-posed/);
   assert.equal(await page.locator('#error').isVisible(), true, 'the page shows the message too');
