@@ -137,6 +137,15 @@ export class PlantMap {
       this.draw();
       return;
     }
+    // A G of another shape (another preset, a matrix typed in) starts at its first
+    // control's channel; the channel picked stays while the same G is edited.
+    const shape = (i) => `${i.outputs}×${i.inputs}, first control ${i.firstControl}`;
+    if (this.channel !== null && this.info && shape(this.info) !== shape(info)) {
+      this.channel = null;
+      this.info = null;
+      this.read();
+      return;
+    }
     this.info = info;
     this.channel = { output: info.output, input: info.input };
     this.handles = handlesOf(info.poles, info.zeros);

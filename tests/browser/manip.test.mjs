@@ -357,6 +357,23 @@ test('a zero dragged onto the stability boundary turns red with the assumption, 
   assert.equal(await page.locator('.plant-map-error').isHidden(), true);
 });
 
+test('a G with several inputs offers its channels, and the map shows the one picked', async () => {
+  // Uncertain preview: G = [1 0.5]/(z − 0.9) from [d₁, u₁] to y, shown (state space) but not dragged.
+  await choosePreset('uncertain-preview');
+  const picker = page.getByLabel('Channel of G shown');
+  assert.equal(await picker.isVisible(), true, 'the channel picker shows for a G with two inputs');
+  const options = await picker.locator('option').allTextContents();
+  assert.deepEqual(options, ['d1 → output 1', 'u1 → output 1']);
+  assert.equal(await picker.inputValue(), '0,1', 'the first control is shown first');
+  const gain = () => page.inputValue('.plant-map-gain');
+  assert.equal(Number(await gain()), 5, 'u₁ → y: 0.5/(1 − 0.9)');
+  await picker.selectOption('0,0');
+  await page.waitForFunction(() => document.querySelector('.plant-map-gain').value === '10');
+  assert.equal(Number(await gain()), 10, 'd₁ → y: 1/(1 − 0.9)');
+  await choosePreset('siso_h2');
+  assert.equal(await picker.isVisible(), false, 'a SISO G has no channels to pick');
+});
+
 test('touch drags move a root too', async () => {
   await choosePreset('siso_h2');
   const from = await rootAt(0);
