@@ -365,6 +365,7 @@ test('a G with several inputs offers its channels, and the map shows the one pic
   const options = await picker.locator('option').allTextContents();
   assert.deepEqual(options, ['d1 → output 1', 'u1 → output 1']);
   assert.equal(await picker.inputValue(), '0,1', 'the first control is shown first');
+  await page.getByLabel('Gain held while roots move').selectOption('dc');
   const gain = () => page.inputValue('.plant-map-gain');
   assert.equal(Number(await gain()), 5, 'u₁ → y: 0.5/(1 − 0.9)');
   await picker.selectOption('0,0');
