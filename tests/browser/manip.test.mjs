@@ -178,6 +178,19 @@ test('the keyboard moves the selected root: ArrowRight three times', async () =>
   await page.keyboard.press('Shift+ArrowLeft');
   assert.match(await plantText(), /\(z - 1\.049\)\/\(z - 0\.53\)$/);
   await waitSettled();
+  // Enter adds a pole at the origin (of the z-plane), Delete removes the selected root.
+  const roots = () => page.$$eval('#plant-pole-zero [role=option]', (nodes) => nodes.map((n) => n.getAttribute('aria-label')));
+  const before = await roots();
+  await page.keyboard.press('Enter');
+  await waitSettled();
+  const added = await roots();
+  assert.equal(added.length, before.length + 1, `Enter adds a root: ${added}`);
+  assert.ok(added.some((label) => /^pole at 0(\.0+)?,/.test(label)), `a pole at 0: ${added}`);
+  assert.match(await plantText(), /\(z - 1\.049\)\/\(\(z - 0\.53\) z\)$/, 'G gains the pole at z = 0');
+  await page.keyboard.press('Delete');
+  await waitSettled();
+  assert.deepEqual(await roots(), before, 'Delete removes the root Enter added (it is the selected one)');
+  assert.match(await plantText(), /\(z - 1\.049\)\/\(z - 0\.53\)$/);
 });
 
 test('typing in the editor moves the roots', async () => {
