@@ -197,6 +197,25 @@ fn preset(name: &str) -> Value {
     v["design"].clone()
 }
 
+/// A static weight whose square underflows (the control weight's D'D) is refused naming
+/// the setup's field, not the Riccati step that would fail on it.
+#[test]
+fn static_weights_whose_squares_underflow_are_refused_by_name() {
+    for (file, pointer, field) in [
+        ("uncertain-preview.json", "/setup/Wu", "setup.Wu"),
+        ("uncertain-preview.json", "/setup/We", "setup.We"),
+        ("robust-tracking.json", "/setup/Wr", "setup.Wr"),
+    ] {
+        for x in [1e-300, -1e-100, 9.9e-76] {
+            let err = assert_refused(&synth(&with(preset(file), pointer, json!(x))), &[field, "underflow"]);
+            assert!(!has_long_decimal(&err), "{file} {pointer} = {x:e}: {err}");
+        }
+        // At the limit it is a weight like any other.
+        let out = synth(&with(preset(file), pointer, json!(1e-75)));
+        assert!(out.status.code() == Some(0) || !String::from_utf8_lossy(&out.stderr).contains("underflow"));
+    }
+}
+
 #[test]
 fn setup_readers_quote_extreme_numbers_in_short_form() {
     let extremes = [1e300, -1e300, 1e-300, -1e-300, 5e-324, 1e308, 1.01e75, 2.225e-308];

@@ -5,7 +5,9 @@
 //! infinity and come back as NaN. Numbers below the normal range (subnormals, under
 //! 2.2e-308) carry only a few bits and vanish in any product, and the previewed-signal
 //! weight Wr is inverted by the controller, so its entries must be large enough for
-//! that. Each refusal names the entry and says how to rescale.
+//! that; a setup's scalar weights are held to the same range, so that a control weight
+//! whose square would underflow is refused by its field. Each refusal names the entry
+//! and says how to rescale.
 
 use super::{Design, Rows, Weight, join};
 use crate::error::{Error, Result, short};
@@ -13,9 +15,41 @@ use crate::error::{Error, Result, short};
 /// The largest entry a design's matrices may hold (products of four stay below 1e300).
 pub const LARGEST: f64 = 1e75;
 
-/// The smallest non-zero entry Wr may hold: its inverse, in the controller, stays below
-/// [`LARGEST`].
-const SMALLEST_WR: f64 = 1e-75;
+/// The smallest non-zero gain a weight may be: products of four such stay above 1e-300,
+/// inside the normal doubles (a control weight's square is D'D), and Wr's inverse, in
+/// the controller, stays below [`LARGEST`].
+pub(super) const SMALLEST_GAIN: f64 = 1e-75;
+
+/// An error for a scalar weight `gain` (at `field`) whose size is outside
+/// [`SMALLEST_GAIN`] … [`LARGEST`] (0 is a gain too).
+pub(super) fn check_gain(gain: f64, field: &str) -> Result<()> {
+    if gain != 0.0 && gain.abs() < SMALLEST_GAIN {
+        return Err(Error::input(
+            field,
+            format!(
+                "{} is so small that the synthesis' products of it (a control weight's square in D'D) underflow the doubles",
+                short(gain)
+            ),
+            format!("write 0, or rescale the signals so that the weight is at least {} in size", short(SMALLEST_GAIN)),
+        ));
+    }
+    if gain.abs() > LARGEST {
+        return Err(too_large(field, gain));
+    }
+    Ok(())
+}
+
+/// The refusal of an entry `x` (at `entry`) above [`LARGEST`].
+fn too_large(entry: &str, x: f64) -> Error {
+    Error::input(
+        entry,
+        format!(
+            "{} is too large: the synthesis multiplies entries together (D'D, B'XB), and products of entries this size overflow the largest double (1.8e308)",
+            short(x)
+        ),
+        format!("express the plant and weights in units that keep every entry below {}", short(LARGEST)),
+    )
+}
 
 /// An error for the first entry of `rows` (named `field`) outside the range, if any.
 fn check(rows: &Rows, field: &str, smallest: f64) -> Result<()> {
@@ -23,14 +57,7 @@ fn check(rows: &Rows, field: &str, smallest: f64) -> Result<()> {
         for (j, &x) in row.iter().enumerate() {
             let entry = format!("{field}[{i}][{j}]");
             if x.abs() > LARGEST {
-                return Err(Error::input(
-                    entry,
-                    format!(
-                        "{} is too large: the synthesis multiplies entries together (D'D, B'XB), and products of entries this size overflow the largest double (1.8e308)",
-                        short(x)
-                    ),
-                    format!("express the plant and weights in units that keep every entry below {}", short(LARGEST)),
-                ));
+                return Err(too_large(&entry, x));
             }
             if x != 0.0 && x.abs() < smallest {
                 let why = if smallest > f64::MIN_POSITIVE {
@@ -73,7 +100,7 @@ pub(super) fn check_design(design: &Design) -> Result<()> {
         .try_for_each(|(m, key)| check(m, &join("plant", key), f64::MIN_POSITIVE))
         .and_then(|()| check_weight(&w.wz, "weights.Wz", f64::MIN_POSITIVE))
         .and_then(|()| check_weight(&w.ww, "weights.Ww", f64::MIN_POSITIVE))
-        .and_then(|()| check_weight(&w.wr, "weights.Wr", SMALLEST_WR));
+        .and_then(|()| check_weight(&w.wr, "weights.Wr", SMALLEST_GAIN));
     // A setup's plant and weights are built from its fields: say so with the entry.
     match checked {
         Err(Error::Input { field, problem, fix }) if design.setup.is_some() => {

@@ -199,7 +199,9 @@ impl Context {
         let domain = self.domain();
         let Some(v) = v else { return Ok(scalar_gain(1.0, dim, domain)) };
         if v.is_number() {
-            return Ok(scalar_gain(number(v, path)?, dim, domain));
+            let gain = number(v, path)?;
+            super::range::check_gain(gain, path)?;
+            return Ok(scalar_gain(gain, dim, domain));
         }
         if v.is_string() {
             let one = self.tf_system(v, path, false)?;
