@@ -254,7 +254,7 @@ fn setup_readers_quote_extreme_numbers_in_short_form() {
     let d = with(preset("uncertain-preview.json"), "/setup/previewed_inputs", json!(1e300));
     assert_refused(&synth(&d), &["previewed_inputs", "1e300 is larger than"]);
     let tf = json!({"tf": "1e300/(z - 1.1)"});
-    let err = assert_refused(&synth(&with(preset("robust-tracking.json"), "/setup/G", tf)), &[]);
+    let err = assert_refused(&synth(&with(preset("robust-tracking.json"), "/setup/G", tf)), &["setup.G", "too large"]);
     assert!(!has_long_decimal(&err), "{err}");
 }
 

@@ -11,6 +11,8 @@
 
 use super::{Design, Rows, Weight, join};
 use crate::error::{Error, Result, short};
+use crate::linalg::to_rows;
+use crate::lti::StateSpace;
 
 /// The largest entry a design's matrices may hold (products of four stay below 1e300).
 pub const LARGEST: f64 = 1e75;
@@ -89,6 +91,15 @@ fn check_weight(w: &Option<Weight>, field: &str, smallest_d: f64) -> Result<()> 
             check(d, &join(field, "D"), smallest_d)
         }
     }
+}
+
+/// An error naming the first entry of a setup's realised G (`field`, e.g. `setup.G`)
+/// outside the range: checked as soon as G is read, before the setup computes with it
+/// (robust tracking factors it with a Riccati equation of its own).
+pub(super) fn check_realisation(sys: &StateSpace, field: &str) -> Result<()> {
+    [(&sys.a, "A"), (&sys.b, "B"), (&sys.c, "C"), (&sys.d, "D")]
+        .into_iter()
+        .try_for_each(|(m, key)| check(&to_rows(m.as_ref()), &join(field, key), f64::MIN_POSITIVE))
 }
 
 /// An error naming the first entry of the plant or the weights outside the range.

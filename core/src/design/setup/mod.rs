@@ -286,6 +286,7 @@ pub fn read_setup(v: &Value, ts: f64) -> Result<Setup> {
     let o = Object::new(v, "setup", &kinds::keys(kind))?;
     let cx = Context::of(&o, ts)?;
     let g = cx.plant(o.required("G", "the plant, e.g. {\"tf\": \"1/(s+1)\"}")?, "setup.G")?;
+    super::range::check_realisation(&g, "setup.G")?;
     let setup = kinds::read(kind, &kinds::Reader { o, cx, g })?;
     setup.generalised("setup")?;
     Ok(setup)
