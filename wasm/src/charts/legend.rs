@@ -18,7 +18,8 @@ pub enum Swatch {
 }
 
 /// Draws the `(label, swatch)` entries with a label in a framed box in the upper right
-/// corner of `plot` (a chart's plotting area in pixels), `margin` CSS pixels inside it.
+/// corner of `plot` (a chart's plotting area in pixels), `margin` CSS pixels inside it:
+/// in one column, or in as many as it takes to fit the plot's height.
 pub fn draw<DB: DrawingBackend>(
     plot: &DrawingArea<DB, Shift>,
     entries: &[(String, Swatch)],
@@ -31,19 +32,23 @@ pub fn draw<DB: DrawingBackend>(
         return Ok(());
     }
     let sizes = entries.iter().map(|(label, _)| plot.estimate_text_size(label, font)).collect::<Result<Vec<_>, _>>()?;
-    let (pad, swatch) = (style.px(4.0) as i32, style.px(18.0) as i32);
+    let (pad, swatch, inset) = (style.px(4.0) as i32, style.px(18.0) as i32, style.px(margin) as i32);
     let row = sizes.iter().map(|s| s.1).max().unwrap_or(0) as i32 + pad;
-    let text_width = sizes.iter().map(|s| s.0).max().unwrap_or(0) as i32;
-    let (width, height) = (3 * pad + swatch + text_width, pad + row * entries.len() as i32);
-    let x0 = plot.dim_in_pixel().0 as i32 - style.px(margin) as i32 - width;
-    let y0 = style.px(margin) as i32;
+    let column = 2 * pad + swatch + sizes.iter().map(|s| s.0).max().unwrap_or(0) as i32;
+    let (plot_width, plot_height) = plot.dim_in_pixel();
+    let fit = ((plot_height as i32 - 2 * inset - pad) / row).max(1) as usize;
+    let rows = entries.len().min(fit);
+    let columns = entries.len().div_ceil(rows) as i32;
+    let (width, height) = (pad + column * columns, pad + row * rows as i32);
+    let (x0, y0) = (plot_width as i32 - inset - width, inset);
     let corners = [(x0, y0), (x0 + width, y0 + height)];
     plot.draw(&Rectangle::new(corners, WHITE.mix(0.85).filled()))?;
     plot.draw(&Rectangle::new(corners, ShapeStyle::from(&palette::AXIS).stroke_width(style.px(1.0))))?;
     let label_font = font.pos(Pos::new(HPos::Left, VPos::Center));
     for (i, (label, kind)) in entries.iter().enumerate() {
-        let y = y0 + pad / 2 + row * i as i32 + row / 2;
-        let (left, middle) = (x0 + pad, x0 + pad + swatch / 2);
+        let (c, r) = ((i / rows) as i32, (i % rows) as i32);
+        let y = y0 + pad / 2 + row * r + row / 2;
+        let (left, middle) = (x0 + pad + column * c, x0 + pad + column * c + swatch / 2);
         match *kind {
             Swatch::Line(stroke) => plot.draw(&PathElement::new(vec![(left, y), (left + swatch, y)], stroke))?,
             Swatch::Cross(stroke, size) => plot.draw(&Cross::new((middle, y), size, stroke))?,
