@@ -388,6 +388,28 @@ test('a G with several inputs offers its channels, and the map shows the one pic
   assert.equal(await picker.isVisible(), false, 'a SISO G has no channels to pick');
 });
 
+test('without a control weight, the zero of a biproper G moved onto the unit circle breaks (A3)', async () => {
+  // G = (z − 1.05)/(z − 0.5) has D = 1, so with Wu = 0 the path u → z is We·G alone and a
+  // zero of G on the unit circle is an invariant zero of (A, B2, C1, D12) there.
+  await choosePreset('siso_h2');
+  let count = await drawnCount();
+  await page.fill('#wu-editor', '0');
+  await page.dispatchEvent('#wu-editor', 'input');
+  await waitDrawn(count);
+  await page.focus('#plant-pole-zero');
+  await page.keyboard.press('Tab'); // the zero at 1.05
+  for (let k = 0; k < 5; k += 1) await page.keyboard.press('ArrowLeft');
+  assert.match(await plantText(), /\(z - 1\)\/\(z - 0\.5\)$/);
+  await page.waitForFunction(() => !document.querySelector('.plant-map-error').hidden, null, { timeout: SYNTHESIS_TIMEOUT });
+  const message = await text('.plant-map-error');
+  assert.match(message, /assumption \(A3\)/, message);
+  assert.match(message, /zero on the unit circle/, message);
+  count = await drawnCount();
+  await page.keyboard.press('ArrowLeft');
+  await waitDrawn(count);
+  assert.equal(await page.locator('.plant-map-error').isHidden(), true, 'off the circle it is well posed again');
+});
+
 test('touch drags move a root too', async () => {
   await choosePreset('siso_h2');
   const from = await rootAt(0);
