@@ -29,10 +29,15 @@ export class WorkerClient {
       event.preventDefault();
       const error = new Error(`the synthesis worker failed: ${event.message || 'it could not start'}`
         + ' (is www/pkg/ built? scripts/serve.sh builds it)');
-      for (const call of this.waiting.values()) call.reject(error);
-      this.waiting.clear();
+      this.rejectWaiting(error);
       this.failure = error;
     };
+  }
+
+  /** Rejects every call still waiting with `error`. */
+  rejectWaiting(error) {
+    for (const call of this.waiting.values()) call.reject(error);
+    this.waiting.clear();
   }
 
   /**
@@ -44,8 +49,7 @@ export class WorkerClient {
     this.worker.terminate();
     const error = new Error('cancelled: a newer edit replaced this design');
     error.cancelled = true;
-    for (const call of this.waiting.values()) call.reject(error);
-    this.waiting.clear();
+    this.rejectWaiting(error);
     this.start();
   }
 

@@ -25,54 +25,43 @@ pub(super) const SMALLEST_GAIN: f64 = 1e-75;
 /// An error for a scalar weight `gain` (at `field`) whose size is outside
 /// [`SMALLEST_GAIN`] … [`LARGEST`] (0 is a gain too).
 pub(super) fn check_gain(gain: f64, field: &str) -> Result<()> {
-    if gain != 0.0 && gain.abs() < SMALLEST_GAIN {
+    let why = "is so small that the synthesis' products of it (a control weight's square in D'D) underflow the doubles";
+    check_entry(gain, field, SMALLEST_GAIN, why)
+}
+
+/// An error for the number `x` (at `entry`) above [`LARGEST`] in size, or non-zero and
+/// below `smallest`, which `too_small` explains.
+fn check_entry(x: f64, entry: &str, smallest: f64, too_small: &str) -> Result<()> {
+    if x.abs() > LARGEST {
         return Err(Error::input(
-            field,
+            entry,
             format!(
-                "{} is so small that the synthesis' products of it (a control weight's square in D'D) underflow the doubles",
-                short(gain)
+                "{} is too large: the synthesis multiplies entries together (D'D, B'XB), and products of entries this size overflow the largest double (1.8e308)",
+                short(x)
             ),
-            format!("write 0, or rescale the signals so that the weight is at least {} in size", short(SMALLEST_GAIN)),
+            format!("express the plant and weights in units that keep every entry below {}", short(LARGEST)),
         ));
     }
-    if gain.abs() > LARGEST {
-        return Err(too_large(field, gain));
+    if x != 0.0 && x.abs() < smallest {
+        return Err(Error::input(
+            entry,
+            format!("{} {too_small}", short(x)),
+            format!("write 0, or rescale so that the entry is at least {} in size", short(smallest)),
+        ));
     }
     Ok(())
 }
 
-/// The refusal of an entry `x` (at `entry`) above [`LARGEST`].
-fn too_large(entry: &str, x: f64) -> Error {
-    Error::input(
-        entry,
-        format!(
-            "{} is too large: the synthesis multiplies entries together (D'D, B'XB), and products of entries this size overflow the largest double (1.8e308)",
-            short(x)
-        ),
-        format!("express the plant and weights in units that keep every entry below {}", short(LARGEST)),
-    )
-}
-
 /// An error for the first entry of `rows` (named `field`) outside the range, if any.
 fn check(rows: &Rows, field: &str, smallest: f64) -> Result<()> {
+    let why = if smallest > f64::MIN_POSITIVE {
+        "is so small that its inverse (the controller inverts Wr) would overflow"
+    } else {
+        "is below the normal range of doubles (2.2e-308): it keeps only a few bits and every product with it underflows"
+    };
     for (i, row) in rows.iter().enumerate() {
         for (j, &x) in row.iter().enumerate() {
-            let entry = format!("{field}[{i}][{j}]");
-            if x.abs() > LARGEST {
-                return Err(too_large(&entry, x));
-            }
-            if x != 0.0 && x.abs() < smallest {
-                let why = if smallest > f64::MIN_POSITIVE {
-                    "is so small that its inverse (the controller inverts Wr) would overflow"
-                } else {
-                    "is below the normal range of doubles (2.2e-308): it keeps only a few bits and every product with it underflows"
-                };
-                return Err(Error::input(
-                    entry,
-                    format!("{} {why}", short(x)),
-                    format!("write 0, or rescale so that the entry is at least {} in size", short(smallest)),
-                ));
-            }
+            check_entry(x, &format!("{field}[{i}][{j}]"), smallest, why)?;
         }
     }
     Ok(())

@@ -78,17 +78,15 @@ fn loop_realisation(design: &Design, k: &PreviewController) -> Result<StateSpace
     // Only what the chart shows, e and u₁ from r₁(k−N), r₁(k) and v: two outputs, so
     // the minimal realisation keeps fewer states and each frequency solves for two
     // right-hand sides (the LTI toolkit evaluates it through its dual).
-    let (rows, columns): (Vec<usize>, Vec<usize>) = (vec![0, nz], [0, lr].into_iter().chain(2 * lr..inputs).collect());
-    let states: Vec<usize> = (0..closed.order()).collect();
-    let pick = |x: &Matrix, rows: &[usize], columns: &[usize]| {
-        Matrix::from_fn(rows.len(), columns.len(), |i, j| x[(rows[i], columns[j])])
-    };
+    let (rows, columns): ([usize; 2], Vec<usize>) = ([0, nz], [0, lr].into_iter().chain(2 * lr..inputs).collect());
+    let of_columns = |x: &Matrix| Matrix::from_fn(x.nrows(), columns.len(), |i, j| x[(i, columns[j])]);
+    let of_rows = |x: &Matrix| Matrix::from_fn(rows.len(), x.ncols(), |i, j| x[(rows[i], j)]);
     StateSpace::named(
         "the loop from r₁ to e and u₁",
         closed.a.clone(),
-        pick(&closed.b, &states, &columns),
-        pick(&closed.c, &rows, &states),
-        pick(&closed.d, &rows, &columns),
+        of_columns(&closed.b),
+        of_rows(&closed.c),
+        of_rows(&of_columns(&closed.d)),
         g.domain,
     )?
     .minimal(MINIMAL_TOLERANCE)
