@@ -3,10 +3,11 @@
 
 mod support;
 
+use preview_core::h2::{PreviewController, WINDOW_RANK_TOLERANCE};
 use preview_core::hinf::{
     PreviewData, Recursion, check_output_feedback_assumptions, low_order_controller, output_feedback_existence,
 };
-use preview_core::linalg::c64;
+use preview_core::linalg::{c64, max_abs, rank, sub, vstack};
 use preview_core::random::SplitMix64;
 use preview_core::regulator::{hinf_output_feedback, optimal_hinf_output_feedback};
 use support::hinf::{Shape, brute_plant, random_problem};
@@ -60,6 +61,42 @@ fn output_feedback_matches_brute_force_on_random_problems() {
         let verdict = output_feedback_existence(&data, &mut rec, n).unwrap();
         assert!(verdict.is_err(), "case {case} {shape:?} N={n}: feasible below γ_opt = {}", opt.lower);
     }
+}
+
+/// The runnable form of K̄ (6.79) feeds its ring buffer through the fewest FIR rows any
+/// realisation on that buffer can have: the rank of K̄'s columns on r(k−N+1) … r(k−1),
+/// which is at most lr + lw + m (the window acts through the worst-case disturbance and
+/// the control only) and at most n_K + m; and it is K̄ again to rounding. Seeded random
+/// problems of several shapes and previews.
+#[test]
+fn the_runnable_form_has_the_window_rank_fir_rows_and_is_the_same_controller() {
+    let mut rng = SplitMix64::new(67);
+    let mut compressed = 0;
+    for (case, &n) in [1usize, 2, 4, 7, 12, 20, 30, 3, 9, 16].iter().enumerate() {
+        let shape = Shape::random(&mut rng, true);
+        let problem = random_problem(&mut rng, shape, n);
+        let data = PreviewData::new(&problem).unwrap();
+        check_output_feedback_assumptions(&problem, &data).unwrap();
+        let gamma = optimal_hinf_output_feedback(&brute_plant(&problem)).unwrap().gamma * 1.01;
+        let mut rec = Recursion::new(&data.parts, data.sizes, gamma);
+        let e = output_feedback_existence(&data, &mut rec, n).unwrap().unwrap();
+        let kbar = low_order_controller(&problem, &data, &rec, &e).unwrap();
+        let (q, lr, m, nk) = (shape.q, shape.lr, shape.m, kbar.order());
+        let k = PreviewController::from_state_space(&kbar, q, lr, n).unwrap();
+        let window = vstack(&[&sub(&kbar.b, 0, q + lr, nk, (n - 1) * lr), &sub(&kbar.d, 0, q + lr, m, (n - 1) * lr)]);
+        let rows = k.fir.nrows();
+        assert_eq!(rows, rank(&window, WINDOW_RANK_TOLERANCE).unwrap(), "case {case} {shape:?} N={n}");
+        assert!(rows <= (shape.lr + shape.lw + m).min(nk + m), "case {case} {shape:?} N={n}: {rows} rows");
+        compressed += usize::from(rows < nk + m);
+        let back = k.state_space();
+        let scale = max_abs(&kbar.b).max(max_abs(&kbar.d));
+        for (name, got, want) in [("B", &back.b, &kbar.b), ("D", &back.d, &kbar.d)] {
+            let err = max_abs(&(got - want));
+            assert!(err < 1e-11 * scale, "case {case} {shape:?} N={n}: {name} differs by {err:.1e}");
+        }
+        assert_eq!((back.a, back.c), (kbar.a.clone(), kbar.c.clone()), "case {case}");
+    }
+    assert!(compressed >= 3, "only {compressed} of 10 cases had fewer FIR rows than n_K + m");
 }
 
 /// The optimal output-feedback γ agrees with brute-force bisection to 1e-4 relative,

@@ -184,7 +184,7 @@ impl Synthesis {
                 };
                 let low = opt.as_ref().map_or_else(gamma_low, |o| Ok(o.gamma_low.gamma))?;
                 let optimum = opt.map(|o| Optimum { gamma_opt: o.design.gamma, lower: o.lower });
-                let k = PreviewController::from_state_space(&chosen.controller, q, lr, n);
+                let k = PreviewController::from_state_space(&chosen.controller, q, lr, n)?;
                 (k, None, chosen.gamma, chosen.stepped_around, optimum, low, chosen.riccati)
             }
         };

@@ -8,8 +8,8 @@
 //! - H2 output feedback (efficient): K̄ of (4.42) as the synthesis builds it, with
 //!   v = F2p·x_p (m taps rows), the cheapest step.
 //! - H∞ output feedback (efficient): K̄ of (6.79); its shift-register columns feed the
-//!   state as well as u, so v holds the nonzero rows of [B_p; D_p]·x_p (n_K + m of them
-//!   when every row is used).
+//!   state as well as u, so v has the rank of those columns in rows
+//!   ([`PreviewController::from_state_space`]), between m and n_K + m.
 //! - Full information: u = D·[x_g; x_p; x_r; η_r; w] with x_p = [r(k−N); …; r(k−1)]
 //!   kept in the ring buffer: no state, y = [x_g; x_r; η_r; w], v = D_p·x_p.
 //! - Output feedback by brute force: the full-order controller on [y; r(k)] holds the

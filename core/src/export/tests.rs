@@ -116,11 +116,12 @@ fn full_information_presets_run_as_the_synthesis_result_says() {
 }
 
 #[test]
-fn the_h2_controller_keeps_the_fir_part_m_rows_wide() {
+fn the_siso_controllers_keep_the_fir_part_m_rows_wide() {
     let r = Runnable::new(&siso("h2", "output", "efficient", 6)).unwrap();
     assert_eq!((r.kind, r.fir_rows(), r.taps()), (Kind::LowOrder, 1, 6));
+    // With no w the H∞ preview reaches ξ only through u, though ξ has a state.
     let h = Runnable::new(&siso("hinf", "output", "efficient", 6)).unwrap();
-    assert_eq!(h.fir_rows(), h.order() + 1);
+    assert_eq!((h.order(), h.fir_rows()), (1, 1));
     let fi = Runnable::new(&siso("h2", "full", "efficient", 6)).unwrap();
     assert_eq!((fi.order(), fi.controller.measurements, fi.fir_rows()), (0, 3, 1));
     let signals: Vec<&str> = fi.measurement.iter().map(|b| b.signal.as_str()).collect();

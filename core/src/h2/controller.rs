@@ -23,9 +23,16 @@ use super::OuterWeight;
 use super::estimator::Estimator;
 use super::full_information::FullInformation;
 use crate::error::{Error, Result};
-use crate::linalg::{Lu, Matrix, eye, hstack, sub, vstack, zeros};
+use crate::linalg::{Lu, Matrix, eye, hstack, rank_factor, sub, vstack, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::preview::PlantPartitions;
+
+/// Singular values of a state-space K̄'s window below this fraction of the largest are
+/// dropped by [`PreviewController::from_state_space`]: 1e-12 is far below the accuracy
+/// of the synthesis that computed the window (rounding in its products already leaves
+/// exact zeros at up to ~1e-13), and it changes the controller's response by at most that
+/// fraction of its largest preview gain.
+pub const WINDOW_RANK_TOLERANCE: f64 = 1e-12;
 
 /// The state-feedback gains K̄ is built from (Corollary 4.3, or the blocks of an H∞
 /// full-information gain).
@@ -50,8 +57,8 @@ pub struct PreviewController {
     /// Feedthrough from ζ to u.
     pub d: Matrix,
     /// The FIR taps (h × N·lr), v = Σ_j F_j r(k − N + j): F2p (h = m) for the designs
-    /// of Lemma 4.9 and full information, the nonzero rows of the window's columns for a
-    /// K̄ given as a state space ([`PreviewController::from_state_space`]).
+    /// of Lemma 4.9 and full information, the window's columns factored at their rank
+    /// for a K̄ given as a state space ([`PreviewController::from_state_space`]).
     pub fir: Matrix,
     /// Number of measurements q.
     pub measurements: usize,
@@ -99,31 +106,40 @@ impl PreviewController {
     }
 
     /// A K̄ given as a state space on `[y; r(k−N); …; r(k)]` (q measurements, lr
-    /// previewed channels, preview N), in the compact form: the columns on
-    /// r(k−N) … r(k−1) become the FIR taps (their nonzero rows only), fed back through
-    /// ζ's v. `state_space` of the result is `k` again, exactly.
-    pub fn from_state_space(k: &StateSpace, q: usize, lr: usize, preview: usize) -> Self {
+    /// previewed channels, preview N), in the compact form: r(k−N) and r(k) enter ζ
+    /// directly, and the columns W = [B_w; D_w] on r(k−N+1) … r(k−1) are factored at
+    /// their numerical rank ρ, W = L·F ([`rank_factor`]), so that the FIR part computes
+    /// v = F·x_p (ρ rows) and L feeds v to ξ and u.
+    ///
+    /// ρ is the fewest rows any realisation on this ring buffer can have: a change of ξ's
+    /// coordinates keeps W's rank. For the H∞ central controller (6.79) the window acts
+    /// only through the worst-case disturbance ∇⁻¹L∇ and the control row L̄2 of (6.75), so
+    /// ρ ≤ min(n_K + m, lr + lw + m); it is m when the preview reaches ξ only through u.
+    /// `state_space` of the result is `k` again up to the singular values dropped (below
+    /// [`WINDOW_RANK_TOLERANCE`] of the largest) and rounding.
+    pub fn from_state_space(k: &StateSpace, q: usize, lr: usize, preview: usize) -> Result<Self> {
         let (nk, m, np) = (k.order(), k.outputs(), preview * lr);
-        let window = vstack(&[&sub(&k.b, 0, q, nk, np), &sub(&k.d, 0, q, m, np)]);
-        let used: Vec<usize> = (0..nk + m).filter(|&i| (0..np).any(|j| window[(i, j)] != 0.0)).collect();
-        let fir = Matrix::from_fn(used.len(), np, |i, j| window[(used[i], j)]);
-        let pick = |rows: std::ops::Range<usize>| {
-            Matrix::from_fn(rows.len(), used.len(), |i, j| if used[j] == rows.start + i { 1.0 } else { 0.0 })
+        // Tap 0, r(k−N), has its own slot in ζ (none when N = 0: x_p is empty).
+        let first = if np > 0 { lr } else { 0 };
+        let rows = |mat: &Matrix, c0: usize, nc: usize| sub(mat, 0, c0, mat.nrows(), nc);
+        let window = vstack(&[&rows(&k.b, q + first, np - first), &rows(&k.d, q + first, np - first)]);
+        let (left, right) = rank_factor(&window, WINDOW_RANK_TOLERANCE)?;
+        let rank = right.nrows();
+        let zeta = |mat: &Matrix, v: Matrix| {
+            let r_old = if first > 0 { rows(mat, q, lr) } else { zeros(mat.nrows(), lr) };
+            hstack(&[&rows(mat, 0, q), &r_old, &rows(mat, q + np, lr), &v])
         };
-        let zeta = |mat: &Matrix, rows: usize, v: Matrix| {
-            hstack(&[&sub(mat, 0, 0, rows, q), &zeros(rows, lr), &sub(mat, 0, q + np, rows, lr), &v])
-        };
-        PreviewController {
+        Ok(PreviewController {
             a: k.a.clone(),
-            b: zeta(&k.b, nk, pick(0..nk)),
+            b: zeta(&k.b, sub(&left, 0, 0, nk, rank)),
             c: k.c.clone(),
-            d: zeta(&k.d, m, pick(nk..nk + m)),
-            fir,
+            d: zeta(&k.d, sub(&left, nk, 0, m, rank)),
+            fir: hstack(&[&zeros(rank, first), &right]),
             measurements: q,
             previewed: lr,
             preview,
             domain: k.domain,
-        }
+        })
     }
 
     /// The observer form of the module documentation for the state gains `f`, the
@@ -220,10 +236,11 @@ impl PreviewController {
 
 /// The controller as a running object (Fig. 4.1): IIR state ξ plus a ring buffer holding
 /// r(k−N) … r(k−1). [`ControllerRuntime::step`] allocates nothing and costs
-/// O((ng + nr)·(ng + nr + q + 2lr + m) + N·lr·m).
+/// O(n_K·(n_K + q + 2lr + h) + N·lr·h) for an IIR part of order n_K and h FIR rows
+/// (h = m for the H2 designs).
 ///
 /// The ring buffer is stored twice over (slot s and s + N hold the same sample), so the
-/// window r(k−N) … r(k−1) is always one contiguous slice and the FIR part is m dot
+/// window r(k−N) … r(k−1) is always one contiguous slice and the FIR part is h dot
 /// products of length N·lr.
 #[derive(Debug, Clone)]
 pub struct ControllerRuntime {
@@ -235,7 +252,7 @@ pub struct ControllerRuntime {
     taps: usize,
     /// [A, B; C, D] row-major, (nξ + m) × (nξ + nζ).
     abcd: Vec<f64>,
-    /// F2p row-major (m × N·lr).
+    /// The FIR taps row-major (h × N·lr).
     fir: Vec<f64>,
     /// 2·N·lr values: the window starts at `head·lr`.
     ring: Vec<f64>,

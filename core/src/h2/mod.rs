@@ -24,7 +24,7 @@ pub mod recursion;
 mod sylvester;
 
 pub use analysis::PreviewAnalysis;
-pub use controller::{ControllerRuntime, PreviewController};
+pub use controller::{ControllerRuntime, PreviewController, WINDOW_RANK_TOLERANCE};
 pub use estimator::Estimator;
 pub use full_information::{ControlRiccati, FullInformation};
 pub use output_feedback::OutputFeedback;

@@ -290,9 +290,38 @@ pub fn rank(a: &Matrix, rtol: f64) -> Result<usize> {
     Ok(s.iter().filter(|&&x| x > rtol * top && x > 0.0).count())
 }
 
+/// A factorisation `a ≈ L·R` of the numerical rank ρ (singular values above `rtol` times
+/// the largest): L = U₁ (orthonormal columns, rows × ρ) and R = Σ₁V₁' (ρ × columns), from
+/// the thin SVD a = UΣV'. The error ‖a − L·R‖₂ is the first dropped singular value.
+pub fn rank_factor(a: &Matrix, rtol: f64) -> Result<(Matrix, Matrix)> {
+    if a.nrows() == 0 || a.ncols() == 0 {
+        return Ok((zeros(a.nrows(), 0), zeros(0, a.ncols())));
+    }
+    let svd = a.thin_svd().map_err(|e| Error::numerical("SVD (rank factorisation)", format!("{e:?}")))?;
+    let s = svd.S().column_vector();
+    // faer returns the singular values in non-increasing order.
+    let top = s[0];
+    let rank = (0..s.nrows()).filter(|&i| s[i] > rtol * top && s[i] > 0.0).count();
+    let left = sub(&svd.U().to_owned(), 0, 0, a.nrows(), rank);
+    let right = Matrix::from_fn(rank, a.ncols(), |i, j| s[i] * svd.V()[(j, i)]);
+    Ok((left, right))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rank_factor_keeps_the_rank_and_reproduces_the_matrix() {
+        // Rank 2: the third row is the first plus twice the second.
+        let a = from_row_slice(3, 4, &[1.0, 2.0, 0.0, -1.0, 0.5, 0.0, 3.0, 1.0, 2.0, 2.0, 6.0, 1.0]);
+        let (l, r) = rank_factor(&a, 1e-12).unwrap();
+        assert_eq!((l.ncols(), r.nrows()), (2, 2));
+        assert!(max_abs(&(&l * &r - &a)) < 1e-14 * max_abs(&a));
+        assert!(max_abs(&(l.transpose() * &l - eye(2))) < 1e-15);
+        let (l0, r0) = rank_factor(&zeros(2, 3), 1e-12).unwrap();
+        assert_eq!((l0.ncols(), r0.nrows()), (0, 0));
+    }
 
     #[test]
     fn block_assembles_in_place() {
