@@ -42,6 +42,8 @@ pub mod bicycle;
 pub mod design;
 pub mod error;
 pub mod export;
+#[cfg(test)]
+mod fixtures;
 pub mod h2;
 pub mod hinf;
 pub mod linalg;

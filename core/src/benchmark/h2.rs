@@ -5,7 +5,7 @@
 //! the same run, and the runnable controller's step time
 //! ([`ControllerRuntime::step`]).
 
-use super::plant::{CHANNELS, Rng, problem};
+use super::plant::{CHANNELS, problem};
 use super::{
     Clock, FIT_FROM, Log, Options, Table, Timing, exponent_line, format_ratio, format_seconds, measure, scaling_line,
     timing_cell,
@@ -14,6 +14,7 @@ use crate::error::{Error, Result};
 use crate::h2::{self, ControllerRuntime};
 use crate::preview::Information;
 use crate::preview::PreviewProblem;
+use crate::random::SplitMix64;
 use crate::regulator::h2_output_feedback;
 
 /// Controller steps per timed call (enough that reading the clock, about 1 µs for Node's
@@ -52,9 +53,9 @@ fn brute_force(pr: &PreviewProblem) -> Result<f64> {
 /// Time per [`ControllerRuntime::step`], over [`STEPS_PER_CALL`] steps on random inputs
 /// from the zero state.
 fn step_time(runtime: &mut ControllerRuntime, clock: Clock, budget: f64) -> Result<Timing> {
-    let mut rng = Rng::new(7);
+    let mut rng = SplitMix64::new(7);
     let width = CHANNELS.y + CHANNELS.r;
-    let inputs: Vec<f64> = (0..INPUT_SAMPLES * width).map(|_| rng.uniform()).collect();
+    let inputs: Vec<f64> = (0..INPUT_SAMPLES * width).map(|_| rng.uniform(-1.0, 1.0)).collect();
     let mut u = vec![0.0; CHANNELS.u];
     let t = measure(clock, budget, || {
         runtime.reset();

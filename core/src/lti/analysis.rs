@@ -800,29 +800,21 @@ pub(crate) mod tests {
         assert_rank_drops(&sys, &z);
     }
 
-    /// A reproducible pseudo-random matrix with entries in (−1, 1).
-    fn pseudo_random(r: usize, c: usize, seed: &mut u64) -> Matrix {
-        Mat::from_fn(r, c, |_, _| {
-            *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        })
-    }
-
     #[test]
     fn zeros_of_generic_systems_by_shape() {
         // Generic systems: square with D invertible have n zeros (eig(A − BD⁻¹C)); square
         // strictly proper with CB invertible have n − m; tall or wide ones have none. Every
         // zero found must make the Rosenbrock matrix lose rank.
-        let mut seed = 7u64;
+        let mut rng = crate::random::SplitMix64::new(7);
         for n in 1..=5 {
             for (m, p, with_d) in
                 [(1, 1, true), (2, 2, true), (2, 2, false), (1, 1, false), (1, 2, false), (3, 2, true), (2, 3, false)]
             {
-                let d = if with_d { pseudo_random(p, m, &mut seed) } else { zeros(p, m) };
+                let d = if with_d { rng.matrix(p, m) } else { zeros(p, m) };
                 let sys = StateSpace::new(
-                    pseudo_random(n, n, &mut seed),
-                    pseudo_random(n, m, &mut seed),
-                    pseudo_random(p, n, &mut seed),
+                    rng.matrix(n, n),
+                    rng.matrix(n, m),
+                    rng.matrix(p, n),
                     d,
                     TimeDomain::Discrete { ts: 1.0 },
                 )
@@ -863,12 +855,12 @@ pub(crate) mod tests {
     fn hessenberg_evaluation_matches_a_dense_complex_solve() {
         // Wide (evaluated through its dual) and tall (directly).
         for (p, m) in [(2, 3), (3, 2)] {
-            let mut seed = 11u64;
+            let mut rng = crate::random::SplitMix64::new(11);
             let sys = StateSpace::new(
-                pseudo_random(7, 7, &mut seed),
-                pseudo_random(7, m, &mut seed),
-                pseudo_random(p, 7, &mut seed),
-                pseudo_random(p, m, &mut seed),
+                rng.matrix(7, 7),
+                rng.matrix(7, m),
+                rng.matrix(p, 7),
+                rng.matrix(p, m),
                 TimeDomain::Discrete { ts: 0.2 },
             )
             .unwrap();

@@ -3,8 +3,7 @@
 //! out by hand from Fig. 8.2.
 
 use crate::design::{Design, synthesise};
-use crate::linalg::{from_row_slice, to_rows};
-use crate::lti::{DiscretisationMethod, StateSpace, TimeDomain};
+use crate::linalg::to_rows;
 use serde_json::{Value, json};
 
 fn clock() -> impl Fn() -> f64 {
@@ -53,16 +52,7 @@ fn chapter8_setup_reproduces_table_8_1() {
 /// canonical) realisation of 101/(s(s² + 2s + 101)), Tustin at 1 ms, inputs [r, u],
 /// z = [r_d − Ĝu; u], Wz = diag(We, 1).
 fn chapter8_plant(wz: Value, n: usize) -> Value {
-    let g = StateSpace::new(
-        from_row_slice(3, 3, &[-2.0, 1.0, 0.0, -101.0, 0.0, 1.0, 0.0, 0.0, 0.0]),
-        from_row_slice(3, 1, &[0.0, 0.0, 101.0]),
-        from_row_slice(1, 3, &[1.0, 0.0, 0.0]),
-        from_row_slice(1, 1, &[0.0]),
-        TimeDomain::Continuous,
-    )
-    .unwrap()
-    .discretise(0.001, DiscretisationMethod::Tustin)
-    .unwrap();
+    let g = crate::fixtures::chapter8_plant();
     let (a, b, c, d) = (to_rows(g.a.as_ref()), to_rows(g.b.as_ref()), to_rows(g.c.as_ref()), g.d[(0, 0)]);
     json!({
         "Ts": 0.001,

@@ -1,46 +1,16 @@
 //! The chapter 8 example plant (8.1): the Tustin discretisation of
-//! 101/(s(s² + 2s + 101)) at Ts = 0.001 s (docs/formulation.md), with gains ~1e-8 and poles at 1
-//! and near 1, in the tracking set-up z = [We(Φr − z_g); u], Wr = 1, full information.
+//! 101/(s(s² + 2s + 101)) at Ts = 0.001 s (docs/formulation.md), with poles at 1 and near 1,
+//! in the tracking set-up z = [We(Φr − z_g); u], Wr = 1, full information.
 
 use super::{Data, relative_error};
-use crate::linalg::{Matrix, block, block_diag, eye, from_row_slice, hstack, max_abs, vstack, zeros};
+use crate::linalg::{Matrix, block, block_diag, eye, hstack, vstack, zeros};
 
 const TS: f64 = 0.001;
 
-/// Coefficients (highest power first) of Σ cᵢ·pᵢ for polynomials of equal degree.
-fn combine(terms: &[(f64, [f64; 4])]) -> [f64; 4] {
-    let mut out = [0.0; 4];
-    for (c, p) in terms {
-        for k in 0..4 {
-            out[k] += c * p[k];
-        }
-    }
-    out
-}
-
-/// `(A, B, C, D)` of the plant in controllable canonical form.
-///
-/// With s = c(z − 1)/(z + 1), c = 2/Ts, and both sides multiplied by (z + 1)³:
-/// numerator 101(z + 1)³; denominator c³(z − 1)³ + 2c²(z − 1)²(z + 1) + 101c(z − 1)(z + 1)²,
-/// where (z − 1)³ = [1, −3, 3, −1], (z − 1)²(z + 1) = [1, −1, −1, 1],
-/// (z − 1)(z + 1)² = [1, 1, −1, −1], (z + 1)³ = [1, 3, 3, 1]. For
-/// H = (b₀z³ + b₁z² + b₂z + b₃)/(z³ + a₁z² + a₂z + a₃): A = [−a₁ −a₂ −a₃; 1 0 0; 0 1 0],
-/// B = e₁, C = [b₁ − b₀a₁, b₂ − b₀a₂, b₃ − b₀a₃], D = b₀.
+/// `(A, B, C, D)` of the plant ([`crate::fixtures::chapter8_plant`]).
 pub(super) fn plant() -> (Matrix, Matrix, Matrix, Matrix) {
-    let c = 2.0 / TS;
-    let den = combine(&[
-        (c * c * c, [1.0, -3.0, 3.0, -1.0]),
-        (2.0 * c * c, [1.0, -1.0, -1.0, 1.0]),
-        (101.0 * c, [1.0, 1.0, -1.0, -1.0]),
-    ]);
-    let num = combine(&[(101.0, [1.0, 3.0, 3.0, 1.0])]);
-    let (a, b): (Vec<f64>, Vec<f64>) =
-        (den.iter().map(|x| x / den[0]).collect(), num.iter().map(|x| x / den[0]).collect());
-    let ag = from_row_slice(3, 3, &[-a[1], -a[2], -a[3], 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
-    let bg = from_row_slice(3, 1, &[1.0, 0.0, 0.0]);
-    let cg = from_row_slice(1, 3, &[b[1] - b[0] * a[1], b[2] - b[0] * a[2], b[3] - b[0] * a[3]]);
-    let dg = from_row_slice(1, 1, &[b[0]]);
-    (ag, bg, cg, dg)
+    let g = crate::fixtures::chapter8_plant();
+    (g.a, g.b, g.c, g.d)
 }
 
 /// The augmented FI plant of docs/formulation.md for the tracking problem with static Wr = 1,
@@ -79,7 +49,7 @@ fn hinf_data(a: &Matrix, b1: &Matrix, b2: &Matrix, c1: &Matrix, d12: &Matrix, ga
 
 #[test]
 fn plant_has_the_expected_poles_and_gains() {
-    let (ag, _, cg, dg) = plant();
+    let (ag, bg, cg, dg) = plant();
     let poles = crate::linalg::eigenvalues(&ag).unwrap();
     let expected = [num_complex(1.0, 0.0), exp_pole(-1.0, 10.0), exp_pole(-1.0, -10.0)];
     for p in expected {
@@ -87,7 +57,11 @@ fn plant_has_the_expected_poles_and_gains() {
         let closest = poles.iter().map(|q| (q - p).norm()).fold(f64::INFINITY, f64::min);
         assert!(closest < 1e-6, "pole {p} missing from {poles:?}");
     }
-    assert!(max_abs(&cg) < 1e-6 && dg[(0, 0)].abs() < 1e-7, "gains {cg:?} {dg:?}");
+    // The printed (rounded) form 1.26e-8 (Z+1)³/((Z−1)(Z² − 1.998Z + 0.998)) at Z = 2.
+    let printed = 1.26e-8 * 27.0 / (4.0 - 3.996 + 0.998);
+    let at_2 = (&cg * crate::linalg::inverse(&(faer::Scale(2.0) * eye(3) - &ag), "2I − A").unwrap() * &bg)[(0, 0)]
+        + dg[(0, 0)];
+    assert!((at_2 - printed).abs() < 5e-3 * printed, "G(2) = {at_2} vs {printed}");
 }
 
 fn num_complex(re: f64, im: f64) -> crate::linalg::c64 {
