@@ -297,6 +297,7 @@ function showView(view, d) {
     ? '–' : `N = ${view.previewFor99}`;
   $('gamma-opt').textContent = fmt(view.gammaOpt);
   $('gamma-low').textContent = fmt(view.gammaLow);
+  showMargin(view);
   $('controller-order').textContent = fmt(view.controllerOrder);
   $('synthesis-ms').textContent = typeof view.synthesisMs !== 'number' ? '–'
     : view.synthesisMs < 1 ? '< 1 ms' : `${view.synthesisMs.toFixed(0)} ms`;
@@ -311,6 +312,18 @@ function showView(view, d) {
   compare.showTable(view);
   requirements.search(d);
   return times;
+}
+
+/** Robust preview tracking: the margin 1/γ at N, and at the step chart's other N. */
+function showMargin(view) {
+  const margin = view.robustnessMargin;
+  $('margin-row').hidden = typeof margin !== 'number';
+  if (typeof margin !== 'number') return;
+  const others = (view.steps ?? []).filter((s) => s.preview !== view.preview)
+    .map((s) => `N = ${s.preview}: ${fmt(1 / s.closedLoopNorm)}`);
+  const small = document.createElement('small');
+  small.textContent = others.join(' · ');
+  $('robustness-margin').replaceChildren(fmt(margin), ...(others.length ? [small] : []));
 }
 
 /** Places γ_low and γ_opt on the γ track; moves the thumb to the design's γ. */

@@ -43,6 +43,7 @@ const ROWS = [
   ['N', (v) => fmt(v?.preview)],
   ['closed-loop norm', (v) => fmt(v?.closedLoopNorm)],
   ['γ (H∞)', (v) => fmt(v?.gamma)],
+  ['robustness margin 1/γ', (v) => fmt(v?.robustnessMargin)],
   ['γ%,imp', (v) => percent(v?.gammaImpPercent)],
   ['controller order', (v) => fmt(v?.controllerOrder)],
   ...['rise 10–90 %', 'overshoot', 'settling 2 %', 'steady-state error', 'peak |u|', 'anticipation']

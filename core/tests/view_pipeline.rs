@@ -411,3 +411,30 @@ fn the_exported_controller_is_the_one_drawn() {
         assert_eq!(again.closed_loop_norm, drawn.closed_loop_norm, "{name}");
     }
 }
+
+/// Robust preview tracking shows its robustness margin 1/γ (the perturbation size
+/// ‖[ΔM ΔN]‖∞ the loop tolerates, at most 1 for normalised coprime factors), and at the
+/// step chart's N the margin never falls as N grows (more preview can only lower the
+/// optimal γ; to the γ search's tolerance); the other presets show none.
+#[test]
+fn robust_tracking_shows_its_margin_and_it_does_not_fall_with_preview() {
+    let mut robust = 0;
+    for (name, p) in presets() {
+        let (design, steps) = design_of(&p);
+        let view = Session::default().compute(&design, &steps, &|| 0.0).unwrap();
+        let Some(margin) = view.robustness_margin else {
+            assert_ne!(name, "robust-tracking.json", "no margin");
+            continue;
+        };
+        robust += 1;
+        assert_eq!(margin, 1.0 / view.gamma.unwrap(), "{name}");
+        assert!(margin > 0.0 && margin <= 1.0, "{name}: margin {margin}");
+        let margins: Vec<(usize, f64)> = view.steps.iter().map(|s| (s.preview, 1.0 / s.closed_loop_norm)).collect();
+        assert!(margins.len() >= 3, "{name}: {margins:?}");
+        for pair in margins.windows(2) {
+            let ((n0, m0), (n1, m1)) = (pair[0], pair[1]);
+            assert!(n1 > n0 && m1 >= m0 * (1.0 - 2e-4), "{name}: {margins:?}");
+        }
+    }
+    assert_eq!(robust, 1, "one robust-tracking preset");
+}

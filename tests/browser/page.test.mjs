@@ -121,6 +121,15 @@ test('every preset draws all its canvases (screenshot each)', async () => {
     await choosePreset(value);
     assertDrawn(await canvasStats(), value);
     assert.match(await text('#gamma-imp'), /^(\d+\.\d %|–)$/);
+    // Robust tracking shows its margin 1/γ at N and at the step chart's other N.
+    const margin = value === 'robust-tracking';
+    assert.equal(await page.isVisible('#margin-row'), margin, `${value}: the margin row`);
+    if (margin) {
+      const shown = await text('#robustness-margin');
+      assert.match(shown, /^0\.\d+N = 0: 0\.\d+ · N = \d+: 0\.\d+$/, shown);
+      const gamma = Number(await text('#closed-loop-norm'));
+      assert.ok(Math.abs(Number(shown.split('N')[0]) * gamma - 1) < 1e-3, `1/γ with γ = ${gamma}: ${shown}`);
+    }
     await shot(`preset-${value}.png`);
   }
   // What a 1280×800 screen shows without scrolling.

@@ -35,6 +35,7 @@ use crate::h2::PreviewAnalysis;
 use crate::linalg::c64;
 use crate::lti::log_frequency_grid;
 use crate::preview::Information;
+use crate::setups::SetupKind;
 use closed_loop::OutputSignal;
 use serde::{Deserialize, Serialize};
 use std::rc::Rc;
@@ -117,6 +118,10 @@ pub struct View {
     pub gamma: Option<f64>,
     pub gamma_opt: Option<f64>,
     pub gamma_low: Option<f64>,
+    /// Robust preview tracking (§1.4.3, Fig. 1.9): 1/γ, the size ‖[ΔM ΔN]‖∞ of the
+    /// coprime-factor perturbations the loop is guaranteed to tolerate. The step
+    /// responses' norms give it at their N too.
+    pub robustness_margin: Option<f64>,
     /// The H2 analysis of §4.5 (for hinf designs, of the H2 full-information problem).
     pub gamma_imp_percent: Option<f64>,
     /// The smallest N with γ%,imp ≥ 99 %.
@@ -229,6 +234,9 @@ impl Session {
             sample_time: design.ts,
             closed_loop_norm: main.closed_loop_norm,
             gamma: levels.map(|h| h.gamma),
+            robustness_margin: levels
+                .filter(|_| design.setup_kind() == Some(SetupKind::RobustTracking))
+                .map(|h| 1.0 / h.gamma),
             gamma_opt: levels.and_then(|h| h.optimum.map(|o| o.gamma_opt)),
             gamma_low: levels.map(|h| h.gamma_low),
             gamma_imp_percent: analysis.as_ref().map(|a| a.gamma_imp_percent(design.preview)),

@@ -1,6 +1,7 @@
 //! Step responses of the output and the control, one line per preview length, on the
 //! time axis of the plant's reference (t = 0 when r(k − N) steps; the controller acts
-//! earlier by as much as it previews), like the thesis' Fig. 8.3–8.6.
+//! earlier by as much as it previews), like the thesis' Fig. 8.3–8.6. For robust preview
+//! tracking each line's label also gives its N's robustness margin 1/γ.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -23,7 +24,11 @@ pub fn panels(view: &View) -> Vec<Panel<'_>> {
     }
     let mut control = Vec::new();
     for (i, s) in view.steps.iter().enumerate() {
-        let label = format!("N = {}", s.preview);
+        let label = match view.robustness_margin {
+            // Robust tracking: each N's margin beside its tracking.
+            Some(_) => format!("N = {}, 1/γ = {:.3}", s.preview, 1.0 / s.closed_loop_norm),
+            None => format!("N = {}", s.preview),
+        };
         let colour = palette::series(i);
         output.push(Line { label: label.clone(), x: s.t.as_slice(), y: s.output.as_slice(), colour, faint: false });
         control.push(Line { label, x: s.t.as_slice(), y: s.control.as_slice(), colour, faint: false });
