@@ -1,5 +1,5 @@
 //! The closed loop's frequency response through the structure of K̄: the delay line is
-//! z^−k exactly (never a state) and the FIR taps are summed by Horner's rule, so one
+//! z^−k exactly (never a state) and the FIR taps are summed by Goertzel's recurrence, so one
 //! frequency costs O(N·lr·h) for the taps and a Hessenberg solve of the loop's minimal
 //! realisation (at most G's order plus K̄'s IIR order, ng + nk), never anything of
 //! order N.
@@ -14,7 +14,7 @@ use crate::lti::{StateSpace, lft};
 /// The staircase tolerance of the loop's minimal realisation (relative to ‖[A B]‖_F).
 const MINIMAL_TOLERANCE: f64 = 1e-10;
 
-/// The FIR taps of K̄ on the first previewed channel r₁, laid out for Horner's rule:
+/// The FIR taps of K̄ on the first previewed channel r₁, laid out for [`Taps::at`]:
 /// tap j's column of h values, one after the other (the frequency response is of r₁
 /// alone, so the other channels' columns are never summed).
 #[derive(Debug, Clone)]
@@ -31,16 +31,42 @@ impl Taps {
         Taps { h, n, columns }
     }
 
-    /// V(z) = Σ_j F_j z^−(N−j) on r₁ (h values) by Horner's rule in w = z⁻¹:
-    /// acc ← (acc + F_j)·w for j = 0 … N − 1.
-    pub fn at(&self, w: c64) -> Vec<c64> {
-        let mut acc = vec![c64::new(0.0, 0.0); self.h];
+    /// V(e^{jθ}) = Σ_j F_j e^{−jθ(N−j)} on r₁ (h values). With w = e^{−jθ},
+    /// V = w·P(w), P(w) = Σ_j F_j w^{N−1−j}: P by Goertzel's second-order recurrence
+    /// s_j = F_j + 2 cos θ·s_{j−1} − s_{j−2}, P = s_{N−1} − w̄·s_{N−2}, in Reinsch's
+    /// form, which carries d_j = s_j ∓ s_{j−1} so that it stays accurate near θ = 0 and
+    /// θ = π, where 2 cos θ ≈ ±2 makes the plain recurrence lose digits (Stoer and
+    /// Bulirsch, Introduction to Numerical Analysis, §2.3.3). Real arithmetic: two
+    /// multiplications a tap and row, against four for Horner's rule in w.
+    pub fn at(&self, theta: f64) -> Vec<c64> {
+        let (sin, cos) = (-theta).sin_cos();
+        let near_zero = cos >= 0.0;
+        let half = 0.5 * theta;
+        let k = if near_zero { -4.0 * half.sin().powi(2) } else { 4.0 * half.cos().powi(2) };
+        let (mut s, mut d) = (vec![0.0; self.h], vec![0.0; self.h]);
         for tap in self.columns.chunks_exact(self.h.max(1)).take(self.n) {
-            for (a, &f) in acc.iter_mut().zip(tap) {
-                *a = (*a + f) * w;
+            for ((s, d), &f) in s.iter_mut().zip(d.iter_mut()).zip(tap) {
+                if near_zero {
+                    *d += f + k * *s;
+                    *s += *d;
+                } else {
+                    *d = f + k * *s - *d;
+                    *s = *d - *s;
+                }
             }
         }
-        acc
+        let w = c64::new(cos, sin);
+        s.iter()
+            .zip(&d)
+            .map(|(&s, &d)| {
+                let p = if near_zero {
+                    c64::new(s * (1.0 - cos) + cos * d, sin * (s - d))
+                } else {
+                    c64::new(s * (1.0 + cos) - cos * d, sin * (d - s))
+                };
+                w * p
+            })
+            .collect()
     }
 }
 
@@ -108,7 +134,7 @@ pub fn frequency_response(design: &Design, k: &PreviewController, omega: &[f64])
         .map(|(&w, t)| {
             let z = cl.frequency_point(w);
             let delay = z.powi(-(n as i32));
-            let v = taps.at(c64::new(1.0, 0.0) / z);
+            let v = taps.at(z.arg());
             let of_r1 = |row: usize| -> c64 {
                 let fir: c64 = (0..h).map(|i| v[i] * t[(row, 2 + i)]).sum();
                 delay * t[(row, 0)] + t[(row, 1)] + fir
@@ -121,4 +147,36 @@ pub fn frequency_response(design: &Design, k: &PreviewController, omega: &[f64])
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::SplitMix64;
+
+    /// V(e^{jθ}) term by term, each power of e^{−jθ} from its own angle.
+    fn direct(taps: &Taps, theta: f64) -> Vec<c64> {
+        (0..taps.h)
+            .map(|row| {
+                (0..taps.n).map(|j| c64::from_polar(taps.columns[j * taps.h + row], -theta * (taps.n - j) as f64)).sum()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_taps_response_is_the_direct_sum_near_dc_near_nyquist_and_between() {
+        let (h, n) = (3, 1000);
+        let mut rng = SplitMix64::new(20261218);
+        let columns = (0..h * n).map(|_| rng.unit() - 0.5).collect();
+        let taps = Taps { h, n, columns };
+        let pi = std::f64::consts::PI;
+        for theta in [3e-4 * pi, 1e-2, 0.7, pi / 2.0, 2.9, pi * (1.0 - 1e-4), pi] {
+            let (fast, exact) = (taps.at(theta), direct(&taps, theta));
+            let scale: f64 = exact.iter().map(|v| v.norm()).fold(1.0, f64::max);
+            for (f, e) in fast.iter().zip(&exact) {
+                assert!((f - e).norm() < 1e-12 * scale * n as f64, "θ = {theta}: {f} against {e}");
+            }
+        }
+        assert_eq!(Taps { h: 2, n: 0, columns: vec![] }.at(0.3), vec![c64::new(0.0, 0.0); 2]);
+    }
 }
