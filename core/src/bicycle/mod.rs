@@ -15,6 +15,7 @@
 //! - [`integrate`], [`coast`]: adaptive Dormand–Prince integration, uncontrolled coasting.
 //! - `nonlinear.rs` ([`Bicycle`]): the simulation model — the multibody bicycle with relaxed tyres — as
 //!   a vehicle of the class (9.3)–(9.5).
+//! - [`steady_turn`]: steady turns of the simulation model (trims with ρ ≠ 0) by Newton's method.
 //! - [`scenarios`]: the closed-loop manoeuvres of Figs. 9.9–9.11.
 
 pub mod basu;
@@ -27,6 +28,7 @@ pub mod multibody;
 mod nonlinear;
 mod parameters;
 pub mod scenarios;
+pub mod steady_turn;
 mod tyres;
 mod whipple;
 

@@ -33,6 +33,8 @@ const FALLEN: f64 = 60.0 * std::f64::consts::PI / 180.0;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bicycle {
     pub dynamics: Dynamics,
+    /// The parameters it was built from.
+    pub parameters: BicycleParameters,
     /// The tyres' [σ, C_s, C_c], rear then front.
     pub tyres: [[f64; 3]; 2],
     /// The last pitch solved: Newton's starting point for the next evaluation.
@@ -46,6 +48,7 @@ impl Bicycle {
         let tyre = |y: &super::parameters::Tyre| [y.relaxation_length, y.cornering, y.camber];
         Ok(Bicycle {
             dynamics: Dynamics::new(Geometry::new(&parameters.whipple), Contact::relaxed()),
+            parameters: *parameters,
             tyres: [tyre(&parameters.rear_tyre), tyre(&parameters.front_tyre)],
             pitch_guess: Cell::new(0.0),
         })
