@@ -30,17 +30,16 @@ fn run_all(names: &[&str], weights: &TrackingWeights, yaw: YawReference) -> Vec<
     names.iter().map(|name| run_with(scenario(name).unwrap(), &bike, &schedule, yaw).unwrap()).collect()
 }
 
-/// Centimetre tracking, roll within φ_max + 2° (the planner's point-mass pendulum
-/// tan φ = v²/(g c) under-estimates the multibody bicycle's lean by about 1.5°), the speed
-/// braking into the corners and back to v_max.
-fn assert_within_limits(run: &ScenarioRun, speed_tolerance: f64) {
+/// Centimetre tracking, roll within φ_max + `roll_excess` degrees, the speed braking
+/// into the corners and back to v_max.
+fn assert_within_limits(run: &ScenarioRun, speed_tolerance: f64, roll_excess: f64) {
     let (name, m) = (run.scenario.name, &run.metrics);
     let speed_error = follows_speed_plan(run, speed_tolerance);
     println!("{name}: {m:?}, worst speed error {speed_error:.3} m/s");
     assert_eq!(m.model, "nonlinear-multibody");
     assert!(m.max_tracking_error_m < 0.02, "{name}: {m:?}");
     assert!(m.rms_tracking_error_m < 0.005, "{name}: {m:?}");
-    assert!(m.max_roll_deg < m.roll_limit_deg + 2.0, "{name}: {m:?}");
+    assert!(m.max_roll_deg < m.roll_limit_deg + roll_excess, "{name}: {m:?}");
     // Braking into the corners (the roll limit binds: √(c g tan φ_max) < v_max) and
     // accelerating out of them back to v_max.
     assert!(
@@ -53,18 +52,24 @@ fn assert_within_limits(run: &ScenarioRun, speed_tolerance: f64) {
 
 #[test]
 fn bicycle_scenarios_track_within_limits_and_brake_into_corners() {
-    for run in run_all(&["bicycle-chicane", "bicycle-curvature"], &TrackingWeights::bicycle(), YawReference::Measured) {
-        assert_within_limits(&run, 0.3);
-    }
+    // The planner limits the roll of the upright designs' model (bicycle::design_lean),
+    // which the loop holds in a steady bend: round the chicane's bends it settles 0.25°
+    // above it (the H2 optimum's trade of input against error), so 20.2° against 20°.
+    // On the rising-and-falling curvature the roll lags the plan's and overshoots it by
+    // 1° after the peak curvature (21.0°; docs/bicycle.md).
+    let runs = run_all(&["bicycle-chicane", "bicycle-curvature"], &TrackingWeights::bicycle(), YawReference::Measured);
+    assert_within_limits(&runs[0], 0.3, 0.5);
+    assert_within_limits(&runs[1], 0.3, 1.2);
 }
 
 #[test]
 fn bicycle_tight_chicane_is_lost_on_the_multibody_model() {
     // At φ_max = 30° round 5 m bends the controller, designed about upright straight
     // running, does not hold the multibody bicycle (it held the earlier partly
-    // linearised model): the bicycle falls in the first bend (planned with φ_max = 20°
-    // the same path is held; 25° is already lost). Documented in docs/bicycle.md; this
-    // test fails once a design holds it.
+    // linearised model): it holds the first bend at 28.4° and falls as it rolls out of
+    // it towards the second, driving the roll down with lean torque while the steer
+    // stays in the turn (docs/bicycle.md; planned with φ_max = 20° the same path is
+    // held, 25° is already lost). This test fails once a design holds it.
     let bike = Bicycle::thesis();
     let schedule = schedule(&bike);
     let lost = run_with(scenario("bicycle-tight-chicane").unwrap(), &bike, &schedule, YawReference::Measured);

@@ -1,6 +1,8 @@
-//! Steady turns of the relaxed-tyre multibody bicycle against the point-mass pendulum
-//! tan φ = v² κ / g (eq. 9.21) the planner of §9.9.2 uses.
+//! Steady turns of the relaxed-tyre multibody bicycle and of its linearisation about
+//! upright running, against the point-mass pendulum tan φ = v² κ / g (eq. 9.21) the
+//! planner of §9.9.2 prints.
 
+use preview_core::bicycle::design_lean::{DesignLean, lean_per_curvature};
 use preview_core::bicycle::steady_turn::{Given, SteadyTurn, speed_at_roll, steady_turn};
 use preview_core::bicycle::{Bicycle, index};
 
@@ -65,4 +67,29 @@ fn bicycle_steady_turn_rejects_givens_that_do_not_fix_a_turn() {
         let e = steady_turn(&bike, given, None).unwrap_err().to_string();
         assert!(e.contains("steady turn"), "{e}");
     }
+}
+
+#[test]
+fn bicycle_upright_linearisation_leans_in_proportion_to_the_lateral_acceleration() {
+    // The model the §9.9.3 designs are synthesised on: φ = c(v) v² κ / g, c ≈ 1.
+    let bike = Bicycle::thesis();
+    let speeds: Vec<f64> = (1..=10).map(f64::from).collect();
+    let lean = DesignLean::new(&bike, &speeds).unwrap();
+    let c6 = lean.coefficient(6.0);
+    println!("c(6 m/s) = {c6:.5}, c(1) = {:.5}, c(10) = {:.5}", lean.coefficient(1.0), lean.coefficient(10.0));
+    assert!((1.003..1.009).contains(&c6), "{c6}");
+    assert!((c6 - lean_per_curvature(&bike, 6.0).unwrap() * 9.81 / 36.0).abs() < 1e-12);
+    // Round the chicane's 10 m bends at the pendulum's 20° speed: 20.97°, where the
+    // nonlinear steady turn leans 19.5° and the closed loop settled at 21.1°.
+    let v = (10.0 * 9.81 * 20f64.to_radians().tan()).sqrt();
+    let linear = (lean.coefficient(v) * v * v * 0.1 / 9.81).to_degrees();
+    assert!((20.9..21.05).contains(&linear), "{linear}");
+    // The planner's turn speed inverts the relation: 5.84 m/s for 20° on 10 m.
+    let turn = lean.turn_speed(10.0, 20f64.to_radians());
+    let roll = lean.coefficient(turn) * turn * turn / (9.81 * 10.0);
+    println!("turn speed for 20° on 10 m: {turn:.4} m/s");
+    assert!((roll - 20f64.to_radians()).abs() < 1e-9 && (5.83..5.85).contains(&turn), "{turn}");
+    assert_eq!(lean.turn_speed(f64::INFINITY, 0.3), f64::INFINITY);
+    let e = DesignLean::new(&bike, &[2.0, 1.0]).unwrap_err().to_string();
+    assert!(e.contains("design lean speeds"), "{e}");
 }

@@ -16,10 +16,12 @@
 //! - `nonlinear.rs` ([`Bicycle`]): the simulation model — the multibody bicycle with relaxed tyres — as
 //!   a vehicle of the class (9.3)–(9.5).
 //! - [`steady_turn`]: steady turns of the simulation model (trims with ρ ≠ 0) by Newton's method.
+//! - [`design_lean`]: the roll the upright designs hold in a bend, for the planner.
 //! - [`scenarios`]: the closed-loop manoeuvres of Figs. 9.9–9.11.
 
 pub mod basu;
 pub mod coast;
+pub mod design_lean;
 pub mod integrate;
 pub mod jet;
 pub mod linearise;

@@ -2,19 +2,22 @@
 //! plan of §9.9.2, the gain-scheduled FI preview tracker of §9.7–§9.9.3 and the
 //! simulation model of [`super::Bicycle`], started at v_max with zero roll.
 //!
-//! On the multibody bicycle with relaxed tyres and the weights of
-//! [`TrackingWeights::bicycle`], the chicane and the rising-and-falling curvature stay
-//! within 13 mm of the path and φ_max + 2° of roll; the tight chicane (φ_max = 30°, 5 m
-//! bends) is lost in its first bend, and the thesis' printed weights read in SI lose all
-//! three (docs/bicycle.md).
+//! The plan limits the roll through the upright designs' own steady-turn relation
+//! φ = c(v) v² κ / g ([`super::design_lean`]), which the loop holds in a bend, rather
+//! than the pendulum's tan φ. On the multibody bicycle with relaxed tyres and the
+//! weights of [`TrackingWeights::bicycle`], the chicane is tracked within 13 mm and
+//! 20.2° of roll (φ_max = 20°), the rising-and-falling curvature within 6 mm and 21.0°;
+//! the tight chicane (φ_max = 30°, 5 m bends) is lost at the end of its first bend, and
+//! the thesis' printed weights read in SI lose all three (docs/bicycle.md).
 
+use super::design_lean::DesignLean;
 use super::nonlinear::Bicycle;
 use super::tyres::index;
 use crate::error::{Error, Result};
 use crate::vehicle::VehicleModel;
 use crate::vehicle::design::GainSchedule;
 use crate::vehicle::linearise::TrackingWeights;
-use crate::vehicle::path_plan::{Limits, PathBuilder, TimePlan, plan};
+use crate::vehicle::path_plan::{Limits, PathBuilder, TimePlan, plan_with};
 use crate::vehicle::simulate::{Recording, simulate};
 use crate::vehicle::tracker::{PreviewTracker, YawReference};
 use serde::{Deserialize, Serialize};
@@ -115,7 +118,10 @@ pub struct ScenarioRun {
 
 /// Runs `scenario` with a given schedule (shared between runs to design once).
 pub fn run_with(scenario: Scenario, bike: &Bicycle, schedule: &GainSchedule, yaw: YawReference) -> Result<ScenarioRun> {
-    let time_plan = plan(&scenario.path, &scenario.limits)?;
+    let speeds: Vec<f64> = schedule.points.iter().map(|p| p.speed).collect();
+    let lean = DesignLean::new(bike, &speeds)?;
+    let roll_max = scenario.limits.roll_max;
+    let time_plan = plan_with(&scenario.path, &scenario.limits, &|radius| lean.turn_speed(radius, roll_max))?;
     let ts = schedule.ts;
     let samples = (time_plan.duration() / ts).ceil() as usize + 1;
     let reference = time_plan.sample(ts, samples + schedule.preview);

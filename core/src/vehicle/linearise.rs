@@ -63,7 +63,7 @@ impl TrackingWeights {
     /// controller only through their ratio, and this one common factor of 1000 between
     /// them keeps every ratio inside W1 and inside W2 as printed. With it the multibody
     /// bicycle follows the braking plan and tracks the chicane and the curvature path
-    /// within 13 mm and φ_max + 2° of roll, with up to ≈ 150 N m of lean and 18 N m of
+    /// within 13 mm and φ_max + 1° of roll, with up to ≈ 150 N m of lean and 17 N m of
     /// steer torque (docs/bicycle.md); the tight chicane is lost.
     ///
     /// Stored scaled by 1/1000 (W1 = diag(100, 100) per metre, W2 = diag(0.03, 2e-4,

@@ -1,6 +1,7 @@
 //! From a path to a time plan (§9.9.2, steps 1–6): the fastest schedule along a path of
 //! (X, Y) points that respects a speed limit, a roll limit (through the pendulum
-//! relation v_f² = c g tan φ, eq. 9.21), an acceleration limit and a deceleration limit.
+//! relation v_f² = c g tan φ, eq. 9.21, or a vehicle's own relation between turn radius,
+//! speed and roll: [`plan_with`]), an acceleration limit and a deceleration limit.
 
 use crate::error::{Error, Result};
 use nalgebra::Vector2;
@@ -103,8 +104,16 @@ pub struct TimePlan {
     pub t: Vec<f64>,
 }
 
-/// Steps 1–5 of §9.9.2 for a path of at least three distinct points.
+/// Steps 1–5 of §9.9.2 for a path of at least three distinct points, the roll limit
+/// through the pendulum: the turn speed √(c g tan φ_max) on radius c (eq. 9.21).
 pub fn plan(points: &[Vector2<f64>], limits: &Limits) -> Result<TimePlan> {
+    let tan = limits.roll_max.tan();
+    plan_with(points, limits, &|c| (c * limits.gravity * tan).sqrt())
+}
+
+/// Steps 1–5 of §9.9.2 with the roll limit through `turn_speed(c)`: the speed at which a
+/// steady turn of radius c (m, infinite on straights) reaches φ_max.
+pub fn plan_with(points: &[Vector2<f64>], limits: &Limits, turn_speed: &dyn Fn(f64) -> f64) -> Result<TimePlan> {
     limits.validate()?;
     if points.len() < 3 || points.windows(2).any(|w| (w[1] - w[0]).norm() <= 0.0 || !(w[1] - w[0]).norm().is_finite()) {
         return Err(Error::input(
@@ -125,9 +134,8 @@ pub fn plan(points: &[Vector2<f64>], limits: &Limits) -> Result<TimePlan> {
     }
     radius[0] = radius[1];
     radius[n - 1] = radius[n - 2];
-    // Step 2: v_ideal = min(v_max, √(c g tan φ_max)).
-    let tan = limits.roll_max.tan();
-    let ideal: Vec<f64> = radius.iter().map(|c| limits.v_max.min((c * limits.gravity * tan).sqrt())).collect();
+    // Step 2: v_ideal = min(v_max, the turn speed at φ_max).
+    let ideal: Vec<f64> = radius.iter().map(|&c| limits.v_max.min(turn_speed(c))).collect();
     // Step 3: forward pass, v_a(i+1) = min(v_ideal(i+1), a_max/v_a(i)·Δs + v_a(i)).
     let mut accelerating = ideal.clone();
     for i in 0..n - 1 {
