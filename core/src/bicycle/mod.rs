@@ -16,6 +16,8 @@
 //! - `nonlinear.rs` ([`Bicycle`]): the simulation model — the multibody bicycle with relaxed tyres — as
 //!   a vehicle of the class (9.3)–(9.5).
 //! - [`scenarios`]: the closed-loop manoeuvres of Figs. 9.9–9.11.
+//! - [`stability`]: the rigid model's eigenvalues against speed by mode (Meijaard et al.
+//!   2007, Fig. 3) and its weave and capsize speeds.
 
 pub mod basu;
 pub mod coast;
@@ -27,6 +29,7 @@ pub mod multibody;
 mod nonlinear;
 mod parameters;
 pub mod scenarios;
+pub mod stability;
 mod tyres;
 mod whipple;
 
@@ -79,7 +82,22 @@ impl ParameterSet {
         }
     }
 
-    fn name(self) -> &'static str {
+    /// The set called `name` ("benchmark" or "thesis"); another name is an error naming
+    /// `field`.
+    pub fn named(name: &str, field: &str) -> Result<Self> {
+        match name {
+            "benchmark" => Ok(ParameterSet::Benchmark),
+            "thesis" => Ok(ParameterSet::Thesis),
+            other => Err(crate::error::Error::input(
+                field,
+                format!("\"{other}\" is not a parameter set"),
+                "use benchmark (Meijaard et al. 2007) or thesis (Table C.1)",
+            )),
+        }
+    }
+
+    /// The set's name, as [`Self::named`] reads it.
+    pub fn name(self) -> &'static str {
         match self {
             ParameterSet::Benchmark => "benchmark",
             ParameterSet::Thesis => "thesis",

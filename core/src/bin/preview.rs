@@ -186,14 +186,7 @@ fn bicycle_linearise(speed: &str, set: &str) -> Result<String, String> {
 
 /// The `--parameters` value.
 fn parameter_set(set: &str) -> Result<preview_core::bicycle::ParameterSet, String> {
-    use preview_core::bicycle::ParameterSet;
-    match set {
-        "benchmark" => Ok(ParameterSet::Benchmark),
-        "thesis" => Ok(ParameterSet::Thesis),
-        other => Err(format!(
-            "--parameters: \"{other}\" is not a parameter set; use benchmark (Meijaard et al. 2007) or thesis (Table C.1)"
-        )),
-    }
+    preview_core::bicycle::ParameterSet::named(set, "--parameters").map_err(|e| e.to_string())
 }
 
 /// `preview bicycle basu-mandal`: the model against Basu-Mandal et al. (2007) Table 1.
