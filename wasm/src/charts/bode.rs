@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use std::ops::Range;
 
-use super::lines::{Line, PADDING, Panel, XScale, draw_panels, range};
+use super::lines::{LegendPlace, Line, PADDING, Panel, XScale, draw_panels, range};
 use super::{Style, palette};
 use preview_core::view::View;
 
@@ -61,7 +61,9 @@ fn panel<'a>(title: &str, x: &'a [f64], y: &'a [f64], colour: RGBColor) -> Panel
         lines: vec![Line { label: String::new(), x, y, colour, faint: false }],
         marks: Vec::new(),
         bands: Vec::new(),
+        markers: Vec::new(),
         y_range: Some(db_range(y)),
+        legend: LegendPlace::Inside,
     }
 }
 

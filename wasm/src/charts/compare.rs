@@ -63,16 +63,16 @@ pub fn bands(r: &Requirements, level: f64) -> (Vec<Band>, Vec<Band>) {
     let inf = f64::INFINITY;
     let mut output = Vec::new();
     if let Some(o) = r.overshoot_percent {
-        output.push(Band { x: 0.0..inf, y: level + level.abs() * o / 100.0..inf });
+        output.push(Band::forbidden(0.0..inf, level + level.abs() * o / 100.0..inf));
     }
     if let Some(t) = r.settling_time {
         let band = SETTLING_BAND * level.abs();
-        output.push(Band { x: t..inf, y: level + band..inf });
-        output.push(Band { x: t..inf, y: -inf..level - band });
+        output.push(Band::forbidden(t..inf, level + band..inf));
+        output.push(Band::forbidden(t..inf, -inf..level - band));
     }
     let control = r
         .peak_control
-        .map(|u| vec![Band { x: -inf..inf, y: u..inf }, Band { x: -inf..inf, y: -inf..-u }])
+        .map(|u| vec![Band::forbidden(-inf..inf, u..inf), Band::forbidden(-inf..inf, -inf..-u)])
         .unwrap_or_default();
     (output, control)
 }

@@ -1,6 +1,6 @@
 //! Panels of line plots stacked top to bottom, sharing one look: the step responses,
-//! the Bode magnitudes, the γ%,imp curve and the simulation trace are all drawn by
-//! [`draw_panels`].
+//! the Bode magnitudes, the γ%,imp curve, the simulation trace and the bicycle's
+//! eigenvalues against speed are all drawn by [`draw_panels`].
 
 use std::ops::Range;
 
@@ -18,6 +18,8 @@ const X_LABEL_AREA: f64 = 34.0;
 const Y_LABEL_AREA: f64 = 62.0;
 /// CSS pixels of plot height per y tick label (short panels get fewer labels).
 const PX_PER_Y_LABEL: f64 = 16.0;
+/// CSS pixels of plot width per x tick label (narrow panels get fewer labels).
+const PX_PER_X_LABEL: f64 = 48.0;
 /// Fraction of the data range added above and below.
 pub const PADDING: f64 = 0.06;
 
@@ -33,11 +35,43 @@ pub struct Line<'a> {
 }
 
 /// A shaded rectangle of a panel in data coordinates (a requirement's forbidden
-/// region); infinite ends reach the panel's edges.
+/// region, a speed range); infinite ends reach the panel's edges.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Band {
     pub x: Range<f64>,
     pub y: Range<f64>,
+    pub colour: RGBColor,
+    /// The legend's entry (none if empty).
+    pub label: String,
+}
+
+impl Band {
+    /// A requirement's forbidden region, in [`palette::BAND`], unlabelled.
+    pub fn forbidden(x: Range<f64>, y: Range<f64>) -> Self {
+        Band { x, y, colour: palette::BAND, label: String::new() }
+    }
+}
+
+/// Circles at data points (a schedule's design points), drawn over the lines.
+#[derive(Debug, Clone)]
+pub struct Markers<'a> {
+    /// The legend's entry (none if empty).
+    pub label: String,
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    pub colour: RGBColor,
+    /// Filled discs, else rings.
+    pub filled: bool,
+}
+
+/// Where a panel's legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegendPlace {
+    /// In the plot's upper right corner.
+    Inside,
+    /// Beside the plot on the right, so that it covers no data; below it when that
+    /// would leave the plot less than two thirds of the width.
+    Outside,
 }
 
 /// How the x axis is labelled.
@@ -60,12 +94,16 @@ pub struct Panel<'a> {
     pub marks: Vec<(f64, String)>,
     /// Shaded regions, drawn under the lines.
     pub bands: Vec<Band>,
+    /// Point markers, drawn over the lines.
+    pub markers: Vec<Markers<'a>>,
     /// A fixed y range instead of the data's.
     pub y_range: Option<Range<f64>>,
+    pub legend: LegendPlace,
 }
 
 impl<'a> Panel<'a> {
-    /// A panel with a linear x axis, no marks and the data's y range.
+    /// A panel with a linear x axis, no marks, bands or markers, the data's y range and
+    /// the legend inside.
     pub fn linear(title: impl Into<String>, x_desc: &str, y_desc: &str, lines: Vec<Line<'a>>) -> Self {
         Panel {
             title: title.into(),
@@ -75,7 +113,9 @@ impl<'a> Panel<'a> {
             lines,
             marks: Vec::new(),
             bands: Vec::new(),
+            markers: Vec::new(),
             y_range: None,
+            legend: LegendPlace::Inside,
         }
     }
 }
@@ -93,10 +133,10 @@ pub fn tick(v: f64, span: f64) -> String {
     if text == "-0" { "0".to_string() } else { text.to_string() }
 }
 
-/// How many y tick labels fit in a plot `height` device pixels tall: one per
-/// [`PX_PER_Y_LABEL`], between 2 and plotters' default 10.
-fn y_label_count(height: u32, style: Style) -> usize {
-    ((f64::from(height) / (PX_PER_Y_LABEL * style.scale)) as usize).clamp(2, 10)
+/// How many tick labels fit along `length` device pixels of axis at one per `per_label`
+/// CSS pixels ([`PX_PER_Y_LABEL`], [`PX_PER_X_LABEL`]): between 2 and `most`.
+fn label_count(length: u32, per_label: f64, most: usize, style: Style) -> usize {
+    ((f64::from(length) / (per_label * style.scale)) as usize).clamp(2, most)
 }
 
 /// The finite range of `values`, padded, never empty.
@@ -158,6 +198,59 @@ fn flush_column(bucket: &mut Vec<(f64, f64)>, out: &mut Vec<(f64, f64)>) {
     bucket.clear();
 }
 
+/// The parts of the polyline `points` inside the band `y` of y values: a line that leaves
+/// it ends at the edge, where it crosses, and starts again where it comes back (plotters
+/// would draw a point outside on the edge, as if the line ran along it).
+pub fn clip_to(points: Vec<(f64, f64)>, y: &Range<f64>) -> Vec<Vec<(f64, f64)>> {
+    let inside = |p: &(f64, f64)| y.contains(&p.1) || p.1 == y.end;
+    // The edge beyond which a point outside lies, and where segment p–q meets an edge.
+    let edge = |p: &(f64, f64)| if p.1 > y.end { y.end } else { y.start };
+    let at = |p: (f64, f64), q: (f64, f64), e: f64| (p.0 + (q.0 - p.0) * (e - p.1) / (q.1 - p.1), e);
+    let mut runs = Vec::new();
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    for (i, &q) in points.iter().enumerate() {
+        let Some(p) = i.checked_sub(1).map(|j| points[j]) else {
+            if inside(&q) {
+                run.push(q);
+            }
+            continue;
+        };
+        match (inside(&p), inside(&q)) {
+            (true, true) => run.push(q),
+            (false, true) => run.extend([at(p, q, edge(&p)), q]),
+            (true, false) => {
+                run.push(at(p, q, edge(&q)));
+                runs.push(std::mem::take(&mut run));
+            }
+            (false, false) if edge(&p) != edge(&q) => runs.push(vec![at(p, q, edge(&p)), at(p, q, edge(&q))]),
+            (false, false) => {}
+        }
+    }
+    if !run.is_empty() {
+        runs.push(run);
+    }
+    runs
+}
+
+/// The text row of each mark label spanning `spans` (pixels, start to end) in turn: the
+/// first row in which it keeps `gap` from every label already there, so that labels of
+/// marks close together stack instead of overprinting.
+pub fn label_rows(spans: &[(i32, i32)], gap: i32) -> Vec<usize> {
+    let mut rows: Vec<Vec<(i32, i32)>> = Vec::new();
+    spans
+        .iter()
+        .map(|&(start, end)| {
+            let clear = |row: &Vec<(i32, i32)>| row.iter().all(|&(a, b)| end + gap <= a || b + gap <= start);
+            let row = rows.iter().position(clear).unwrap_or(rows.len());
+            if row == rows.len() {
+                rows.push(Vec::new());
+            }
+            rows[row].push((start, end));
+            row
+        })
+        .collect()
+}
+
 /// Draws `panels` stacked vertically in `area`.
 pub fn draw_panels<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -172,16 +265,73 @@ pub fn draw_panels<DB: DrawingBackend>(
     area.present()
 }
 
+/// A panel's text in `size` CSS pixels.
+fn text(style: Style, size: f64) -> TextStyle<'static> {
+    ("sans-serif", style.font(size)).into_font().color(&palette::INK)
+}
+
+/// The stroke of a line: thinner and lighter when faint.
+fn stroke(line: &Line, style: Style) -> ShapeStyle {
+    let width = style.px(if line.faint { 1.0 } else { 1.8 });
+    let colour = if line.faint { line.colour.mix(0.6) } else { line.colour.to_rgba() };
+    ShapeStyle::from(colour).stroke_width(width)
+}
+
+/// The style and radius (pixels) of a marker.
+fn marker(markers: &Markers, style: Style) -> (ShapeStyle, i32) {
+    let shape = ShapeStyle::from(&markers.colour).stroke_width(style.px(1.5));
+    (if markers.filled { shape.filled() } else { shape }, style.px(4.0) as i32)
+}
+
+/// The legend's entries of a panel: its labelled lines, bands and markers, in that order.
+fn legend_entries(panel: &Panel, style: Style) -> Vec<(String, Swatch)> {
+    let lines = panel.lines.iter().map(|l| (l.label.clone(), Swatch::Line(stroke(l, style))));
+    let bands = panel.bands.iter().map(|b| (b.label.clone(), Swatch::Fill(b.colour)));
+    let markers = panel.markers.iter().map(|m| {
+        let (shape, size) = marker(m, style);
+        (m.label.clone(), Swatch::Circle(shape, size))
+    });
+    lines.chain(bands).chain(markers).filter(|(label, _)| !label.is_empty()).collect()
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
     style: Style,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let entries = legend_entries(panel, style);
+    let font = text(style, 11.0);
+    match panel.legend {
+        LegendPlace::Inside => {
+            let plot = draw_plot(area, panel, style)?;
+            legend::draw(&plot, &entries, &font, 4.0, style)
+        }
+        LegendPlace::Outside => {
+            let labels: Vec<&str> = entries.iter().map(|(label, _)| label.as_str()).collect();
+            let (width, height) = legend::size(area, &labels, &font, style)?;
+            let (area_width, area_height) = area.dim_in_pixel();
+            let (plot, key) = if 3 * width <= area_width {
+                area.split_horizontally(area_width.saturating_sub(width + style.px(MARGIN)))
+            } else {
+                area.split_vertically(area_height.saturating_sub(height + 2 * style.px(MARGIN)))
+            };
+            draw_plot(&plot, panel, style)?;
+            legend::draw(&key, &entries, &font, MARGIN, style)
+        }
+    }
+}
+
+/// Draws the panel's axes, bands, marks, lines and markers; returns the plotting area.
+fn draw_plot<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    style: Style,
+) -> Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
     let xs = || panel.lines.iter().flat_map(|l| l.x.iter().copied());
     let x_range = range(xs(), 0.0);
     let y_range =
         panel.y_range.clone().unwrap_or_else(|| range(panel.lines.iter().flat_map(|l| l.y.iter().copied()), PADDING));
-    let text = |size: f64| ("sans-serif", style.font(size)).into_font().color(&palette::INK);
+    let text = |size: f64| text(style, size);
     let mut chart = ChartBuilder::on(area)
         .margin(style.px(MARGIN))
         .caption(&panel.title, text(14.0))
@@ -191,7 +341,10 @@ fn draw_panel<DB: DrawingBackend>(
     let log = panel.x_scale == XScale::Log10;
     // On a log axis only the decades are labelled (10^k with k whole).
     let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
-    let y_labels = y_label_count(chart.plotting_area().dim_in_pixel().1, style);
+    let (plot_width, plot_height) = chart.plotting_area().dim_in_pixel();
+    // At most plotters' default of 11 along x, so that wide panels keep their ticks.
+    let (x_labels, y_labels) =
+        (label_count(plot_width, PX_PER_X_LABEL, 11, style), label_count(plot_height, PX_PER_Y_LABEL, 10, style));
     let x_fmt = move |v: &f64| match log {
         false => tick(*v, x_span),
         true if (v - v.round()).abs() < 1e-9 => tick(10f64.powf(v.round()), 0.0),
@@ -204,6 +357,7 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_style(ShapeStyle::from(&palette::INK).stroke_width(style.px(1.0)))
         .label_style(text(11.0))
         .axis_desc_style(text(12.0))
+        .x_labels(x_labels)
         .y_labels(y_labels)
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&|v: &f64| tick(*v, y_span))
@@ -214,28 +368,35 @@ fn draw_panel<DB: DrawingBackend>(
     for band in &panel.bands {
         let corner = |x: f64, y: f64| (clamp(x, &x_range), clamp(y, &y_range));
         let (a, b) = (corner(band.x.start, band.y.start), corner(band.x.end, band.y.end));
-        chart.draw_series(std::iter::once(Rectangle::new([a, b], palette::BAND.filled())))?;
+        chart.draw_series(std::iter::once(Rectangle::new([a, b], band.colour.filled())))?;
     }
+    let (inset, line_height) = (style.px(3.0) as i32, style.px(14.0) as i32);
+    let mut spans = Vec::with_capacity(panel.marks.len());
     for (x, label) in &panel.marks {
+        let start = chart.backend_coord(&(*x, y_range.end)).0 + inset;
+        spans.push((start, start + area.estimate_text_size(label, &text(11.0))?.0 as i32));
+    }
+    for ((x, label), row) in panel.marks.iter().zip(label_rows(&spans, inset)) {
         let mark = ShapeStyle::from(&palette::BOUNDARY).stroke_width(style.px(1.0));
         let at = vec![(*x, y_range.start), (*x, y_range.end)];
         chart.draw_series(std::iter::once(PathElement::new(at, mark)))?;
-        let offset = (style.px(3.0) as i32, style.px(4.0) as i32);
+        let offset = (inset, style.px(4.0) as i32 + row as i32 * line_height);
         chart.draw_series(std::iter::once(
             EmptyElement::at((*x, y_range.end)) + Text::new(label.clone(), offset, text(11.0)),
         ))?;
     }
-    let plot_width = chart.plotting_area().dim_in_pixel().0;
-    let mut entries = Vec::with_capacity(panel.lines.len());
     for line in &panel.lines {
-        let width = style.px(if line.faint { 1.0 } else { 1.8 });
-        let colour = if line.faint { line.colour.mix(0.6) } else { line.colour.to_rgba() };
-        let stroke = ShapeStyle::from(colour).stroke_width(width);
         let points = line.x.iter().zip(line.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y));
-        chart.draw_series(LineSeries::new(thin_to_pixels(points, &x_range, plot_width), stroke))?;
-        entries.push((line.label.clone(), Swatch::Line(stroke)));
+        for run in clip_to(thin_to_pixels(points, &x_range, plot_width), &y_range) {
+            chart.draw_series(LineSeries::new(run, stroke(line, style)))?;
+        }
     }
-    legend::draw(&chart.plotting_area().strip_coord_spec(), &entries, &text(11.0), 4.0, style)
+    for markers in &panel.markers {
+        let (shape, size) = marker(markers, style);
+        let points = markers.x.iter().zip(markers.y).map(|(x, y)| Circle::new((*x, *y), size, shape));
+        chart.draw_series(points)?;
+    }
+    Ok(chart.plotting_area().strip_coord_spec())
 }
 
 #[cfg(test)]
@@ -251,13 +412,18 @@ mod tests {
     }
 
     #[test]
-    fn short_panels_get_fewer_y_labels() {
+    fn short_panels_get_fewer_y_labels_and_narrow_ones_fewer_x_labels() {
         let (css, hidpi) = (Style { scale: 1.0 }, Style { scale: 2.0 });
-        assert_eq!(y_label_count(20, css), 2);
-        assert_eq!(y_label_count(60, css), 3);
-        assert_eq!(y_label_count(120, css), 7);
-        assert_eq!(y_label_count(240, hidpi), 7);
-        assert_eq!(y_label_count(2000, css), 10);
+        let y = |height, style| label_count(height, PX_PER_Y_LABEL, 10, style);
+        let x = |width, style| label_count(width, PX_PER_X_LABEL, 11, style);
+        assert_eq!(y(20, css), 2);
+        assert_eq!(y(60, css), 3);
+        assert_eq!(y(120, css), 7);
+        assert_eq!(y(240, hidpi), 7);
+        assert_eq!(y(2000, css), 10);
+        assert_eq!(x(300, css), 6);
+        assert_eq!(x(600, hidpi), 6);
+        assert_eq!(x(900, css), 11);
     }
 
     #[test]
@@ -273,6 +439,31 @@ mod tests {
         assert!(thin.windows(2).all(|w| w[0].0 < w[1].0), "in x order");
         let short = thin_to_pixels([(0.0, 1.0), (0.5, 2.0)].into_iter(), &(0.0..1.0), 300);
         assert_eq!(short, vec![(0.0, 1.0), (0.5, 2.0)]);
+    }
+
+    #[test]
+    fn lines_leaving_the_y_range_end_at_its_edge() {
+        let line = vec![(0.0, 0.0), (1.0, 2.0), (2.0, 4.0), (3.0, 2.0), (4.0, -4.0), (5.0, 0.0)];
+        assert_eq!(
+            clip_to(line, &(-2.0..3.0)),
+            vec![
+                vec![(0.0, 0.0), (1.0, 2.0), (1.5, 3.0)],
+                vec![(2.5, 3.0), (3.0, 2.0), (3.6666666666666665, -2.0)],
+                vec![(4.5, -2.0), (5.0, 0.0)]
+            ]
+        );
+        assert_eq!(clip_to(vec![(0.0, 5.0), (1.0, 6.0)], &(0.0..1.0)), Vec::<Vec<(f64, f64)>>::new());
+        // Straight through the band in one segment.
+        assert_eq!(clip_to(vec![(0.0, -1.0), (1.0, 3.0)], &(0.0..2.0)), vec![vec![(0.25, 0.0), (0.75, 2.0)]]);
+        assert_eq!(clip_to(vec![(0.0, 1.0)], &(0.0..1.0)), vec![vec![(0.0, 1.0)]]);
+    }
+
+    #[test]
+    fn close_mark_labels_stack() {
+        assert_eq!(label_rows(&[(0, 50), (60, 100)], 3), vec![0, 0]);
+        assert_eq!(label_rows(&[(0, 50), (40, 100), (120, 150), (45, 60)], 3), vec![0, 1, 0, 2]);
+        assert_eq!(label_rows(&[(100, 150), (0, 60)], 3), vec![0, 0]);
+        assert!(label_rows(&[], 3).is_empty());
     }
 
     #[test]
