@@ -21,6 +21,9 @@
 //!   plant map's roots of one channel of G, and G rebuilt from moved roots ([`plant_roots`]).
 //! - `drawCompared`, `smallestPreview`: the tuning bench's overlays and requirement
 //!   search ([`tuning`]).
+//! - `drawBicycle(canvas, recording, t)`: a frame of the bicycle preset's recorded run;
+//!   `bicycleEigenvalues(parameters)`, `drawBicycleEigenvalues(canvas, sweep, speeds)`:
+//!   the bicycle's eigenvalues against speed ([`bicycle_eigenvalues`]).
 //!
 //! Arguments are read with serde-wasm-bindgen; results are plain objects (its
 //! JSON-compatible serializer) with long series as `Float64Array`. Every failure reaches
@@ -30,6 +33,7 @@
 
 #[cfg(feature = "bench")]
 pub mod bench;
+pub mod bicycle_eigenvalues;
 pub mod canvas;
 pub mod charts;
 pub mod export;

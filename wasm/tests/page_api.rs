@@ -2,9 +2,11 @@
 //! wasm`): `compute` on every preset gives plain objects with typed-array series, and
 //! `computeJson` read back by `parseView` gives the same view exactly; every error is a
 //! JavaScript `Error` with the `field` it is about, the `Simulator` reproduces the native
-//! run sample for sample, and the exports read back.
+//! run sample for sample, the exports read back, and `bicycleEigenvalues` gives the
+//! bicycle's self-stable range.
 #![cfg(target_arch = "wasm32")]
 
+use preview_core::bicycle::stability::EigenvalueSweep;
 use preview_core::design::Design;
 use preview_core::rig::{
     ForceControl, ForceLoop, RigDesign, RigLoop, RigModel, RigSimulation, RotaryLoop, force_control, preprocessor,
@@ -12,6 +14,7 @@ use preview_core::rig::{
 use preview_core::view::View;
 use preview_core::view::simulation::Run;
 use preview_core::view::simulation::Simulation;
+use preview_wasm::bicycle_eigenvalues::bicycle_eigenvalues;
 use preview_wasm::{Simulator, compute, compute_json, controller_json, design_json, parse_view};
 use serde_json::{Value, json};
 use wasm_bindgen::{JsCast, JsValue};
@@ -235,4 +238,24 @@ fn rig_simulator_steps_are_the_core_rig_loop() {
         let labels = sim.labels().unwrap();
         assert_eq!(get(&labels, "reference").as_string().unwrap(), "demand");
     }
+}
+
+#[wasm_bindgen_test]
+fn bicycle_eigenvalues_bound_the_self_stable_range() {
+    let sweep = |set: &str| -> EigenvalueSweep {
+        serde_wasm_bindgen::from_value(bicycle_eigenvalues(set).expect("a parameter set")).expect("a sweep")
+    };
+    // Meijaard et al. (2007): v_w ≈ 4.292 m/s, v_c ≈ 6.024 m/s.
+    let benchmark = sweep("benchmark");
+    assert!((benchmark.weave_speed - 4.292).abs() < 1e-3, "{}", benchmark.weave_speed);
+    assert!((benchmark.capsize_speed - 6.024).abs() < 1e-3, "{}", benchmark.capsize_speed);
+    let thesis = sweep("thesis");
+    assert_eq!((thesis.parameters.as_str(), thesis.speeds.len(), thesis.speeds[200]), ("thesis", 201, 10.0));
+    for (i, &v) in thesis.speeds.iter().enumerate() {
+        assert_eq!(thesis.weave_real[0][i] < 0.0, v > thesis.weave_speed, "weave at {v} m/s");
+        assert_eq!(thesis.capsize[i] > 0.0, v > thesis.capsize_speed, "capsize at {v} m/s");
+    }
+    let (m, f) = thrown(bicycle_eigenvalues("penny-farthing").expect_err("no such set"));
+    assert_eq!(f, "parameters");
+    assert!(m.contains("benchmark") && m.contains("thesis"), "{m}");
 }

@@ -5,6 +5,7 @@
 //! multiplied by `devicePixelRatio`) and a plain SVG (scale 1) alike.
 
 pub mod bicycle;
+pub mod bicycle_eigenvalues;
 pub mod bode;
 pub mod compare;
 pub mod gauge;
