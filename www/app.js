@@ -6,6 +6,7 @@
 // stay. The design lives in the URL's hash and in local storage (www/state.js).
 import init, {
   drawPoleZero, drawStepResponse, drawBode, drawGauge, drawSimulation, drawBicycle, parseView,
+  bicycleEigenvalues, drawBicycleEigenvalues,
 } from './pkg/preview_wasm.js';
 import { LatestOnly } from './latest.js';
 import { WorkerClient } from './worker-client.js';
@@ -15,7 +16,7 @@ import {
   plantToEditor, roundGamma, stepsFromEditor, stepsToEditor, weightFromEditor, weightToEditor,
 } from './design.js';
 import { Simulation } from './simulation.js';
-import { bicyclePlayback } from './bicycle.js';
+import { BicycleEigenvalues, bicyclePlayback } from './bicycle.js';
 import { setUpExport } from './export.js';
 import { drawPreviewGains } from './pkg/preview_wasm.js';
 import { Requirements, showSpecs } from './bench.js';
@@ -351,6 +352,10 @@ const simulation = new Simulation(worker, {
   onError: showError,
   recordings: { bicycle: (recording) => bicyclePlayback(recording, drawBicycle) },
 });
+const bicycleModes = new BicycleEigenvalues(
+  { section: $('bicycle-modes'), canvas: $('bicycle-eigenvalues') },
+  { sweep: bicycleEigenvalues, draw: drawBicycleEigenvalues },
+);
 
 const latencies = [];
 /** How long a design may run with a newer edit waiting before it is given up. */
@@ -466,6 +471,7 @@ new ResizeObserver(() => {
     try {
       if (good) drawCharts(good.view);
       simulation.redraw();
+      bicycleModes.redraw();
     } catch (e) {
       showError(new Error(`The charts could not be redrawn at the new size: ${e.message}`));
     }
@@ -595,6 +601,11 @@ function describePreset() {
   const entry = presets.find((p) => p.id === presetId);
   ui.preset.value = entry?.id ?? '';
   ui.presetDescription.textContent = entry?.preset.description ?? '';
+  try {
+    bicycleModes.show(entry?.preset.recording);
+  } catch (e) {
+    showError(new Error(`The bicycle's eigenvalue chart could not be drawn: ${e.message}`));
+  }
   // A preset's `walkthrough` (the rig presets'): the design in steps, as text.
   const steps = Array.isArray(entry?.preset.walkthrough) ? entry.preset.walkthrough : [];
   const walkthrough = $('preset-walkthrough');

@@ -1,7 +1,7 @@
 // The page's plain modules run in Node.js (no browser): the URL/storage code of
 // www/state.js, the design↔controls mapping of www/design.js, the coalescing of
-// www/latest.js, the trace buffer of www/simulation.js and the bicycle playback of
-// www/bicycle.js.
+// www/latest.js, the trace buffer of www/simulation.js and the bicycle playback and
+// eigenvalue chart of www/bicycle.js.
 //
 //   node --test modules.test.mjs
 import { test } from 'node:test';
@@ -16,7 +16,7 @@ import {
 } from '../../www/design.js';
 import { LatestOnly } from '../../www/latest.js';
 import { Trace } from '../../www/simulation.js';
-import { bicyclePlayback } from '../../www/bicycle.js';
+import { BicycleEigenvalues, PRESET_PARAMETERS, bicyclePlayback } from '../../www/bicycle.js';
 
 const design = {
   Ts: 0.001,
@@ -290,4 +290,29 @@ test('the bicycle playback hands out the recorded times in order and draws the n
   assert.deepEqual((await source.call('advance', { steps: 1 })).value.t, [0]);
   await assert.rejects(source.call('reset', {}), /no 'reset'/);
   assert.throws(() => bicyclePlayback({ kind: 'bicycle' }, () => {}), /trajectory\.t.*regenerate/);
+});
+
+test('the bicycle eigenvalue chart shows for a bicycle recording only, its sweep computed once per recording', () => {
+  const section = { hidden: true };
+  const sweeps = [];
+  const drawn = [];
+  const chart = new BicycleEigenvalues({ section, canvas: 'canvas' }, {
+    sweep: (parameters) => { sweeps.push(parameters); return { sweep: sweeps.length }; },
+    draw: (canvas, sweep, speeds) => drawn.push([canvas, sweep.sweep, speeds]),
+  });
+  const recording = { kind: 'bicycle', trajectory: { speed: [10, 6, 9] } };
+  chart.show(recording);
+  assert.equal(section.hidden, false);
+  chart.redraw();
+  chart.show(recording);
+  assert.deepEqual(sweeps, [PRESET_PARAMETERS], 'one sweep for the recording, of the thesis set');
+  assert.deepEqual(drawn, Array(3).fill(['canvas', 1, [10, 6, 9]]));
+  chart.show(undefined);
+  assert.equal(section.hidden, true);
+  chart.redraw();
+  assert.equal(drawn.length, 3, 'nothing drawn while hidden');
+  chart.show({ kind: 'rig' });
+  assert.equal(section.hidden, true);
+  chart.show({ ...recording });
+  assert.equal(sweeps.length, 2, 'a newly loaded recording is swept again');
 });
