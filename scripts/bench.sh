@@ -3,7 +3,7 @@
 # tables of the README, natively, then compiled to WebAssembly and run in Node.js.
 # Arguments go to both runs unchanged:
 #
-#   scripts/bench.sh [--quick] [--sizes 10,100,1000] [--brute-max N] [--budget S] [--only h2|hinf|rig]
+#   scripts/bench.sh [--quick] [--sizes 10,100,1000] [--brute-max N] [--budget S] [--only h2|hinf|rig|view|bicycle]
 #
 # The tables (markdown) go to stdout, progress and build output to stderr, e.g.
 #   scripts/bench.sh > bench.md

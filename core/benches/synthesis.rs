@@ -4,7 +4,7 @@
 //! in `preview_core::benchmark`, shared with the WebAssembly run (`wasm/bench/run.mjs`).
 //!
 //! `cargo bench -p preview-core --features bench --bench synthesis -- [--quick] [--sizes 10,100,1000]
-//! [--brute-max N] [--budget SECONDS] [--only h2|hinf|rig] [--clock wall|cpu]`;
+//! [--brute-max N] [--budget SECONDS] [--only h2|hinf|rig|view|bicycle] [--clock wall|cpu]`;
 //! `scripts/bench.sh` runs it and the wasm twin. Progress goes to stderr, the markdown
 //! tables to stdout. Run without `--bench` (as `cargo test --benches` does) it is a
 //! quick smoke run at N = 10.

@@ -1,62 +1,23 @@
 //! The chapter 9 scenarios on the nonlinear multibody bicycle under both readings of the
-//! weights, and the cost of one simulated second of the model, as markdown tables:
+//! weights, as a markdown table (the cost of a simulated second of the model is a
+//! benchmark: `cargo bench -p preview-core --features bench --bench synthesis -- --only bicycle`):
 //!
-//!     cargo run --release -p preview-core --example bicycle_report [-- --only cost]
+//!     cargo run --release -p preview-core --example bicycle_report
 
-use preview_core::bicycle::coast::{Start, coast};
 use preview_core::bicycle::scenarios::{NAMES, run_with, scenario};
-use preview_core::bicycle::{Bicycle, WhippleParameters};
-use preview_core::bicycle::{Input, State, index};
+use preview_core::bicycle::{Bicycle, index};
 use preview_core::vehicle::design::GainSchedule;
 use preview_core::vehicle::linearise::TrackingWeights;
 use preview_core::vehicle::tracker::YawReference;
-use std::time::Instant;
 
 fn main() {
-    let only_cost = std::env::args().any(|a| a == "cost");
-    cost();
-    if !only_cost {
-        scenarios();
-    }
-}
-
-/// Seconds of computing per simulated second: the rigid bicycle coasting (adaptive
-/// Dormand–Prince at 1e-11) and the relaxed-tyre bicycle under RK4 at 2 ms (the
-/// scenarios' integrator, four evaluations a step).
-fn cost() {
-    println!("| model | integrator | evaluations / simulated s | CPU s / simulated s |");
-    println!("|---|---|---:|---:|");
-    let start = Start { speed: 5.0, roll_deg: 5.0, steer_deg: 0.0, duration: 10.0 };
-    let clock = Instant::now();
-    let run = coast(&WhippleParameters::benchmark(), &start).expect("coasting runs");
-    let seconds = clock.elapsed().as_secs_f64() / start.duration;
-    println!(
-        "| rigid (Whipple) | Dormand–Prince 5(4), tol 1e-11 | {:.0} | {seconds:.2e} |",
-        run.steps as f64 * 6.0 / start.duration
-    );
-    let bike = Bicycle::thesis();
-    let mut x = State::zeros();
-    x[index::FORWARD_SPEED] = 6.0;
-    x[index::ROLL] = 0.05;
-    let (h, steps) = (0.002, 500);
-    let clock = Instant::now();
-    for _ in 0..steps {
-        let f = |x: &State| bike.derivative_static(x, &Input::zeros()).expect("the bicycle evaluates");
-        let k1 = f(&x);
-        let k2 = f(&(x + k1 * (h / 2.0)));
-        let k3 = f(&(x + k2 * (h / 2.0)));
-        let k4 = f(&(x + k3 * h));
-        x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
-    }
-    let seconds = clock.elapsed().as_secs_f64() / (steps as f64 * h);
-    println!("| relaxed tyres | RK4, 2 ms | {:.0} | {seconds:.2e} |", 4.0 / h);
+    scenarios();
 }
 
 /// The three scenarios under the thesis' printed weights read in SI and under the
 /// millimetre tuning of [`TrackingWeights::bicycle`].
 fn scenarios() {
     let bike = Bicycle::thesis();
-    println!();
     println!(
         "| weights | scenario | max error (m) | rms error (m) | max roll (°) | φ_max (°) | max steer (°) | T_d (N m) | T_δ (N m) | T_φ (N m) | finish (s) |"
     );

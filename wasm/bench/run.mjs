@@ -3,7 +3,7 @@
 // `cargo bench -p preview-core --features bench --bench synthesis`; arguments are passed on unchanged:
 //
 //   wasm-pack build wasm --release --target nodejs --out-dir bench/pkg -- --features bench
-//   node wasm/bench/run.mjs [--quick] [--sizes 10,100,1000] [--brute-max N] [--budget S] [--only h2|hinf|rig]
+//   node wasm/bench/run.mjs [--quick] [--sizes 10,100,1000] [--brute-max N] [--budget S] [--only h2|hinf|rig|view|bicycle]
 //
 // scripts/bench.sh does both. wasm/bench/pkg/ is build output (gitignored).
 import { createRequire } from 'node:module';

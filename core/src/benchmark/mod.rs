@@ -3,12 +3,15 @@
 //! (`cargo bench -p preview-core --features bench --bench synthesis`) and the WebAssembly build run in
 //! Node.js (`preview-wasm` with feature `bench`, `wasm/bench/run.mjs`), so that both
 //! measure exactly the same thing. Time comes from a caller-supplied clock (seconds):
-//! `std::time::Instant` natively, `performance.now()` in JavaScript.
+//! `std::time::Instant` natively, `performance.now()` in JavaScript. Beside them, the
+//! rig controllers against their 1 ms sample ([`rig`]), the page's pipeline ([`view`])
+//! and the cost of a simulated second of the nonlinear bicycle ([`bicycle`]).
 //!
 //! Timing is robust to a loaded machine: one warm-up call, then as many repeats as fit
 //! in a time budget (at least [`MIN_RUNS`], at most [`MAX_RUNS`]), and the median. A call
 //! longer than [`SINGLE_RUN_ABOVE`] is timed once (its warm-up), and the table says so.
 
+pub mod bicycle;
 pub mod h2;
 pub mod hinf;
 pub mod plant;
@@ -48,6 +51,8 @@ pub enum Which {
     Rig,
     /// The page's pipeline per preset and N ([`view`]).
     View,
+    /// A simulated second of the nonlinear bicycle ([`bicycle`]).
+    Bicycle,
 }
 
 /// What the caller's clock measures (the entry points supply the clock).
@@ -105,7 +110,7 @@ impl Options {
     }
 
     /// Reads command-line arguments: `--quick`, `--sizes 10,100,1000`,
-    /// `--brute-max N`, `--budget SECONDS`, `--only h2|hinf|rig|view`, `--clock wall|cpu`.
+    /// `--brute-max N`, `--budget SECONDS`, `--only h2|hinf|rig|view|bicycle`, `--clock wall|cpu`.
     /// `--bench` (which `cargo bench` passes) is ignored. Later arguments override
     /// earlier ones (`--quick` resets all but `--only` and `--clock`).
     pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Self> {
@@ -132,11 +137,12 @@ impl Options {
                         "hinf" => Which::Hinf,
                         "rig" => Which::Rig,
                         "view" => Which::View,
+                        "bicycle" => Which::Bicycle,
                         other => {
                             return Err(bad_argument(
                                 arg,
                                 &format!("is {other:?}"),
-                                "use --only h2, hinf, rig or view",
+                                "use --only h2, hinf, rig, view or bicycle",
                             ));
                         }
                     }
@@ -154,7 +160,7 @@ impl Options {
                     return Err(bad_argument(
                         other,
                         "is not an option",
-                        "use --quick, --sizes 10,100,1000, --brute-max N, --budget SECONDS, --only h2|hinf|rig|view or --clock wall|cpu",
+                        "use --quick, --sizes 10,100,1000, --brute-max N, --budget SECONDS, --only h2|hinf|rig|view|bicycle or --clock wall|cpu",
                     ));
                 }
             }
@@ -339,6 +345,9 @@ fn run_once(options: &Options, clock: Clock, log: Log) -> Result<Vec<Table>> {
     }
     if options.which == Which::View {
         tables.push(view::run(options, clock, log)?);
+    }
+    if options.which == Which::Bicycle {
+        tables.push(bicycle::run(options, clock, log)?);
     }
     Ok(tables)
 }
