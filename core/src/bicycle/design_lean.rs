@@ -46,10 +46,8 @@ impl DesignLean {
             ));
         }
         let gravity = bike.parameters.whipple.gravity;
-        let coefficients = speeds
-            .iter()
-            .map(|&v| Ok(lean_per_curvature(bike, v)? * gravity / (v * v)))
-            .collect::<Result<Vec<_>>>()?;
+        let coefficients =
+            speeds.iter().map(|&v| Ok(lean_per_curvature(bike, v)? * gravity / (v * v))).collect::<Result<Vec<_>>>()?;
         Ok(DesignLean { speeds: speeds.to_vec(), coefficients, gravity })
     }
 
