@@ -14,7 +14,7 @@ use crate::lti::{StateSpace, lft};
 /// The staircase tolerance of the loop's minimal realisation (relative to ‖[A B]‖_F).
 const MINIMAL_TOLERANCE: f64 = 1e-10;
 
-/// The FIR taps of K̄ on the first previewed channel r₁, laid out for [`Taps::at`]:
+/// The FIR taps of K̄ on the first previewed channel r₁, laid out for [`Taps::response`]:
 /// tap j's column of h values, one after the other (the frequency response is of r₁
 /// alone, so the other channels' columns are never summed).
 #[derive(Debug, Clone)]
@@ -31,42 +31,71 @@ impl Taps {
         Taps { h, n, columns }
     }
 
-    /// V(e^{jθ}) = Σ_j F_j e^{−jθ(N−j)} on r₁ (h values). With w = e^{−jθ},
-    /// V = w·P(w), P(w) = Σ_j F_j w^{N−1−j}: P by Goertzel's second-order recurrence
+    /// V(e^{jθ}) = Σ_j F_j e^{−jθ(N−j)} on r₁ at each angle of `thetas` (h values an
+    /// angle, one angle after the other). With w = e^{−jθ}, V = w·P(w),
+    /// P(w) = Σ_j F_j w^{N−1−j}: P by Goertzel's second-order recurrence
     /// s_j = F_j + 2 cos θ·s_{j−1} − s_{j−2}, P = s_{N−1} − w̄·s_{N−2}, in Reinsch's
-    /// form, which carries d_j = s_j ∓ s_{j−1} so that it stays accurate near θ = 0 and
-    /// θ = π, where 2 cos θ ≈ ±2 makes the plain recurrence lose digits (Stoer and
-    /// Bulirsch, Introduction to Numerical Analysis, §2.3.3). Real arithmetic: two
-    /// multiplications a tap and row, against four for Horner's rule in w.
-    pub fn at(&self, theta: f64) -> Vec<c64> {
-        let (sin, cos) = (-theta).sin_cos();
-        let near_zero = cos >= 0.0;
-        let half = 0.5 * theta;
-        let k = if near_zero { -4.0 * half.sin().powi(2) } else { 4.0 * half.cos().powi(2) };
-        let (mut s, mut d) = (vec![0.0; self.h], vec![0.0; self.h]);
-        for tap in self.columns.chunks_exact(self.h.max(1)).take(self.n) {
-            for ((s, d), &f) in s.iter_mut().zip(d.iter_mut()).zip(tap) {
-                if near_zero {
-                    *d += f + k * *s;
-                    *s += *d;
-                } else {
-                    *d = f + k * *s - *d;
-                    *s = *d - *s;
+    /// form ([`Angle`]), which stays accurate near θ = 0 and θ = π where the plain
+    /// recurrence loses digits (Stoer and Bulirsch, Introduction to Numerical Analysis,
+    /// §2.3.3). Real arithmetic, two multiply-adds a tap and row, against four
+    /// multiplications for Horner's rule in w; [`LANES`] angles run side by side, since
+    /// each recurrence is a chain of dependent operations.
+    pub fn response(&self, thetas: &[f64]) -> Vec<c64> {
+        let h = self.h;
+        let mut out = Vec::with_capacity(thetas.len() * h);
+        let (mut s, mut d) = (vec![0.0; LANES * h], vec![0.0; LANES * h]);
+        for block in thetas.chunks(LANES) {
+            let angles: Vec<Angle> = block.iter().map(|&theta| Angle::new(theta)).collect();
+            s.fill(0.0);
+            d.fill(0.0);
+            for tap in self.columns.chunks_exact(h.max(1)).take(self.n) {
+                for (l, angle) in angles.iter().enumerate() {
+                    for (i, &f) in tap.iter().enumerate() {
+                        let (s, d) = (&mut s[l * h + i], &mut d[l * h + i]);
+                        *d = f + angle.k * *s + angle.sign * *d;
+                        *s = *d + angle.sign * *s;
+                    }
                 }
             }
+            for (l, angle) in angles.iter().enumerate() {
+                out.extend((0..h).map(|i| angle.finish(s[l * h + i], d[l * h + i])));
+            }
         }
-        let w = c64::new(cos, sin);
-        s.iter()
-            .zip(&d)
-            .map(|(&s, &d)| {
-                let p = if near_zero {
-                    c64::new(s * (1.0 - cos) + cos * d, sin * (s - d))
-                } else {
-                    c64::new(s * (1.0 + cos) - cos * d, sin * (d - s))
-                };
-                w * p
-            })
-            .collect()
+        out
+    }
+}
+
+/// Angles [`Taps::response`] sums side by side.
+const LANES: usize = 4;
+
+/// One angle of Reinsch's recurrence. Near θ = 0 (cos θ ≥ 0) it carries
+/// d_j = s_j − s_{j−1}: d_j = F_j − 4 sin²(θ/2)·s_{j−1} + d_{j−1}, s_j = s_{j−1} + d_j;
+/// near θ = π, d_j = s_j + s_{j−1}: d_j = F_j + 4 cos²(θ/2)·s_{j−1} − d_{j−1},
+/// s_j = d_j − s_{j−1}. Both are d ← F + k·s + σ·d, s ← d + σ·s with σ = ±1.
+struct Angle {
+    k: f64,
+    sign: f64,
+    /// e^{−jθ}.
+    w: c64,
+}
+
+impl Angle {
+    fn new(theta: f64) -> Self {
+        let (sin, cos) = (-theta).sin_cos();
+        let half = 0.5 * theta;
+        if cos >= 0.0 {
+            Angle { k: -4.0 * half.sin().powi(2), sign: 1.0, w: c64::new(cos, sin) }
+        } else {
+            Angle { k: 4.0 * half.cos().powi(2), sign: -1.0, w: c64::new(cos, sin) }
+        }
+    }
+
+    /// w·P from the last s and d: with s_{N−2} = σ(s − d),
+    /// P = s − w̄·σ(s − d) = s·(1 − σ cos θ) + σ cos θ·d + j σ sin(−θ)·(s − d), where
+    /// 1 − σ cos θ = −σk/2 (2 sin²(θ/2) or 2 cos²(θ/2), without cancellation).
+    fn finish(&self, s: f64, d: f64) -> c64 {
+        let (cos, sin, sign) = (self.w.re, self.w.im, self.sign);
+        self.w * c64::new(s * (-sign * self.k / 2.0) + sign * cos * d, sign * sin * (s - d))
     }
 }
 
@@ -127,14 +156,15 @@ fn loop_realisation(design: &Design, k: &PreviewController) -> Result<StateSpace
 pub fn frequency_response(design: &Design, k: &PreviewController, omega: &[f64]) -> Result<Vec<(c64, c64)>> {
     let (n, h) = (k.preview, k.fir.nrows());
     let cl = loop_realisation(design, k)?;
-    let taps = Taps::new(k);
+    let points: Vec<c64> = omega.iter().map(|&w| cl.frequency_point(w)).collect();
+    let taps = Taps::new(k).response(&points.iter().map(|z| z.arg()).collect::<Vec<_>>());
     omega
         .iter()
+        .zip(&points)
+        .zip((0..omega.len()).map(|i| &taps[i * h..(i + 1) * h]))
         .zip(cl.frequency_response(omega)?)
-        .map(|(&w, t)| {
-            let z = cl.frequency_point(w);
+        .map(|(((&w, z), v), t)| {
             let delay = z.powi(-(n as i32));
-            let v = taps.at(z.arg());
             let of_r1 = |row: usize| -> c64 {
                 let fir: c64 = (0..h).map(|i| v[i] * t[(row, 2 + i)]).sum();
                 delay * t[(row, 0)] + t[(row, 1)] + fir
@@ -170,13 +200,16 @@ mod tests {
         let columns = (0..h * n).map(|_| rng.unit() - 0.5).collect();
         let taps = Taps { h, n, columns };
         let pi = std::f64::consts::PI;
-        for theta in [3e-4 * pi, 1e-2, 0.7, pi / 2.0, 2.9, pi * (1.0 - 1e-4), pi] {
-            let (fast, exact) = (taps.at(theta), direct(&taps, theta));
+        let thetas = [3e-4 * pi, 1e-2, 0.7, pi / 2.0, 2.9, pi * (1.0 - 1e-4), pi];
+        let fast = taps.response(&thetas);
+        assert_eq!(fast.len(), thetas.len() * h);
+        for (&theta, fast) in thetas.iter().zip(fast.chunks_exact(h)) {
+            let exact = direct(&taps, theta);
             let scale: f64 = exact.iter().map(|v| v.norm()).fold(1.0, f64::max);
             for (f, e) in fast.iter().zip(&exact) {
-                assert!((f - e).norm() < 1e-12 * scale * n as f64, "θ = {theta}: {f} against {e}");
+                assert!((f - e).norm() < 1e-13 * scale * n as f64, "θ = {theta}: {f} against {e}");
             }
         }
-        assert_eq!(Taps { h: 2, n: 0, columns: vec![] }.at(0.3), vec![c64::new(0.0, 0.0); 2]);
+        assert_eq!(Taps { h: 2, n: 0, columns: vec![] }.response(&[0.3]), vec![c64::new(0.0, 0.0); 2]);
     }
 }
