@@ -101,15 +101,29 @@ impl RowMajor {
         }
     }
 
-    /// `out += M·x`.
+    /// `out += M·x`. Each row's dot product keeps four partial sums, so that its
+    /// additions do not wait on one another (and the compiler can use vector lanes).
     pub(crate) fn apply(&self, x: &[f64], out: &mut [f64]) {
         if self.cols == 0 {
             return;
         }
         for (o, row) in out.iter_mut().zip(self.data.chunks_exact(self.cols)) {
-            *o += row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
+            *o += dot(row, &x[..self.cols]);
         }
     }
+}
+
+/// Σ a_i b_i over equal lengths, in four interleaved partial sums.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut sums = [0.0; 4];
+    let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = a4.remainder().iter().zip(b4.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in a4.zip(b4) {
+        for l in 0..4 {
+            sums[l] += x[l] * y[l];
+        }
+    }
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
 }
 
 /// The plant and the IIR part of K̄, and one step of the loop given the controller's
