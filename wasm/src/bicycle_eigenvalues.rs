@@ -10,7 +10,7 @@ use preview_core::vehicle::design::thesis_speeds;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use crate::charts::bicycle_eigenvalues::Run;
+use crate::charts::bicycle_eigenvalues::RunSpeeds;
 use crate::{charts, draw_into, from_js, js_error, to_js};
 
 /// The speed range of the chart, 0 to this (m/s), as Meijaard et al. (2007) Fig. 3.
@@ -38,7 +38,7 @@ pub fn draw_bicycle_eigenvalues(canvas: &HtmlCanvasElement, sweep: JsValue, spee
     let sweep: EigenvalueSweep = from_js(sweep, "sweep", "the result of bicycleEigenvalues()")?;
     let speeds = speed_range(speeds).map_err(|e| js_error(&e, false))?;
     let design_speeds = thesis_speeds();
-    let run = Run { speeds, design_speeds: &design_speeds };
+    let run = RunSpeeds { speeds, design_speeds: &design_speeds };
     draw_into(canvas, |area, style| charts::bicycle_eigenvalues::draw(area, &sweep, &run, style))
 }
 

@@ -10,7 +10,7 @@ use plotters_svg::SVGBackend;
 use preview_core::bicycle::ParameterSet;
 use preview_core::bicycle::stability::{EigenvalueSweep, eigenvalue_sweep};
 use preview_core::vehicle::design::thesis_speeds;
-use preview_wasm::charts::bicycle_eigenvalues::{self, Run, colours};
+use preview_wasm::charts::bicycle_eigenvalues::{self, RunSpeeds, colours};
 use preview_wasm::charts::{Style, palette};
 
 mod support;
@@ -18,7 +18,7 @@ use support::svg::{attr, filled, num, polyline_points, tags};
 
 const SIZE: (u32, u32) = (1000, 500);
 
-fn svg(sweep: &EigenvalueSweep, run: &Run) -> String {
+fn svg(sweep: &EigenvalueSweep, run: &RunSpeeds) -> String {
     let mut out = String::new();
     {
         let area = SVGBackend::with_string(&mut out, SIZE).into_drawing_area();
@@ -38,7 +38,7 @@ fn y_at(points: &[(f64, f64)], x: f64) -> f64 {
 fn the_chart_puts_modes_marks_and_design_speeds_where_their_values_say() {
     let sweep = eigenvalue_sweep(ParameterSet::Thesis, 10.0, 201).unwrap();
     let design_speeds = thesis_speeds();
-    let run = Run { speeds: 5.9..10.0, design_speeds: &design_speeds };
+    let run = RunSpeeds { speeds: 5.9..10.0, design_speeds: &design_speeds };
     let out = svg(&sweep, &run);
 
     // The two marks: vertical lines; pixels per m/s from them.
@@ -102,7 +102,7 @@ fn the_chart_puts_modes_marks_and_design_speeds_where_their_values_say() {
 #[test]
 fn the_designs_a_run_blends_bracket_its_speeds() {
     let v = thesis_speeds();
-    let used = |speeds| Run { speeds, design_speeds: &v }.used_design_speeds();
+    let used = |speeds| RunSpeeds { speeds, design_speeds: &v }.used_design_speeds();
     assert_eq!(used(5.9..10.0), (vec![5.0, 6.0, 7.0, 8.0, 9.0, 10.0], vec![0.1, 1.0, 2.0, 3.0, 4.0]));
     assert_eq!(used(6.0..6.5).0, vec![6.0, 7.0]);
     assert_eq!(used(0.0..12.0).1, Vec::<f64>::new());

@@ -14,21 +14,21 @@ use crate::lti::{StateSpace, lft};
 /// The staircase tolerance of the loop's minimal realisation (relative to ‖[A B]‖_F).
 const MINIMAL_TOLERANCE: f64 = 1e-10;
 
-/// The FIR taps of K̄ on the first previewed channel r₁, laid out for [`Taps::response`]:
+/// The FIR taps of K̄ on the first previewed channel r₁, laid out for [`FirTaps::response`]:
 /// tap j's column of h values, one after the other (the frequency response is of r₁
 /// alone, so the other channels' columns are never summed).
 #[derive(Debug, Clone)]
-pub struct Taps {
+pub struct FirTaps {
     h: usize,
     n: usize,
     columns: Vec<f64>,
 }
 
-impl Taps {
+impl FirTaps {
     pub fn new(k: &PreviewController) -> Self {
         let (h, lr, n) = (k.fir.nrows(), k.previewed, k.preview);
         let columns = (0..n).flat_map(|j| (0..h).map(move |row| k.fir[(row, j * lr)])).collect();
-        Taps { h, n, columns }
+        FirTaps { h, n, columns }
     }
 
     /// V(e^{jθ}) = Σ_j F_j e^{−jθ(N−j)} on r₁ at each angle of `thetas` (h values an
@@ -65,7 +65,7 @@ impl Taps {
     }
 }
 
-/// Angles [`Taps::response`] sums side by side.
+/// Angles [`FirTaps::response`] sums side by side.
 const LANES: usize = 4;
 
 /// One angle of Reinsch's recurrence. Near θ = 0 (cos θ ≥ 0) it carries
@@ -157,7 +157,7 @@ pub fn frequency_response(design: &Design, k: &PreviewController, omega: &[f64])
     let (n, h) = (k.preview, k.fir.nrows());
     let cl = loop_realisation(design, k)?;
     let points: Vec<c64> = omega.iter().map(|&w| cl.frequency_point(w)).collect();
-    let taps = Taps::new(k).response(&points.iter().map(|z| z.arg()).collect::<Vec<_>>());
+    let taps = FirTaps::new(k).response(&points.iter().map(|z| z.arg()).collect::<Vec<_>>());
     omega
         .iter()
         .zip(&points)
@@ -185,7 +185,7 @@ mod tests {
     use crate::random::SplitMix64;
 
     /// V(e^{jθ}) term by term, each power of e^{−jθ} from its own angle.
-    fn direct(taps: &Taps, theta: f64) -> Vec<c64> {
+    fn direct(taps: &FirTaps, theta: f64) -> Vec<c64> {
         (0..taps.h)
             .map(|row| {
                 (0..taps.n).map(|j| c64::from_polar(taps.columns[j * taps.h + row], -theta * (taps.n - j) as f64)).sum()
@@ -198,7 +198,7 @@ mod tests {
         let (h, n) = (3, 1000);
         let mut rng = SplitMix64::new(20261218);
         let columns = (0..h * n).map(|_| rng.unit() - 0.5).collect();
-        let taps = Taps { h, n, columns };
+        let taps = FirTaps { h, n, columns };
         let pi = std::f64::consts::PI;
         let thetas = [3e-4 * pi, 1e-2, 0.7, pi / 2.0, 2.9, pi * (1.0 - 1e-4), pi];
         let fast = taps.response(&thetas);
@@ -210,6 +210,6 @@ mod tests {
                 assert!((f - e).norm() < 1e-13 * scale * n as f64, "θ = {theta}: {f} against {e}");
             }
         }
-        assert_eq!(Taps { h: 2, n: 0, columns: vec![] }.response(&[0.3]), vec![c64::new(0.0, 0.0); 2]);
+        assert_eq!(FirTaps { h: 2, n: 0, columns: vec![] }.response(&[0.3]), vec![c64::new(0.0, 0.0); 2]);
     }
 }

@@ -45,12 +45,12 @@ pub mod colours {
 /// What the bicycle preset's run adds to the figure: the range of forward speeds it
 /// passes through and the design speeds V_f of its gain schedule (m/s).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Run<'a> {
+pub struct RunSpeeds<'a> {
     pub speeds: Range<f64>,
     pub design_speeds: &'a [f64],
 }
 
-impl Run<'_> {
+impl RunSpeeds<'_> {
     /// The design speeds whose designs the run's controller uses, and the others: K_FI(v_f)
     /// blends the two designs with V_f,i ≤ v_f ≤ V_f,i+1 (§9.9.3), so those from the last
     /// V_f at or below the run's lowest speed to the first at or above its highest.
@@ -76,7 +76,7 @@ fn design_markers<'a>(label: &str, x: &'a [f64], level: &'a [f64], filled: bool)
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     sweep: &EigenvalueSweep,
-    run: &Run,
+    run: &RunSpeeds,
     style: Style,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let line = |label: &str, y, colour, faint| Line { label: label.into(), x: &sweep.speeds, y, colour, faint };
