@@ -128,7 +128,8 @@ fn synth(path: &str) -> Result<String, String> {
 /// `preview plant PATH`: read, print the design's general form.
 fn plant(path: &str) -> Result<String, String> {
     let design = Design::from_json(&read_design(path)?).map_err(|e| e.to_string())?;
-    serde_json::to_string_pretty(&design.general_form()).map_err(|e| format!("could not write the plant as JSON ({e})"))
+    let general = design.general_form().map_err(|e| e.to_string())?;
+    serde_json::to_string_pretty(&general).map_err(|e| format!("could not write the plant as JSON ({e})"))
 }
 
 /// `preview export --lang L design.json [--out DIR] [--name NAME]`: synthesise, write

@@ -57,6 +57,8 @@ struct Sizes {
     method: Method,
     norm: Norm,
     optimal: bool,
+    /// Noisy preview (σ > 0), which has no efficient method to point to.
+    noisy: bool,
 }
 
 /// Bytes of one f64.
@@ -101,9 +103,12 @@ impl Cost {
             )
         };
         let fits = self.largest_preview_within(budget);
-        let method_hint = match self.sizes.method {
-            Method::BruteForce => "; \"method\": \"efficient\" needs far less",
-            Method::Efficient => "",
+        let method_hint = match (self.sizes.method, self.sizes.noisy) {
+            (Method::BruteForce, false) => "; \"method\": \"efficient\" needs far less",
+            (Method::BruteForce, true) => {
+                " (noisy preview, setup.preview_noise > 0, is solved by brute force only; preview_noise 0 allows the efficient synthesis)"
+            }
+            (Method::Efficient, _) => "",
         };
         let fix = match fits {
             Some(n) => format!("use a preview of at most {n} samples for this plant{method_hint}"),
@@ -192,6 +197,7 @@ pub(super) fn estimate_with_preview(design: &Design, preview: usize) -> Cost {
         method: design.method,
         norm: design.norm,
         optimal: design.gamma.is_none(),
+        noisy: design.noisy_preview(),
     };
     sizes.cost()
 }

@@ -17,6 +17,7 @@
 mod budget;
 mod check;
 mod json;
+pub mod noisy;
 mod output;
 mod parse;
 mod pipeline;
@@ -71,6 +72,11 @@ pub struct Design {
     /// design gives `"plant"`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub setup: Option<Value>,
+    /// σ of `setup.preview_noise` (`uncertain-preview` only, else 0): the controller
+    /// measures r(k) + σ·n(k), and σ > 0 is solved by brute force ([`noisy`]). The
+    /// setup carries it in the JSON.
+    #[serde(skip)]
+    pub preview_noise: f64,
 }
 
 /// The plant G: `(A, B, C, D)` with inputs `[r, w, u]` and outputs `[z, y]`.
@@ -215,14 +221,33 @@ impl Design {
             _ => Information::Full,
         };
         let gamma = top.optional("gamma").map(|g| read_gamma(g, norm)).transpose()?;
-        let method = match top.optional("method") {
-            None => Method::Efficient,
-            Some(m) => match choice(m, "method", &["efficient", "brute-force"])? {
-                "efficient" => Method::Efficient,
-                _ => Method::BruteForce,
-            },
-        };
-        Ok(Design { ts, plant, weights, preview, norm, information, gamma, method, setup: setup.cloned() })
+        let given = top
+            .optional("method")
+            .map(|m| {
+                choice(m, "method", &["efficient", "brute-force"])
+                    .map(|m| if m == "efficient" { Method::Efficient } else { Method::BruteForce })
+            })
+            .transpose()?;
+        let preview_noise = noisy::read(setup)?;
+        let method = noisy::method(preview_noise, given)?;
+        noisy::check(preview_noise, norm, information)?;
+        Ok(Design {
+            ts,
+            plant,
+            weights,
+            preview,
+            norm,
+            information,
+            gamma,
+            method,
+            setup: setup.cloned(),
+            preview_noise,
+        })
+    }
+
+    /// Whether the design has noise on its measured preview (σ > 0, [`noisy`]).
+    pub fn noisy_preview(&self) -> bool {
+        self.preview_noise > 0.0
     }
 
     /// The discrete time domain of the design.

@@ -11,13 +11,17 @@
 //! - Full information (H2 of Corollary 4.3, H∞ of Algorithm 6.1): the gain on
 //!   `[x_g; x_p; x_r; η_r; w]` run on a copy of the weighted plant and of Wr
 //!   ([`PreviewController::full_information`]), exact when w = 0.
+//! - Noisy preview (`setup.preview_noise` > 0, [`super::noisy`]): no efficient synthesis
+//!   is known; the brute-force full-order H2 controller on `[y; r(k) + σ·n(k)]`, with
+//!   zero columns on the window it does not read.
 
 use super::units::IoScaling;
 use super::{Design, Norm};
 use crate::error::Result;
 use crate::h2::{OuterWeight, PlantSolution, PreviewAnalysis, PreviewController};
 use crate::hinf::{self, PointSetFailure};
-use crate::linalg::Matrix;
+use crate::linalg::{Matrix, hstack, sub, zeros};
+use crate::lti::StateSpace;
 use crate::preview::Information;
 use crate::preview::PreviewProblem;
 use crate::riccati::SolutionReport;
@@ -95,6 +99,9 @@ impl Synthesis {
     /// As [`Synthesis::of`] for the design's `problem` (at any N), solved in the working
     /// units of its controls and measurements ([`IoScaling`]).
     pub fn of_problem(design: &Design, problem: &PreviewProblem, levels: Levels) -> Result<Self> {
+        if design.noisy_preview() {
+            return Self::noisy(problem, design.preview_noise);
+        }
         match design.norm {
             Norm::H2 => Self::h2(&H2Plant::solve(problem, design.information)?, problem.preview),
             Norm::Hinf => {
@@ -140,6 +147,29 @@ impl Synthesis {
                 .chain(plant.estimator.as_ref().and_then(|e| e.report.as_ref()))
                 .cloned()
                 .collect(),
+        })
+    }
+
+    /// Noisy preview ([`super::noisy`]): the brute-force full-order controller on
+    /// `[y; r(k) + σ·n(k)]` in the runnable form, its columns on r(k−N) … r(k−1) zero (it
+    /// reads no window: its own state estimates the delay line), so the loop runs it as
+    /// any other K̄ with the measured r(k) as its newest sample.
+    fn noisy(problem: &PreviewProblem, sigma: f64) -> Result<Self> {
+        let solved = super::noisy::solve(problem, sigma)?;
+        let k = &solved.controller;
+        let (q, lr, n) = (problem.channels.y, problem.channels.r, problem.preview);
+        let on_window = |mat: &Matrix| {
+            let rows = mat.nrows();
+            hstack(&[&sub(mat, 0, 0, rows, q), &zeros(rows, n * lr), &sub(mat, 0, q, rows, lr)])
+        };
+        let windowed = StateSpace { b: on_window(&k.b), d: on_window(&k.d), ..k.clone() };
+        Ok(Synthesis {
+            controller: PreviewController::from_state_space(&windowed, q, lr, n)?,
+            full_information_gain: None,
+            closed_loop_norm: solved.norm,
+            hinf: None,
+            analysis: None,
+            riccati: solved.riccati,
         })
     }
 

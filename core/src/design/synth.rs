@@ -8,8 +8,11 @@
 //! analysis of §4.5) and the H∞ synthesis of chapters 6–7 ([`crate::hinf`]: the recursive
 //! reduction of Algorithm 6.1, Algorithm 6.2 with the low-order K̄ of (6.79), γ_low of
 //! Lemma 7.5 and the optimal-γ search that steps around point-set failures, §7.3).
+//! A design with noisy preview (`setup.preview_noise` > 0) is always brute force: the
+//! full-order H2 controller of [`super::noisy`].
 
 use super::check::{ControlLaw, HinfCheck, check_hinf};
+use super::noisy;
 use super::pipeline::{HinfLevels, Levels, Synthesis};
 use super::units::IoScaling;
 use super::{
@@ -180,6 +183,9 @@ fn hinf_result(
 }
 
 fn brute_force(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
+    if design.noisy_preview() {
+        return noisy_h2(design, problem);
+    }
     let (p, dims, units) = regulator_plant(problem)?;
     match design.norm {
         Norm::H2 => brute_force_h2(design, &p, &dims, &units),
@@ -240,6 +246,28 @@ fn brute_force_h2(
         seconds: 0.0,
         notes: vec![
             "h2.infinite_preview and h2.gamma_imp_percent are null: they come from the low-order analysis of thesis §4.5 (eqs. 4.48, 4.49), which \"method\": \"brute-force\" does not run".to_string(),
+        ],
+    })
+}
+
+/// Noisy preview ([`super::noisy`]): the full-order H2 controller on `[y; r(k) + σ·n(k)]`
+/// at N and, by a second brute-force solve with the same σ, the cost at N = 0.
+fn noisy_h2(design: &Design, problem: &PreviewProblem) -> Result<SynthesisResult> {
+    let sigma = design.preview_noise;
+    let solved = noisy::solve(problem, sigma)?;
+    let zero_preview = if design.preview == 0 { solved.norm } else { noisy::cost(design, 0, sigma)? };
+    let order = solved.controller.order();
+    let inputs = vec![SignalBlock::new("y", problem.channels.y), SignalBlock::new("r(k)+σn(k)", problem.channels.r)];
+    Ok(SynthesisResult {
+        closed_loop_norm: solved.norm,
+        h2: Some(H2Summary { zero_preview, infinite_preview: None, gamma_imp_percent: None }),
+        hinf: None,
+        controller: Controller::output_feedback(&solved.controller, inputs),
+        riccati: solved.riccati.iter().map(RiccatiSummary::from).collect(),
+        seconds: 0.0,
+        notes: vec![
+            noisy::describe(sigma, order),
+            "closed_loop_norm is ‖T[η_r; w; n]→z‖₂ with the preview noise n among the inputs; h2.zero_preview is the same cost at N = 0 with the same σ; h2.infinite_preview and h2.gamma_imp_percent are null: the low-order analysis of thesis §4.5 assumes exact preview".to_string(),
         ],
     })
 }

@@ -13,7 +13,9 @@
 //! - Full information: u = D·[x_g; x_p; x_r; η_r; w] with x_p = [r(k−N); …; r(k−1)]
 //!   kept in the ring buffer: no state, y = [x_g; x_r; η_r; w], v = D_p·x_p.
 //! - Output feedback by brute force: the full-order controller on [y; r(k)] holds the
-//!   delay line in its own state, so the ring buffer is empty.
+//!   delay line in its own state, so the ring buffer is empty. With noisy preview
+//!   (`setup.preview_noise` > 0) it is the same form on [y; r(k) + σ·n(k)]: the code is fed
+//!   the measured, noisy r(k).
 
 use crate::design::{
     Controller, Design, Levels, Method, Norm, SignalBlock, Synthesis, full_information_blocks, synthesise,
@@ -50,6 +52,8 @@ pub struct Provenance {
     pub method: Method,
     /// The closed-loop H2 norm, or the H∞ level γ achieved.
     pub closed_loop_norm: f64,
+    /// σ of noisy preview (0: the controller measures r(k) exactly).
+    pub preview_noise: f64,
 }
 
 impl Provenance {
@@ -64,6 +68,7 @@ impl Provenance {
             information: design.information,
             method: design.method,
             closed_loop_norm,
+            preview_noise: design.preview_noise,
         })
     }
 
@@ -86,7 +91,12 @@ impl Provenance {
             Some(g) => format!("H-infinity, gamma = {g:?}"),
             None => format!("H2, closed-loop H2 norm = {:?}", self.closed_loop_norm),
         };
-        format!("{norm}; {info} ({method}); Ts = {:?} s; N = {}", self.ts, self.preview)
+        let noise = if self.preview_noise > 0.0 {
+            format!("; preview noise sigma = {:?} (r_new is the measured r(k) + sigma n(k))", self.preview_noise)
+        } else {
+            String::new()
+        };
+        format!("{norm}; {info} ({method}); Ts = {:?} s; N = {}{noise}", self.ts, self.preview)
     }
 }
 

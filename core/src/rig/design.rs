@@ -59,6 +59,7 @@ impl RigDesign {
             gamma: None,
             method: Method::Efficient,
             setup: None,
+            preview_noise: 0.0,
         };
         Ok(RigDesign { design })
     }

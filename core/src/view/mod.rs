@@ -16,6 +16,7 @@
 pub mod closed_loop;
 pub mod figures;
 pub mod frequency;
+pub mod noisy;
 pub mod pole_zero;
 pub mod preview_gains;
 pub mod reference;
@@ -138,8 +139,12 @@ pub struct View {
     pub steps: Vec<StepResponse>,
     pub bode: BodeView,
     pub gamma_imp_curve: GammaImpCurve,
-    /// The design's gains on the reference j samples ahead.
+    /// The design's gains on the reference j samples ahead (none for noisy preview,
+    /// whose controller has no window).
     pub preview_gains: preview_gains::PreviewGains,
+    /// Noisy preview only (`setup.preview_noise` > 0): the full-order design and the
+    /// benefit of preview against σ.
+    pub noisy_preview: Option<noisy::NoisyPreview>,
     /// Remarks to show with the numbers.
     pub notes: Vec<String>,
 }
@@ -165,7 +170,8 @@ type SynthesisKey = (usize, Option<u64>, bool);
 struct PlantCache {
     key: String,
     /// H2 designs: the plant-sized solutions of the design's information structure;
-    /// H∞ designs: those of the H2 full-information problem (for γ%,imp), if it has one.
+    /// H∞ designs: those of the H2 full-information problem (for γ%,imp), if it has one;
+    /// none for noisy preview.
     h2: Option<Rc<H2Plant>>,
     /// The gauge's N for 99 % (searched once per plant).
     preview_for99: Option<Option<usize>>,
@@ -191,8 +197,14 @@ impl Session {
         let synthesis_ms = clock_ms() - start;
         let output = OutputSignal::of(design);
         let mut notes = Vec::new();
-        let (poles, zeros, zeros_computed) = pole_zero::pole_zero(&main.controller)?;
-        if !zeros_computed {
+        let noisy = design.noisy_preview();
+        let (poles, zeros, zeros_computed) = if noisy {
+            (pole_zero::iir_poles(&main.controller)?, Vec::new(), false)
+        } else {
+            pole_zero::pole_zero(&main.controller)?
+        };
+        let noisy_preview = noisy::noisy_preview(design, &main, &mut notes)?;
+        if !zeros_computed && !noisy {
             notes.push(format!(
                 "zeros of the preview path are not shown: they are found for a square r → u path up to order {} (nk + N·lr), where they take a few milliseconds; their cost grows as the order squared",
                 pole_zero::MAX_ZERO_ORDER
@@ -244,7 +256,8 @@ impl Session {
             steps: step_views,
             bode: bode(design, &main)?,
             gamma_imp_curve: thin_curve(&curve),
-            preview_gains: preview_gains::preview_gains(&main.controller),
+            preview_gains: if noisy { Default::default() } else { preview_gains::preview_gains(&main.controller) },
+            noisy_preview,
             notes,
         })
     }
@@ -255,6 +268,8 @@ impl Session {
         if self.plant.as_ref().is_none_or(|p| p.key != key) {
             let problem = design.to_problem_with_preview(0)?;
             let h2 = match design.norm {
+                // Noisy preview is brute force at every N: nothing plant-sized to keep.
+                _ if design.noisy_preview() => None,
                 Norm::H2 => Some(Rc::new(H2Plant::solve(&problem, design.information)?)),
                 Norm::Hinf => H2Plant::solve(&problem, Information::Full).ok().map(Rc::new),
             };

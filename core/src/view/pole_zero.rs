@@ -21,7 +21,7 @@ pub const MAX_ZERO_ORDER: usize = 150;
 /// should the root finder not converge, from the QZ of the realisation.
 pub fn pole_zero(k: &PreviewController) -> Result<(Vec<Complex>, Vec<Complex>, bool)> {
     let (nk, lr, n, m) = (k.order(), k.previewed, k.preview, k.c.nrows());
-    let mut poles: Vec<Complex> = eigenvalues(&k.a)?.into_iter().map(Complex::from).collect();
+    let mut poles = iir_poles(k)?;
     poles.extend(std::iter::repeat_n(Complex { re: 0.0, im: 0.0 }, n * lr));
     if lr != m || nk + n * lr > MAX_ZERO_ORDER {
         return Ok((poles, Vec::new(), false));
@@ -32,6 +32,12 @@ pub fn pole_zero(k: &PreviewController) -> Result<(Vec<Complex>, Vec<Complex>, b
         None => realisation(&kb, k.measurements, nk, lr, n)?.zeros()?,
     };
     Ok((poles, zeros.into_iter().map(Complex::from).collect(), true))
+}
+
+/// The poles of K̄'s IIR part alone: all of a controller that reads no window (noisy
+/// preview's full-order controller, whose own state estimates the delay line).
+pub fn iir_poles(k: &PreviewController) -> Result<Vec<Complex>> {
+    Ok(eigenvalues(&k.a)?.into_iter().map(Complex::from).collect())
 }
 
 /// The zeros of the path as the roots of its zero polynomial, those at infinity (the

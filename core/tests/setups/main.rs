@@ -11,6 +11,7 @@ mod support;
 
 mod designs;
 mod mixed_sensitivity;
+mod noisy_preview;
 mod plant_form;
 mod preprocessing;
 mod robust_tracking;

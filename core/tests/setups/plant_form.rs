@@ -48,7 +48,7 @@ fn general_form_synthesises_to_the_same_optimum() {
     for (name, v) in designs() {
         let d = design(&v);
         assert_eq!(d.setup_kind().map(|k| k.name()), Some(name));
-        let general = d.general_form();
+        let general = d.general_form().unwrap();
         assert!(general.get("setup").is_none() && general.get("plant").is_some(), "{name}");
         let again = design(&general);
         let (a, b) = (synth(&d), synth(&again));

@@ -6,6 +6,7 @@
 //! disturbance        previewed_inputs We Wu Wr disturbance noise measured
 //! tracking-integral  We We2 Wu Wr disturbance noise measured       noise: Wn, 2·dim zg rows
 //! uncertain-preview  previewed_inputs We Wu Wr Wmu noise measured correction_measured
+//!                    preview_noise                                 read by the design (it picks the synthesis)
 //! robust-tracking    rho Wr
 //! mixed-sensitivity  We (on S) Wu (on KS) WT (on T) Wr
 //! preprocessing      tracked We Wc Wu Wr                           G is the closed loop Gc
@@ -25,7 +26,7 @@ use serde_json::Value;
 const COMMON: [&str; 4] = ["kind", "G", "domain", "discretise"];
 
 /// Every key any kind accepts (to read `kind` before the kind's own keys are known).
-pub(super) const ALL_KEYS: [&str; 20] = [
+pub(super) const ALL_KEYS: [&str; 21] = [
     "kind",
     "G",
     "domain",
@@ -43,6 +44,7 @@ pub(super) const ALL_KEYS: [&str; 20] = [
     "noise",
     "measured",
     "correction_measured",
+    "preview_noise",
     "rho",
     "tracked",
     "estimated",
@@ -55,7 +57,7 @@ pub(super) fn keys(kind: SetupKind) -> Vec<&'static str> {
         SetupKind::Disturbance => &["previewed_inputs", "We", "Wu", "Wr", "disturbance", "noise", "measured"],
         SetupKind::TrackingIntegral => &["We", "We2", "Wu", "Wr", "disturbance", "noise", "measured"],
         SetupKind::UncertainPreview => {
-            &["previewed_inputs", "We", "Wu", "Wr", "Wmu", "noise", "measured", "correction_measured"]
+            &["previewed_inputs", "We", "Wu", "Wr", "Wmu", "noise", "measured", "correction_measured", "preview_noise"]
         }
         SetupKind::RobustTracking => &["rho", "Wr"],
         SetupKind::MixedSensitivity => &["We", "Wu", "WT", "Wr"],

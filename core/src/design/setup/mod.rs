@@ -346,9 +346,18 @@ impl Design {
 
     /// The design in the general form of the schema, `"plant"` and `"weights"` with no
     /// `"setup"`: the generalised plant (3.1) a setup builds, which synthesises to the
-    /// same controller (what `preview plant` prints).
-    pub fn general_form(&self) -> Value {
-        serde_json::to_value(Design { setup: None, ..self.clone() }).unwrap_or(Value::Null)
+    /// same controller (what `preview plant` prints). Noisy preview is refused: its noise
+    /// enters the controller's measurement of r(k), which (3.1) has no input for.
+    pub fn general_form(&self) -> Result<Value> {
+        if self.noisy_preview() {
+            return Err(Error::input(
+                super::noisy::FIELD,
+                "cannot be written in the \"plant\" + \"weights\" form: the noise σ·n(k) enters the controller's measurement of the previewed r(k), and the plant (3.1) has inputs [r, w, u] only",
+                "keep the \"setup\" form for this design, or set preview_noise to 0 to see the plant of Fig. 1.8",
+            ));
+        }
+        serde_json::to_value(Design { setup: None, ..self.clone() })
+            .map_err(|e| Error::numerical("the design's general form", e.to_string()))
     }
 
     /// The design as JSON in the form it was given (`"setup"` or `"plant"` with
