@@ -22,6 +22,7 @@ import { Requirements, showSpecs } from './bench.js';
 import { Compare } from './compare.js';
 import { setUpHistory } from './history.js';
 import { PlantMap } from './plant-map.js';
+import { showNoisy } from './noisy.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -38,6 +39,8 @@ const ui = {
   previewValue: $('preview-value'),
   previewSeconds: $('preview-seconds'),
   stepPreviews: $('step-previews'),
+  previewNoiseBlock: $('preview-noise-block'),
+  previewNoise: $('preview-noise'),
   gammaBlock: $('gamma-block'),
   gamma: $('gamma'),
   gammaValue: $('gamma-value'),
@@ -170,6 +173,10 @@ function writeControls(d) {
   showPlantForm(shown.format);
   plant.domain.value = domainToEditor(d.setup);
   for (const { key } of WEIGHTS) weightInputs[key].value = weightToEditor(d.setup?.[key]);
+  // σ of noisy preview: a key of the uncertain-preview setup alone.
+  const uncertain = d.setup?.kind === 'uncertain-preview';
+  ui.previewNoiseBlock.hidden = !uncertain;
+  ui.previewNoise.value = uncertain ? String(d.setup.preview_noise ?? '') : '';
   ui.sampleTime.value = d.Ts ?? '';
   ui.norm.value = d.norm ?? 'h2';
   ui.information.value = d.information ?? 'full';
@@ -193,6 +200,12 @@ function readSetup(next) {
     const weight = weightFromEditor(weightInputs[key].value);
     if (weight === undefined) delete setup[key];
     else setup[key] = weight;
+  }
+  if (setup.kind === 'uncertain-preview') {
+    // Text that is not a number goes as typed: the bindings name setup.preview_noise.
+    const sigma = ui.previewNoise.value.trim();
+    if (sigma === '') delete setup.preview_noise;
+    else setup.preview_noise = Number.isFinite(Number(sigma)) ? Number(sigma) : sigma;
   }
   next.setup = setup;
 }
@@ -307,6 +320,7 @@ function showView(view, d) {
   }));
   $('pole-zero-caption').textContent = `Controller poles and zeros (${d.norm === 'hinf' ? 'H∞' : 'H₂'}, N = ${d.preview})`;
   showGammaMarks(view, d);
+  showNoisy($('noisy-preview'), view, fmt);
   showSpecs($('specs'), view, requirements.value);
   compare.showTable(view);
   requirements.search(d);

@@ -116,6 +116,7 @@ export function fieldTarget(path) {
   if (/^setup\.(domain|discretise)\b/.test(path)) return 'plant-domain';
   // The whole setup (an assumption or Riccati failure of the problem it makes): beside G.
   if (/^setup(\.G\b|$)/.test(path)) return 'plant-editor';
+  if (/^setup\.preview_noise\b/.test(path)) return 'preview-noise';
   const weight = /^setup\.(\w+)/.exec(path);
   if (weight) return WEIGHTS.find((w) => w.key === weight[1])?.id ?? null;
   const top = /^(\w+)/.exec(path)?.[1];

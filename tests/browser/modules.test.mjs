@@ -156,6 +156,7 @@ test('error fields name the control to mark', () => {
   assert.equal(fieldTarget('setup.discretise'), 'plant-domain');
   assert.equal(fieldTarget('setup.We'), 'we-editor');
   assert.equal(fieldTarget('setup.Wr[0]'), 'wr-editor');
+  assert.equal(fieldTarget('setup.preview_noise'), 'preview-noise');
   assert.equal(fieldTarget('setup.kind'), null);
   assert.equal(fieldTarget('preview'), 'preview-length');
   assert.equal(fieldTarget('gamma'), 'gamma');

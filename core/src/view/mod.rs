@@ -203,7 +203,7 @@ impl Session {
         } else {
             pole_zero::pole_zero(&main.controller)?
         };
-        let noisy_preview = noisy::noisy_preview(design, &main, &mut notes)?;
+        let noisy_preview = noisy::noisy_preview(design, &main, &mut notes, clock_ms)?;
         if !zeros_computed && !noisy {
             notes.push(format!(
                 "zeros of the preview path are not shown: they are found for a square r → u path up to order {} (nk + N·lr), where they take a few milliseconds; their cost grows as the order squared",

@@ -14,8 +14,8 @@ pub const SIGMA_MULTIPLES: [f64; 5] = [0.0, 0.1, 0.3, 1.0, 3.0];
 /// The largest augmented order ng + N·lr + nr for which the benefit is computed. Of
 /// the ten costs, J(0) is of order ng + nr, σ = 0 is the efficient design and J(N) at
 /// the design's own σ is the design: three brute-force solves of this order remain,
-/// each about 3 ms at the preset's order 11 and 12 ms at order 21 natively
-/// (docs/setups.md), so larger orders would hold up every edit.
+/// each about 3 ms at the preset's order 11 and 12 ms at order 21 natively on the dev
+/// build (docs/setups.md), so larger orders would hold up every edit.
 pub const MAX_BENEFIT_ORDER: usize = 24;
 
 /// The benefit of preview at one σ.
@@ -43,18 +43,26 @@ pub struct NoisyPreview {
     /// The benefit of preview at [`SIGMA_MULTIPLES`] of σ; empty when the order is above
     /// [`MAX_BENEFIT_ORDER`].
     pub benefit: Vec<BenefitPoint>,
+    /// The time computing `benefit` took, ms.
+    pub benefit_ms: f64,
 }
 
 /// The block of `design` whose synthesis `main` has the norm J(N) at its own σ, `None`
 /// without preview noise; a note joins `notes` when the benefit is too costly to
-/// compute on every edit.
-pub fn noisy_preview(design: &Design, main: &Synthesis, notes: &mut Vec<String>) -> Result<Option<NoisyPreview>> {
+/// compute on every edit. `clock_ms` reads a clock in milliseconds.
+pub fn noisy_preview(
+    design: &Design,
+    main: &Synthesis,
+    notes: &mut Vec<String>,
+    clock_ms: &dyn Fn() -> f64,
+) -> Result<Option<NoisyPreview>> {
     if !design.noisy_preview() {
         return Ok(None);
     }
     let (sigma, order) = (design.preview_noise, main.controller.order());
     notes.push(noisy::describe(sigma, order));
     notes.push("its poles are all the full-order controller's; the zeros and the preview gains are not shown: it reads no window of preview taps, its preview acts through its state".into());
+    let start = clock_ms();
     let benefit = if order <= MAX_BENEFIT_ORDER {
         SIGMA_MULTIPLES.iter().map(|&f| point(design, main, f * sigma)).collect::<Result<_>>()?
     } else {
@@ -63,7 +71,7 @@ pub fn noisy_preview(design: &Design, main: &Synthesis, notes: &mut Vec<String>)
         ));
         Vec::new()
     };
-    Ok(Some(NoisyPreview { sigma, controller_order: order, benefit }))
+    Ok(Some(NoisyPreview { sigma, controller_order: order, benefit, benefit_ms: clock_ms() - start }))
 }
 
 /// J(0) and J(N) of `design` with preview noise `sigma`: without noise both from the

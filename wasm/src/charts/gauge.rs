@@ -39,6 +39,8 @@ fn band(centre: (i32, i32), radius: f64, width: f64, to_percent: f64) -> Vec<(i3
 pub fn captions(view: &View) -> (String, String) {
     let value = match view.gamma_imp_percent {
         Some(p) => format!("γ%,imp = {p:.1} % at N = {}", view.preview),
+        // Noisy preview has no §4.5 analysis: it assumes the delay line is known exactly.
+        None if view.noisy_preview.is_some() => "γ%,imp: exact preview only (§4.5)".into(),
         None => "γ%,imp is not available (the problem has no H2 solution)".into(),
     };
     let target = match (view.gamma_imp_percent, view.preview_for99) {

@@ -24,7 +24,9 @@ pub fn panel(view: &View) -> Panel<'_> {
             faint: false,
         })
         .collect();
-    let title = if g.ahead.as_slice().is_empty() {
+    let title = if view.noisy_preview.is_some() {
+        "Preview gains: none (noisy preview)".to_string()
+    } else if g.ahead.as_slice().is_empty() {
         "Preview gains: none at N = 0".to_string()
     } else {
         format!("Preview gains on r(k − N + j), N = {}", view.preview)
