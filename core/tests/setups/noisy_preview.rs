@@ -5,7 +5,8 @@
 
 use crate::designs::{design, rel, synth};
 use crate::support::cli::{run, synth as cli_synth};
-use preview_core::design::{Controller, Design};
+use crate::support::reference::with_shift_register;
+use preview_core::design::{Controller, Design, Levels, Synthesis};
 use preview_core::regulator::{closed_loop, h2_output_feedback};
 use preview_core::setups::noisy_preview_plant;
 use preview_core::view;
@@ -39,6 +40,12 @@ fn the_design_is_the_brute_force_regulator_on_the_noisy_plant() {
     let k = preview_core::lti::StateSpace::new(rows(a), rows(b), rows(c), rows(dk), d.domain()).unwrap();
     let loop_norm = closed_loop(&p, &k).unwrap().h2_norm().unwrap();
     assert!(rel(loop_norm, of.norm) < 1e-8, "{loop_norm} vs {}", of.norm);
+    // So does the runnable form the page and the simulator run, its window unused.
+    let runnable = Synthesis::of(&d, Levels::AsAsked).unwrap().controller;
+    assert_eq!((runnable.order(), runnable.fir.nrows()), (11, 0));
+    let windowed = with_shift_register(&runnable.state_space(), 1, 1, 10);
+    let run_norm = closed_loop(&p, &windowed).unwrap().h2_norm().unwrap();
+    assert!(rel(run_norm, of.norm) < 1e-8, "{run_norm} vs {}", of.norm);
     let h2 = result.h2.unwrap();
     let p0 = noisy_preview_plant(&d.to_problem_with_preview(0).unwrap(), 0.3).unwrap();
     assert!(rel(h2.zero_preview, h2_output_feedback(&p0).unwrap().norm) < 1e-8);
@@ -96,6 +103,11 @@ fn bad_inputs_name_the_field_the_cause_and_the_fix() {
     tracking["setup"]["kind"] = json!("uncertain-preview");
     tracking["setup"]["G"] = json!({"tf": [["1/(z-0.5)", "1/(z-0.8)"]]});
     assert!(error(&tracking).is_empty(), "{}", error(&tracking));
+    // A problem built in code meets the brute-force limit before the budget of a design.
+    let mut long = design(&preset(0.1)).to_problem().unwrap();
+    long.preview = 1300;
+    let e = preview_core::design::noisy::solve(&long, 0.1).unwrap_err().to_string();
+    assert!(e.starts_with("preview: N = 1300") && e.contains("limit 1200") && e.contains("at most 1199"), "{e}");
     // Explicit brute force is the same design.
     let brute = synth(&design(&with_top(preset(0.1), "method", json!("brute-force"))));
     assert_eq!(brute.closed_loop_norm, synth(&design(&preset(0.1))).closed_loop_norm);
