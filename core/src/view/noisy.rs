@@ -15,7 +15,8 @@ pub const SIGMA_MULTIPLES: [f64; 5] = [0.0, 0.1, 0.3, 1.0, 3.0];
 /// the ten costs, J(0) is of order ng + nr, σ = 0 is the efficient design and J(N) at
 /// the design's own σ is the design: three brute-force solves of this order remain,
 /// each about 3 ms at the preset's order 11 and 12 ms at order 21 natively on the dev
-/// build (docs/setups.md), so larger orders would hold up every edit.
+/// build, the table 20–40 ms in the page at order 11 (docs/setups.md), so larger orders
+/// would hold up every edit.
 pub const MAX_BENEFIT_ORDER: usize = 24;
 
 /// The benefit of preview at one σ.
@@ -61,7 +62,7 @@ pub fn noisy_preview(
     }
     let (sigma, order) = (design.preview_noise, main.controller.order());
     notes.push(noisy::describe(sigma, order));
-    notes.push("its poles are all the full-order controller's; the zeros and the preview gains are not shown: it reads no window of preview taps, its preview acts through its state".into());
+    notes.push("its poles are all the full-order controller's, and the step responses and Play run it with n = 0; the zeros and the preview gains are not shown: it reads no window of preview taps, its preview acts through its state".into());
     let start = clock_ms();
     let benefit = if order <= MAX_BENEFIT_ORDER {
         SIGMA_MULTIPLES.iter().map(|&f| point(design, main, f * sigma)).collect::<Result<_>>()?
