@@ -10,10 +10,10 @@
 use super::parse::number;
 use super::units::IoScaling;
 use super::{Design, Method, Norm};
-use crate::error::{Error, Result, short};
+use crate::error::{Assumption, Error, Result, short};
 use crate::lti::StateSpace;
 use crate::preview::{Information, MAX_BRUTE_FORCE_ORDER, PreviewProblem};
-use crate::regulator::h2_output_feedback;
+use crate::regulator::{check_assumption, h2_output_feedback};
 use crate::riccati::SolutionReport;
 use crate::setups::noisy_preview_plant;
 use serde_json::Value;
@@ -115,12 +115,34 @@ fn check_order(problem: &PreviewProblem) -> Result<()> {
 pub fn solve(problem: &PreviewProblem, sigma: f64) -> Result<NoisyDesign> {
     check_order(problem)?;
     let units = IoScaling::of(problem);
-    let of = h2_output_feedback(&noisy_preview_plant(&units.apply(problem), sigma)?)?;
+    let working = units.apply(problem);
+    let of = h2_output_feedback(&noisy_preview_plant(&working, sigma)?).map_err(|e| too_noisy(e, &working, sigma))?;
     Ok(NoisyDesign {
         norm: of.norm,
         controller: units.restore_controller(&of.controller),
         riccati: vec![of.full_information.riccati, of.estimation_riccati],
     })
+}
+
+/// A failure of (A5) D21 D21' > 0 that the exact preview (σ = 0) does not have, named
+/// as σ's: the rank of D21 is judged relative to its largest entry, so a σ far above the
+/// other noise on the measurements makes that noise read as zero.
+fn too_noisy(e: Error, problem: &PreviewProblem, sigma: f64) -> Error {
+    if !matches!(e, Error::Assumption { assumption: Assumption::A5, .. }) {
+        return e;
+    }
+    let exact = noisy_preview_plant(problem, 0.0).and_then(|p| check_assumption(&p, Assumption::A5));
+    if exact.is_err() {
+        return e;
+    }
+    Error::input(
+        FIELD,
+        format!(
+            "σ = {} is so large next to the other noise on the measurements that D21 D21' reads as singular ((A5): its rank is judged relative to its largest entry)",
+            short(sigma)
+        ),
+        "give a smaller σ, within a few orders of magnitude of the noise on y (at such noise the preview is worth next to nothing)",
+    )
 }
 
 /// The optimal cost of `design`'s problem at preview length `n` with preview noise

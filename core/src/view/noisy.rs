@@ -30,7 +30,7 @@ pub struct BenefitPoint {
     pub norm: f64,
     /// J(0) − J(N).
     pub benefit: f64,
-    /// The share of J(0) preview removes, 100·(1 − J(N)/J(0)).
+    /// The share of J(0) preview removes, 100·(1 − J(N)/J(0)) (0 when J(0) = 0).
     pub percent: f64,
 }
 
@@ -98,6 +98,7 @@ fn point(design: &Design, main: &Synthesis, sigma: f64) -> Result<BenefitPoint> 
         zero_preview_norm,
         norm,
         benefit: zero_preview_norm - norm,
-        percent: 100.0 * (1.0 - norm / zero_preview_norm),
+        // A problem with no cost to remove (J(0) = 0) has nothing for preview to remove.
+        percent: if zero_preview_norm > 0.0 { 100.0 * (1.0 - norm / zero_preview_norm) } else { 0.0 },
     })
 }

@@ -103,6 +103,10 @@ fn bad_inputs_name_the_field_the_cause_and_the_fix() {
     tracking["setup"]["kind"] = json!("uncertain-preview");
     tracking["setup"]["G"] = json!({"tf": [["1/(z-0.5)", "1/(z-0.8)"]]});
     assert!(error(&tracking).is_empty(), "{}", error(&tracking));
+    // A σ that swamps the noise on y, and one beside it that does not.
+    let swamped = preview_core::design::synthesise(&design(&preset(1e12)), &|| 0.0).unwrap_err().to_string();
+    assert!(swamped.starts_with("setup.preview_noise: σ = 1e12 is so large") && swamped.contains("(A5)"), "{swamped}");
+    assert!(synth(&design(&preset(1e4))).closed_loop_norm.is_finite());
     // A problem built in code meets the brute-force limit before the budget of a design.
     let mut long = design(&preset(0.1)).to_problem().unwrap();
     long.preview = 1300;
