@@ -446,7 +446,8 @@ test('the bicycle preset plays its recorded run on #simulation (top view, roll a
   await choosePreset(bicycle.value);
   assertDrawn(await canvasStats(), bicycle.value);
   assert.equal(await text('#sim-rate'), '50 Hz', 'real time at Ts = 0.02 s');
-  assert.equal(await text('#sim-length'), '18.02');
+  const recorded = JSON.parse(readFileSync(new URL('../../www/presets/bicycle-chicane.json', import.meta.url)));
+  assert.equal(await text('#sim-length'), recorded.recording.duration_s.toFixed(2), 'the recording\'s length');
   assert.match(await page.getAttribute('#simulation', 'aria-label'), /bicycle/);
   assert.match(await text('#sim-empty'), /replays the recorded closed-loop run/);
   await page.click('#sim-play');
