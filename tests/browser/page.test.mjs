@@ -7,8 +7,9 @@
 // #error (and a message beside the plant) while the last good plots stay; the design
 // survives a reload through the URL and through local storage; export and import of the
 // design JSON and export of the controller JSON and as C code (a zip); the closed-loop simulation plays; the
-// bicycle preset animates its recorded run; no console errors. Prints the edit-to-redrawn latency for H2 up to N = 1000 and H∞ optimal
-// up to N = 300 (printed only: timed assertions are not allowed). Screenshots go to
+// bicycle preset animates its recorded run; H2 designs up to N = 1000 and H∞ optimal
+// ones up to N = 300 are drawn, and a drag ends drawn at its last N; no console errors.
+// Timing is measured by scripts/bench-page.sh, not here. Screenshots go to
 // tests/browser/artifacts/.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -493,8 +494,13 @@ test('each rig preset synthesises and plays the test data through the rig at 1 k
   }
 });
 
-/** Edit-to-redrawn times for the preset `match`, norm and preview lengths; printed. */
-async function latencies(t, match, norm, lengths) {
+/**
+ * The preset `match` under `norm` (H∞ at γ_opt) at each of `lengths` in turn: each is
+ * drawn without an error, with N and the norm shown. Then a drag, 20 input events
+ * without waiting: the page draws the last length, and no length after it. Timing is the
+ * benchmark's (scripts/bench-page.sh), not a test's.
+ */
+async function longPreviews(match, norm, lengths) {
   const options = (await presetOptions()).filter((o) => !o.disabled);
   const preset = options.find((o) => match.test(o.label)) ?? options[0];
   await choosePreset(preset.value);
@@ -502,54 +508,42 @@ async function latencies(t, match, norm, lengths) {
   await setValue('#norm', norm);
   await waitDrawn(count);
   if (norm === 'hinf') {
-    count = await drawnCount();
     await page.check('#gamma-optimal');
     await setPreview(0);
   }
-  const rows = [];
   for (const n of lengths) {
     await setPreview(n);
     assert.equal(await errorShown(), false, `${norm} N = ${n}: ${await text('#error')}`);
-    const d = await page.evaluate(() => ({ ...document.getElementById('latency').dataset }));
-    rows.push(`${norm} N=${String(n).padStart(4)}: edit→redrawn ${d.lastMs.padStart(7)} ms (worker ${d.workerMs} ms; drawing ms: ${d.drawMs})`);
+    assert.equal(await page.getAttribute('#latency', 'data-preview'), String(n), `${norm}: N = ${n} is drawn`);
+    assert.equal(await page.getAttribute('#latency', 'data-norm'), norm, `${norm} N = ${n}: drawn with its norm`);
+    assert.match(await text('#closed-loop-norm'), /^\d/, `${norm} N = ${n}: the norm is shown`);
   }
-  // A drag: many input events without waiting; only the newest design is computed.
-  // The main thread's longest gap between animation frames meanwhile shows whether the
-  // page stayed responsive (the synthesis runs in the worker, drawing here).
   await setPreview(0);
   count = await drawnCount();
-  const started = await page.evaluate(() => {
-    window.frameGaps = { last: performance.now(), max: 0, on: true };
-    const tick = (now) => {
-      const g = window.frameGaps;
-      g.max = Math.max(g.max, now - g.last);
-      g.last = now;
-      if (g.on) requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-    return performance.now();
+  await page.evaluate(() => {
+    const latency = document.getElementById('latency');
+    window.dragDrawn = [];
+    window.dragObserver = new MutationObserver(() => window.dragDrawn.push(latency.dataset.preview));
+    window.dragObserver.observe(latency, { attributes: true, attributeFilter: ['data-count'] });
   });
-  for (let i = 1; i <= 20; i += 1) await setValue('#preview-length', Math.round((lengths.at(-1) * i) / 20));
-  await waitDrawn(count, `d.preview === '${lengths.at(-1)}'`);
-  const { dragMs, maxGap } = await page.evaluate((t0) => {
-    window.frameGaps.on = false;
-    return { dragMs: performance.now() - t0, maxGap: window.frameGaps.max };
-  }, started);
-  const drawnDuringDrag = (await drawnCount()) - count;
-  rows.push(`${norm} drag 0→${lengths.at(-1)} in 20 input events: ${dragMs.toFixed(0)} ms to the last redraw,`
-    + ` ${drawnDuringDrag} redraws, longest main-thread frame gap ${maxGap.toFixed(0)} ms (${preset.label})`);
-  for (const row of rows) {
-    t.diagnostic(row);
-    console.log(`[latency] ${row}`);
-  }
+  const last = lengths.at(-1);
+  for (let i = 1; i <= 20; i += 1) await setValue('#preview-length', Math.round((last * i) / 20));
+  await waitDrawn(count, `d.preview === '${last}'`);
+  await page.waitForTimeout(300);
+  const drawn = await page.evaluate(() => {
+    window.dragObserver.disconnect();
+    return window.dragDrawn;
+  });
+  assert.equal(drawn.at(-1), String(last), `${norm}: the drag ends drawn at N = ${last} (${drawn})`);
+  assert.equal(await errorShown(), false, await text('#error'));
 }
 
-test('latency: H2 up to N = 1000 (printed, not asserted)', async (t) => {
-  await latencies(t, /ch\. ?8|chapter 8/i, 'h2', [10, 100, 300, 600, 1000]);
+test('H2 is drawn up to N = 1000, and a drag to it ends drawn there', async () => {
+  await longPreviews(/ch\. ?8|chapter 8/i, 'h2', [10, 100, 300, 600, 1000]);
 });
 
-test('latency: H∞ optimal up to N = 300 (printed, not asserted)', async (t) => {
-  await latencies(t, /ch\. ?8|chapter 8/i, 'hinf', [10, 50, 100, 200, 300]);
+test('H∞ at γ_opt is drawn up to N = 300, and a drag to it ends drawn there', async () => {
+  await longPreviews(/ch\. ?8|chapter 8/i, 'hinf', [10, 50, 100, 200, 300]);
   await shot('hinf-300.png');
 });
 
