@@ -9,8 +9,9 @@
 //! walks it from `head`, wrapping at the end, so no sample is ever shifted.
 
 use super::modal;
-use super::text::{number, prefixed, row_major, wrapped};
+use super::text::{number, prefixed, wrapped};
 use super::{File, Runnable};
+use crate::linalg::row_major;
 
 /// `NAME.h` and `NAME.c`.
 pub fn generate(r: &Runnable, name: &str) -> Vec<File> {

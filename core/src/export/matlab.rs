@@ -2,9 +2,10 @@
 //! the step, the matrices, and the controller as `ss` objects with its sample time. Only
 //! `NAME('ss')` needs a toolbox (Octave's control package, which it loads).
 
-use super::text::{fill, prefixed, row_major, wrapped};
+use super::text::{fill, prefixed, wrapped};
 use super::{File, Runnable};
 use crate::linalg::Matrix;
+use crate::linalg::row_major;
 
 const TEMPLATE: &str = r#"%
 % Use:

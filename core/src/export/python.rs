@@ -3,8 +3,9 @@
 //! controller's realisations as numpy matrices) and `ss()`, the same as `control.ss`
 //! objects with the sample time where python-control is installed.
 
-use super::text::{fill, prefixed, row_major, wrapped};
+use super::text::{fill, prefixed, wrapped};
 use super::{File, Runnable};
+use crate::linalg::row_major;
 
 const TEMPLATE: &str = r#"import numpy as np
 

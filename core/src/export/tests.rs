@@ -208,7 +208,7 @@ fn numbers_read_back_exactly() {
         assert_eq!(text::number(x).parse::<f64>().unwrap().to_bits(), x.to_bits());
     }
     let m = zeros(0, 3);
-    assert!(text::row_major(&m).is_empty());
+    assert!(crate::linalg::row_major(&m).is_empty());
 }
 
 /// The first four Markov parameters D, CB, CAB, CA²B of K = [A B; C D] (A of order nx).

@@ -1,17 +1,11 @@
 //! Numbers and number lists as source text, shared by the language generators.
 
 use super::Runnable;
-use crate::linalg::Matrix;
 
 /// The shortest decimal that reads back as exactly `x` (C, Python and MATLAB all parse
 /// it to the same double: "0.1", "-2.5e-7", "100.0").
 pub fn number(x: f64) -> String {
     format!("{x:?}")
-}
-
-/// The entries of `m` row by row.
-pub fn row_major(m: &Matrix) -> Vec<f64> {
-    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
 }
 
 /// `values` as comma-separated numbers, `per_line` to a line, each line starting with

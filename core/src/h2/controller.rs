@@ -23,7 +23,7 @@ use super::OuterWeight;
 use super::estimator::Estimator;
 use super::full_information::FullInformation;
 use crate::error::{Error, Result};
-use crate::linalg::{Lu, Matrix, eye, hstack, rank_factor, sub, vstack, zeros};
+use crate::linalg::{Lu, Matrix, dot, eye, hstack, rank_factor, row_major, sub, vstack, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::preview::PlantPartitions;
 
@@ -260,24 +260,6 @@ pub struct ControllerRuntime {
     /// [ξ; ζ] scratch.
     xz: Vec<f64>,
     next: Vec<f64>,
-}
-
-/// Σ aᵢbᵢ with four partial sums (lets the compiler vectorise the long FIR products).
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
-    for (x, y) in ca.zip(cb) {
-        for i in 0..4 {
-            acc[i] += x[i] * y[i];
-        }
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
-
-/// The rows of `m` concatenated (row-major storage).
-fn row_major(m: &Matrix) -> Vec<f64> {
-    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
 }
 
 impl ControllerRuntime {

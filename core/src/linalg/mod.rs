@@ -56,6 +56,25 @@ pub fn column(data: &[f64]) -> Matrix {
     Mat::from_fn(data.len(), 1, |i, _| data[i])
 }
 
+/// The entries of `m` row by row (row-major storage).
+pub fn row_major(m: &Matrix) -> Vec<f64> {
+    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
+}
+
+/// Σ aᵢbᵢ over the shorter length, in four interleaved partial sums, so that the
+/// additions do not wait on one another (and the compiler can use vector lanes).
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut sums = [0.0; 4];
+    let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = a4.remainder().iter().zip(b4.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in a4.zip(b4) {
+        for l in 0..4 {
+            sums[l] += x[l] * y[l];
+        }
+    }
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
+}
+
 /// The rows of `m`, for serialisation.
 pub fn to_rows(m: MatRef<'_, f64>) -> Vec<Vec<f64>> {
     (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()

@@ -11,7 +11,7 @@
 use crate::design::Design;
 use crate::error::{Error, Result};
 use crate::h2::PreviewController;
-use crate::linalg::{Lu, Matrix, eye, sub, zeros};
+use crate::linalg::{Lu, Matrix, dot, eye, row_major, sub, zeros};
 use crate::lti::StateSpace;
 use crate::setups::SetupKind;
 
@@ -95,14 +95,10 @@ pub(crate) struct RowMajor {
 
 impl RowMajor {
     pub(crate) fn new(m: &Matrix) -> Self {
-        RowMajor {
-            cols: m.ncols(),
-            data: (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect(),
-        }
+        RowMajor { cols: m.ncols(), data: row_major(m) }
     }
 
-    /// `out += M·x`. Each row's dot product keeps four partial sums, so that its
-    /// additions do not wait on one another (and the compiler can use vector lanes).
+    /// `out += M·x`, each row by [`dot`].
     pub(crate) fn apply(&self, x: &[f64], out: &mut [f64]) {
         if self.cols == 0 {
             return;
@@ -111,19 +107,6 @@ impl RowMajor {
             *o += dot(row, &x[..self.cols]);
         }
     }
-}
-
-/// Σ a_i b_i over equal lengths, in four interleaved partial sums.
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut sums = [0.0; 4];
-    let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = a4.remainder().iter().zip(b4.remainder()).map(|(x, y)| x * y).sum();
-    for (x, y) in a4.zip(b4) {
-        for l in 0..4 {
-            sums[l] += x[l] * y[l];
-        }
-    }
-    (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
 }
 
 /// The plant and the IIR part of K̄, and one step of the loop given the controller's
