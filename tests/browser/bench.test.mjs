@@ -9,25 +9,18 @@
 //   PREVIEW_URL=http://127.0.0.1:PORT/ node --test     (scripts/test.sh serves www/)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { SYNTHESIS_TIMEOUT, drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
+import { SYNTHESIS_TIMEOUT, artifacts, choosePreset as choosePresetOn, drawnCount as drawnCountOf, openPage, waitDrawn as waitDrawnOf } from './chromium.mjs';
 
 const url = process.env.PREVIEW_URL;
-const artifacts = new URL('./artifacts/', import.meta.url).pathname;
 
 let chromium;
 let page;
 const consoleErrors = [];
 
 before(async () => {
-  assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
-  mkdirSync(artifacts, { recursive: true });
-  chromium = await launch('bench');
+  chromium = await openPage('bench', consoleErrors);
   page = chromium.page;
-  watchErrors(page, consoleErrors);
-  await page.goto(url);
-  await waitDrawn(0);
 });
 
 after(async () => {
@@ -38,9 +31,7 @@ const drawnCount = () => drawnCountOf(page);
 const waitDrawn = (count) => waitDrawnOf(page, count);
 
 async function choosePreset(value) {
-  const count = await drawnCount();
-  await page.selectOption('#preset', value);
-  await waitDrawn(count);
+  await choosePresetOn(page, value);
   assert.equal(await page.locator('#error').isVisible(), false, `preset ${value}: ${await page.locator('#error').textContent()}`);
 }
 

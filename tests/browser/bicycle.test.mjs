@@ -9,12 +9,8 @@
 //   PREVIEW_URL=http://127.0.0.1:PORT/ node --test bicycle.test.mjs
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { drawnCount, launch, waitDrawn, watchErrors } from './chromium.mjs';
-
-const url = process.env.PREVIEW_URL;
-const artifacts = new URL('./artifacts/', import.meta.url).pathname;
+import { artifacts, choosePreset as choosePresetOn, openPage } from './chromium.mjs';
 
 /**
  * The chart's colours (wasm/src/charts/bicycle_eigenvalues.rs, charts/mod.rs) and how far
@@ -36,24 +32,15 @@ let page;
 const errors = [];
 
 before(async () => {
-  assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
-  mkdirSync(artifacts, { recursive: true });
-  chromium = await launch('bicycle');
+  chromium = await openPage('bicycle', errors);
   ({ page } = chromium);
-  watchErrors(page, errors);
-  await page.goto(url);
-  await waitDrawn(page, 0);
 });
 
 after(async () => {
   await chromium?.close();
 });
 
-async function choosePreset(value) {
-  const count = await drawnCount(page);
-  await page.selectOption('#preset', value);
-  await waitDrawn(page, count);
-}
+const choosePreset = (value) => choosePresetOn(page, value);
 
 /** For each colour of COLOURS and each column of the chart, the rows of its pixels. */
 function census() {

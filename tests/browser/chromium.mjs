@@ -2,11 +2,16 @@
 // (user-data-dir) per run, a HiDPI 1280×800 screen so that the devicePixelRatio scaling
 // is exercised, and none of Chromium's background connections, which only fail on this
 // machine's closed network. Also the helpers every page test shares: console errors
-// collected, and waiting for the page's next drawn view.
-import { mkdtempSync, rmSync } from 'node:fs';
+// collected, the page opened at PREVIEW_URL, waiting for the page's next drawn view, and
+// choosing a preset.
+import assert from 'node:assert/strict';
+import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+
+/** Where the tests' screenshots go ([`openPage`] makes it). */
+export const artifacts = new URL('./artifacts/', import.meta.url).pathname;
 
 /** Generous: the first H∞ synthesis at N = 300 of a dev (unoptimised) wasm build. */
 export const SYNTHESIS_TIMEOUT = 120_000;
@@ -58,4 +63,28 @@ export async function waitDrawn(page, count, { predicate = '', idle = false } = 
       && (p === '' || new Function('d', `return ${p}`)(node.dataset))
       && (!quiet || document.getElementById('busy').textContent === '');
   }, [count, predicate, idle], { timeout: SYNTHESIS_TIMEOUT });
+}
+
+/**
+ * Chromium ([`launch`] with `context` options) on the served page at PREVIEW_URL, what it
+ * logs as an error collected into `errors`, once its first view is drawn (with `idle`,
+ * and nothing is being synthesised); makes the [`artifacts`] folder. Resolves to
+ * `launch`'s `{ browser, page, close }`.
+ */
+export async function openPage(name, errors, { context = {}, idle = false } = {}) {
+  const url = process.env.PREVIEW_URL;
+  assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
+  mkdirSync(artifacts, { recursive: true });
+  const opened = await launch(name, context);
+  watchErrors(opened.page, errors);
+  await opened.page.goto(url);
+  await waitDrawn(opened.page, 0, { idle });
+  return opened;
+}
+
+/** Chooses the preset `value` on `page` and waits until its view is drawn (`idle` as for [`waitDrawn`]). */
+export async function choosePreset(page, value, { idle = false } = {}) {
+  const count = await drawnCount(page);
+  await page.selectOption('#preset', value);
+  await waitDrawn(page, count, { idle });
 }

@@ -13,25 +13,16 @@
 //   PREVIEW_URL=http://127.0.0.1:PORT/ node --test manip.test.mjs   (scripts/test.sh serves www/)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { SYNTHESIS_TIMEOUT, drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
-
-const url = process.env.PREVIEW_URL;
-const artifacts = new URL('./artifacts/', import.meta.url).pathname;
+import { SYNTHESIS_TIMEOUT, artifacts, choosePreset as choosePresetOn, drawnCount as drawnCountOf, openPage, waitDrawn as waitDrawnOf } from './chromium.mjs';
 
 let chromium;
 let page;
 const consoleErrors = [];
 
 before(async () => {
-  assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
-  mkdirSync(artifacts, { recursive: true });
-  chromium = await launch('manip', { viewport: { width: 1280, height: 900 }, hasTouch: true });
+  chromium = await openPage('manip', consoleErrors, { context: { viewport: { width: 1280, height: 900 }, hasTouch: true }, idle: true });
   page = chromium.page;
-  watchErrors(page, consoleErrors);
-  await page.goto(url);
-  await waitDrawn(0);
 });
 
 after(async () => {
@@ -48,11 +39,7 @@ async function waitSettled() {
   await page.waitForFunction(() => document.getElementById('busy').textContent === '', null, { timeout: SYNTHESIS_TIMEOUT });
 }
 
-async function choosePreset(value) {
-  const count = await drawnCount();
-  await page.selectOption('#preset', value);
-  await waitDrawn(count);
-}
+const choosePreset = (value) => choosePresetOn(page, value, { idle: true });
 
 const plantText = () => page.inputValue('#plant-editor');
 const text = (selector) => page.locator(selector).textContent();

@@ -9,25 +9,16 @@
 // for the view at the preset's N; saves tests/browser/artifacts/noisy-preview.png.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
-
-const url = process.env.PREVIEW_URL;
-const artifacts = new URL('./artifacts/', import.meta.url).pathname;
+import { artifacts, drawnCount as drawnCountOf, openPage, waitDrawn as waitDrawnOf } from './chromium.mjs';
 
 let chromium;
 let page;
 const consoleErrors = [];
 
 before(async () => {
-  assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
-  mkdirSync(artifacts, { recursive: true });
-  chromium = await launch('noisy');
+  chromium = await openPage('noisy', consoleErrors);
   ({ page } = chromium);
-  watchErrors(page, consoleErrors);
-  await page.goto(url);
-  await waitDrawnOf(page, 0);
 });
 
 after(async () => {

@@ -13,13 +13,12 @@
 // tests/browser/artifacts/.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { crc32 } from 'node:zlib';
-import { SYNTHESIS_TIMEOUT, drawnCount as drawnCountOf, launch, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
+import { SYNTHESIS_TIMEOUT, artifacts, choosePreset as choosePresetOn, drawnCount as drawnCountOf, openPage, waitDrawn as waitDrawnOf, watchErrors } from './chromium.mjs';
 
 const url = process.env.PREVIEW_URL;
-const artifacts = new URL('./artifacts/', import.meta.url).pathname;
 const CANVASES = ['pole-zero', 'step-response', 'bode', 'gauge'];
 
 let chromium;
@@ -29,13 +28,8 @@ const consoleErrors = [];
 const watch = (p) => watchErrors(p, consoleErrors);
 
 before(async () => {
-  assert.ok(url, 'set PREVIEW_URL to the served www/ (scripts/test.sh does)');
-  mkdirSync(artifacts, { recursive: true });
-  chromium = await launch('page', { acceptDownloads: true });
+  chromium = await openPage('page', consoleErrors, { context: { acceptDownloads: true } });
   ({ browser, page } = chromium);
-  watch(page);
-  await page.goto(url);
-  await waitDrawn(0);
 });
 
 after(async () => {
@@ -103,9 +97,7 @@ const presetOptions = () => page.$$eval('#preset option', (options) => options
   .map((o) => ({ value: o.value, label: o.textContent, disabled: o.disabled })));
 
 async function choosePreset(value) {
-  const count = await drawnCount();
-  await page.selectOption('#preset', value);
-  await waitDrawn(count);
+  await choosePresetOn(page, value);
   assert.equal(await errorShown(), false, `preset ${value}: ${await text('#error')}`);
 }
 
