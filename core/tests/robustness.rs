@@ -96,18 +96,100 @@ fn entries_whose_products_overflow_are_named_not_answered_with_nan() {
     }
 }
 
+/// The small plant with `Wr`, `norm`, `information` and `method` set.
+fn small_with(wr: Value, norm: &str, information: &str, method: &str) -> Value {
+    let d = with_key(small(), "weights", json!({ "Wr": wr }));
+    let d = with_key(with_key(d, "norm", json!(norm)), "information", json!(information));
+    with_key(d, "method", json!(method))
+}
+
+fn number(v: &Value, pointer: &str) -> f64 {
+    v.pointer(pointer).and_then(Value::as_f64).unwrap_or_else(|| panic!("{pointer} in {v}"))
+}
+
+fn matrix(v: &Value) -> Vec<Vec<f64>> {
+    serde_json::from_value(v.clone()).unwrap()
+}
+
+/// The H2 cost separates: r is measured, so the optimal controller does not depend on
+/// Wr's size α, and ‖T‖₂² = α²·J_η + J_w. Two designs inside the range (α = 1 and 2)
+/// give J_η and J_w, and with them the norms at any α; a Wr of 1e308, whose products
+/// would overflow, and one of 1e-300 or 5e-324, whose products vanish, must give those
+/// norms and the controller designed at α = 1 (its gain on η_r times α for full
+/// information). Static and dynamic Wr (its B and D scaled by α), both information
+/// structures.
 #[test]
-fn an_extreme_static_wr_is_a_gain_that_is_scaled_out() {
-    for (wr, method) in [(1e308, "efficient"), (5e-324, "efficient"), (1e308, "brute-force"), (1e-300, "efficient")] {
-        for norm in ["h2", "hinf"] {
-            let d = with_key(
-                with_key(with_key(small(), "weights", json!({"Wr": wr})), "norm", json!(norm)),
-                "method",
-                json!(method),
-            );
-            assert_answer_or_reason(&synth(&d), &["weights.Wr"]);
+fn an_extreme_wr_is_a_gain_that_the_h2_synthesis_scales_out_exactly() {
+    let static_wr = |a: f64| json!([[a]]);
+    let dynamic_wr = |a: f64| json!({"A": [[0.5]], "B": [[0.7 * a]], "C": [[0.5]], "D": [[a]]});
+    let wrs: [&dyn Fn(f64) -> Value; 2] = [&static_wr, &dynamic_wr];
+    for (wr, information) in wrs.iter().flat_map(|wr| ["output", "full"].map(|i| (wr, i))) {
+        let answer = |a: f64| assert_finite_answer(&synth(&small_with(wr(a), "h2", information, "efficient")));
+        let (one, two) = (answer(1.0), answer(2.0));
+        for key in ["/closed_loop_norm", "/h2/zero_preview", "/h2/infinite_preview"] {
+            // J(1)² = J_η + J_w and J(2)² = 4 J_η + J_w.
+            let (j1, j2) = (number(&one, key).powi(2), number(&two, key).powi(2));
+            let (eta, w) = ((j2 - j1) / 3.0, (4.0 * j1 - j2) / 3.0);
+            assert!(eta > 0.01 * j1 && w > 0.01 * j1, "both parts count: {eta}, {w}");
+            for alpha in [1e308, 1e200, 1e-100, 1e-300, 5e-324] {
+                let v = answer(alpha);
+                let expected = (alpha * eta.sqrt()).hypot(w.sqrt());
+                let got = number(&v, key);
+                // J_η and J_w come from a difference of the two squared norms, each
+                // accurate to about 1e-15 relative: 1e-12 leaves room for the cancellation.
+                assert!(
+                    (got / expected - 1.0).abs() < 1e-12,
+                    "{information} Wr {alpha}: {key} {got}, expected {expected}"
+                );
+                let percent = |v: &Value| number(v, "/h2/gamma_imp_percent");
+                if alpha > 1.0 {
+                    assert!((percent(&v) - percent(&one)).abs() < 1e-9, "γ%,imp is a ratio of η costs");
+                }
+            }
+        }
+        for alpha in [1e308, 1e-300] {
+            let v = answer(alpha);
+            let (k, k1) = (&v["controller"], &one["controller"]);
+            if information == "full" {
+                // The gain on [x_g; x_p; x_r; η_r; w] (one w): η_r is its last column but one.
+                let (g, g1) = (matrix(&k["D"]), matrix(&k1["D"]));
+                let eta = g1[0].len() - 2;
+                for (j, (x, x1)) in g[0].iter().zip(&g1[0]).enumerate() {
+                    let expected = if j == eta { alpha * x1 } else { *x1 };
+                    assert!((x - expected).abs() <= 1e-12 * expected.abs(), "gain column {j}: {x} vs {expected}");
+                }
+            } else {
+                for key in ["A", "B", "C", "D"] {
+                    let (m, m1) = (matrix(&k[key]), matrix(&k1[key]));
+                    let scale = m1.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+                    for (x, x1) in m.iter().flatten().zip(m1.iter().flatten()) {
+                        assert!((x - x1).abs() <= 1e-12 * scale, "controller.{key}: {x} vs {x1} at Wr {alpha}");
+                    }
+                }
+            }
         }
     }
+}
+
+/// Where the cost does not separate — the H∞ worst case weighs r against w, and the
+/// brute force carries Wr in its augmented plant — an extreme Wr is refused by name,
+/// with the H2 route as the fix; so is an H2 norm that would itself overflow.
+#[test]
+fn an_extreme_wr_is_refused_by_name_where_it_cannot_be_scaled_out() {
+    for (norm, method) in [("hinf", "efficient"), ("hinf", "brute-force"), ("h2", "brute-force")] {
+        for wr in [1e308, 1e-300, 5e-324] {
+            let d = small_with(json!([[wr]]), norm, "output", method);
+            let err = assert_refused(&synth(&d), &["weights.Wr", "\"norm\": \"h2\""]);
+            assert!(err.contains(if method == "efficient" { "H∞" } else { "brute-force" }), "{err}");
+        }
+    }
+    // ‖T‖₂ ≈ 1.7e308 · 0.29 · 100 with the error weighted a hundredfold: beyond the doubles.
+    let d = with(
+        with(small_with(json!([[1.7e308]]), "h2", "output", "efficient"), "/plant/C/0/0", json!(55.0)),
+        "/plant/D/0",
+        json!([100.0, 20.0, -100.0]),
+    );
+    assert_refused(&synth(&d), &["closed_loop_norm", "infinite"]);
 }
 
 #[test]

@@ -438,3 +438,33 @@ fn robust_tracking_shows_its_margin_and_it_does_not_fall_with_preview() {
     }
     assert_eq!(robust, 1, "one robust-tracking preset");
 }
+
+/// A Wr of 1e308 on the page: the same step responses and controller as at Wr = 1 (the
+/// H2 controller does not depend on Wr's size; the steps are steps of r), and norms
+/// that are finite and scale as the separated cost says, √(α²·J_η + J_w), here ≈ α·√J_η.
+#[test]
+fn an_extreme_wr_is_drawn_as_the_same_loop_with_its_own_norms() {
+    let design = |wr: f64| {
+        Design::from_value(&serde_json::json!({
+            "Ts": 1.0, "preview": 3, "norm": "h2", "information": "output", "weights": {"Wr": [[wr]]},
+            "plant": {"A": [[0.5]], "B": [[0.0, 0.3, 1.0]], "C": [[0.55], [0.0], [1.0]],
+                      "D": [[1.0, 0.2, -1.0], [0.0, 0.0, 0.1], [0.0, 0.5, 0.0]],
+                      "inputs": {"r": 1, "w": 1, "u": 1}, "outputs": {"z": 2, "y": 1}}
+        }))
+        .unwrap()
+    };
+    let view = |wr: f64| Session::default().compute(&design(wr), &default_steps(3), &|| 0.0).unwrap();
+    let (one, two, huge) = (view(1.0), view(2.0), view(1e308));
+    for (a, b) in one.steps.iter().zip(&huge.steps) {
+        close(b.output.as_slice(), a.output.as_slice(), 1e-12, "step response");
+    }
+    let (j1, j2) = (one.closed_loop_norm.powi(2), two.closed_loop_norm.powi(2));
+    let eta = (j2 - j1) / 3.0;
+    let w = j1 - eta;
+    let expected = (1e308 * eta.sqrt()).hypot(w.sqrt());
+    assert!((huge.closed_loop_norm / expected - 1.0).abs() < 1e-12, "{} vs {expected}", huge.closed_loop_norm);
+    assert!(
+        huge.zero_preview_norm.is_some_and(f64::is_finite) && huge.infinite_preview_norm.is_some_and(f64::is_finite)
+    );
+    assert_eq!(huge.gamma_imp_percent, one.gamma_imp_percent);
+}

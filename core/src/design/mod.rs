@@ -292,12 +292,21 @@ impl Design {
         let weight = |w: &Option<Weight>, field: &str, dim: usize| {
             w.as_ref().map(|w| w.to_state_space(field, dim, domain)).transpose()
         };
+        // Wr divided by the unit of η_r on its input side (B and D), so that r and Wr's
+        // state are the design's.
+        let eta_unit = range::wr_unit(&self.weights.wr);
+        let per_unit = |m: &Matrix| Matrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] / eta_unit);
+        let wr = weight(&self.weights.wr, "weights.Wr", ch.r)?.map(|wr| StateSpace {
+            b: per_unit(&wr.b),
+            d: per_unit(&wr.d),
+            ..wr
+        });
         let weights = Weights {
             wz: weight(&self.weights.wz, "weights.Wz", ch.z)?,
-            wr: weight(&self.weights.wr, "weights.Wr", ch.r)?,
+            wr,
             ww: weight(&self.weights.ww, "weights.Ww", ch.w)?,
         };
-        PreviewProblem::weighted(g, ch, &weights, preview)
+        Ok(PreviewProblem { eta_unit, ..PreviewProblem::weighted(g, ch, &weights, preview)? })
     }
 }
 

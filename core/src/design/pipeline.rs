@@ -134,7 +134,7 @@ impl Synthesis {
             None => {
                 let gain = d.full_information.gain();
                 let k = PreviewController::full_information(&gain, n, &plant.parts, &plant.wr, plant.domain())?;
-                (k, Some(gain))
+                (k, Some(on_the_designs_eta(gain, plant, n)))
             }
         };
         Ok(Synthesis {
@@ -232,4 +232,19 @@ impl Synthesis {
     pub fn preview(&self) -> usize {
         self.controller.preview
     }
+}
+
+/// A full-information gain on `[x_g; x_p; x_r; η_r; w]` of `plant` at preview `n`, with
+/// η_r in the problem's unit, as one on the design's η_r: its η_r columns times the unit
+/// ([`crate::preview::PreviewProblem::eta_unit`]; the same gain when it is 1).
+fn on_the_designs_eta(gain: Matrix, plant: &PlantSolution, n: usize) -> Matrix {
+    let unit = plant.analysis.eta_unit;
+    let lr = plant.wr.dr.nrows();
+    let first = plant.parts.ag.nrows() + n * lr + plant.wr.order();
+    let eta = first..first + lr;
+    Matrix::from_fn(
+        gain.nrows(),
+        gain.ncols(),
+        |i, j| if eta.contains(&j) { gain[(i, j)] * unit } else { gain[(i, j)] },
+    )
 }

@@ -8,6 +8,11 @@
 //! that; a setup's scalar weights are held to the same range, so that a control weight
 //! whose square would underflow is refused by its field. Each refusal names the entry
 //! and says how to rescale.
+//!
+//! Wr alone is a gain on the previewed signal whose size the H2 cost separates out
+//! (docs/numerics.md): when its B and D entries lie outside the range, η_r is counted in
+//! the power of two nearest below their largest ([`wr_unit`]), Wr's entries are checked
+//! relative to it, and the efficient H2 synthesis solves the problem in that unit.
 
 use super::{Design, Rows, Weight, join};
 use crate::error::{Error, Result, short};
@@ -27,6 +32,19 @@ pub(super) const SMALLEST_GAIN: f64 = 1e-75;
 pub(super) fn check_gain(gain: f64, field: &str) -> Result<()> {
     let why = "is so small that the synthesis' products of it (a control weight's square in D'D) underflow the doubles";
     check_entry(gain, field, SMALLEST_GAIN, why)
+}
+
+/// The unit η_r is counted in for the weight `wr`: 1 while the largest of its B and D
+/// entries lies in [`SMALLEST_GAIN`] … [`LARGEST`] (or Wr is absent or zero), else the
+/// power of two at or below that entry, which divides exactly.
+pub(super) fn wr_unit(wr: &Option<Weight>) -> f64 {
+    let largest = |rows: &[&Rows]| rows.iter().flat_map(|m| m.iter().flatten()).fold(0.0f64, |a, &x| a.max(x.abs()));
+    let size = match wr {
+        None => return 1.0,
+        Some(Weight::Gain(d)) => largest(&[d]),
+        Some(Weight::StateSpace { b, d, .. }) => largest(&[b, d]),
+    };
+    if size == 0.0 || (SMALLEST_GAIN..=LARGEST).contains(&size) { 1.0 } else { size.log2().floor().exp2() }
 }
 
 /// An error for the number `x` (at `entry`) above [`LARGEST`] in size, or non-zero and
@@ -54,6 +72,12 @@ fn check_entry(x: f64, entry: &str, smallest: f64, too_small: &str) -> Result<()
 
 /// An error for the first entry of `rows` (named `field`) outside the range, if any.
 fn check(rows: &Rows, field: &str, smallest: f64) -> Result<()> {
+    check_in_unit(rows, field, smallest, 1.0)
+}
+
+/// As [`check`] for the entries divided by `unit` (a power of two, exact); an error then
+/// says that it is relative to the unit.
+fn check_in_unit(rows: &Rows, field: &str, smallest: f64, unit: f64) -> Result<()> {
     let why = if smallest > f64::MIN_POSITIVE {
         "is so small that its inverse (the controller inverts Wr) would overflow"
     } else {
@@ -61,23 +85,40 @@ fn check(rows: &Rows, field: &str, smallest: f64) -> Result<()> {
     };
     for (i, row) in rows.iter().enumerate() {
         for (j, &x) in row.iter().enumerate() {
-            check_entry(x, &format!("{field}[{i}][{j}]"), smallest, why)?;
+            check_entry(x / unit, &format!("{field}[{i}][{j}]"), smallest, why).map_err(|e| relative(e, x, unit))?;
         }
     }
     Ok(())
 }
 
+/// An entry's error from [`check_entry`] on `x`/`unit` restated for `x` itself.
+fn relative(e: Error, x: f64, unit: f64) -> Error {
+    match e {
+        Error::Input { field, problem, fix } if unit != 1.0 => Error::Input {
+            field,
+            problem: format!(
+                "{} is {} times Wr's largest entry, by which η_r is counted; as a multiple of it, {problem}",
+                short(x),
+                short(x / unit)
+            ),
+            fix,
+        },
+        other => other,
+    }
+}
+
 /// Every matrix of a weight (`field` names it); `smallest_d` bounds its D's non-zero
-/// entries (A, B and C only need to be normal numbers).
-fn check_weight(w: &Option<Weight>, field: &str, smallest_d: f64) -> Result<()> {
+/// entries (A, B and C only need to be normal numbers). B and D are checked in the
+/// unit `unit` ([`wr_unit`]; 1 for the other weights).
+fn check_weight(w: &Option<Weight>, field: &str, smallest_d: f64, unit: f64) -> Result<()> {
     match w {
         None => Ok(()),
-        Some(Weight::Gain(d)) => check(d, field, smallest_d),
+        Some(Weight::Gain(d)) => check_in_unit(d, field, smallest_d, unit),
         Some(Weight::StateSpace { a, b, c, d }) => {
-            for (m, key) in [(a, "A"), (b, "B"), (c, "C")] {
-                check(m, &join(field, key), f64::MIN_POSITIVE)?;
-            }
-            check(d, &join(field, "D"), smallest_d)
+            check(a, &join(field, "A"), f64::MIN_POSITIVE)?;
+            check_in_unit(b, &join(field, "B"), f64::MIN_POSITIVE, unit)?;
+            check(c, &join(field, "C"), f64::MIN_POSITIVE)?;
+            check_in_unit(d, &join(field, "D"), smallest_d, unit)
         }
     }
 }
@@ -98,9 +139,9 @@ pub(super) fn check_design(design: &Design) -> Result<()> {
     let checked = [(&p.a, "A"), (&p.b, "B"), (&p.c, "C"), (&p.d, "D")]
         .into_iter()
         .try_for_each(|(m, key)| check(m, &join("plant", key), f64::MIN_POSITIVE))
-        .and_then(|()| check_weight(&w.wz, "weights.Wz", f64::MIN_POSITIVE))
-        .and_then(|()| check_weight(&w.ww, "weights.Ww", f64::MIN_POSITIVE))
-        .and_then(|()| check_weight(&w.wr, "weights.Wr", SMALLEST_GAIN));
+        .and_then(|()| check_weight(&w.wz, "weights.Wz", f64::MIN_POSITIVE, 1.0))
+        .and_then(|()| check_weight(&w.ww, "weights.Ww", f64::MIN_POSITIVE, 1.0))
+        .and_then(|()| check_weight(&w.wr, "weights.Wr", SMALLEST_GAIN, wr_unit(&w.wr)));
     // A setup's plant and weights are built from its fields: say so with the entry.
     match checked {
         Err(Error::Input { field, problem, fix }) if design.setup.is_some() => {

@@ -30,14 +30,24 @@ pub struct PreviewAnalysis {
     pub gamma: Matrix,
     /// Ŝ (ng × lr); equal to S when Wr = I.
     pub s_hat: Matrix,
+    /// The problem's unit of η_r ([`crate::preview::PreviewProblem::eta_unit`]): the
+    /// costs of η_r above are in it, and the design's are `eta_unit`² times them.
+    pub eta_unit: f64,
     acg_t: Matrix,
     b2g_rinv_b2gt: Matrix,
 }
 
 impl PreviewAnalysis {
     /// Builds the analysis from the plant-sized solution; `w_cost` is ‖Tw→z‖²₂ of the
-    /// chosen information structure (γ²wc, plus γ²wf for output feedback).
-    pub fn new(ctl: &ControlRiccati, p: &PlantPartitions, wr: &OuterWeight, w_cost: f64) -> Result<Self> {
+    /// chosen information structure (γ²wc, plus γ²wf for output feedback), and
+    /// `eta_unit` the problem's unit of η_r.
+    pub fn new(
+        ctl: &ControlRiccati,
+        p: &PlantPartitions,
+        wr: &OuterWeight,
+        w_cost: f64,
+        eta_unit: f64,
+    ) -> Result<Self> {
         let zero = FullInformation::new(ctl, p, wr, 0)?;
         let acg_t = transpose(&ctl.acg);
         let s_hat = &ctl.s * &wr.dr + &acg_t * &zero.xgr * &wr.br;
@@ -45,7 +55,7 @@ impl PreviewAnalysis {
         let gamma = solve_stein(&acg_t, &b2g_rinv_b2gt, "Lyapunov equation for Γ (§4.5)")?.x;
         let max_reduction = trace(&(transpose(&s_hat) * &gamma * &s_hat));
         let zero_preview_cost = zero_preview_cost(ctl, p, wr, &zero)?;
-        Ok(PreviewAnalysis { w_cost, zero_preview_cost, max_reduction, gamma, s_hat, acg_t, b2g_rinv_b2gt })
+        Ok(PreviewAnalysis { w_cost, zero_preview_cost, max_reduction, gamma, s_hat, eta_unit, acg_t, b2g_rinv_b2gt })
     }
 
     /// The terms d_j = Tr{Ŝ'Acg^j B2g R̄⁻¹ B2g' A'cg^j Ŝ} of (4.48) for j = 0 … n − 1,
@@ -62,24 +72,41 @@ impl PreviewAnalysis {
         out
     }
 
-    /// ‖Tη→z‖²₂ for preview length n, eq. (4.48).
+    /// ‖Tη→z‖²₂ for preview length n, eq. (4.48), in the problem's unit of η_r.
     pub fn eta_cost(&self, n: usize) -> f64 {
         self.zero_preview_cost - self.reductions(n).iter().sum::<f64>()
     }
 
     /// The optimal closed-loop norm ‖T[η_r; w]→z‖₂ for preview length n.
     pub fn norm(&self, n: usize) -> f64 {
-        (self.w_cost + self.eta_cost(n)).max(0.0).sqrt()
+        self.total(self.eta_cost(n))
     }
 
     /// The optimal norm without preview (N = 0).
     pub fn zero_preview_norm(&self) -> f64 {
-        (self.w_cost + self.zero_preview_cost).max(0.0).sqrt()
+        self.total(self.zero_preview_cost)
     }
 
     /// The limit of the optimal norm as N → ∞.
     pub fn infinite_preview_norm(&self) -> f64 {
-        (self.w_cost + self.zero_preview_cost - self.max_reduction).max(0.0).sqrt()
+        if self.eta_unit == 1.0 {
+            (self.w_cost + self.zero_preview_cost - self.max_reduction).max(0.0).sqrt()
+        } else {
+            self.total(self.zero_preview_cost - self.max_reduction)
+        }
+    }
+
+    /// √(‖Tw→z‖²₂ + eta_unit²·`eta_cost`): the design's norm from an η_r cost in the
+    /// problem's unit. The H2 cost separates (r is measured, so the optimal controller
+    /// does not depend on Wr's size) and the w part is the same in every unit; in a unit
+    /// other than 1 the sum is taken as a hypotenuse, which neither overflows nor
+    /// underflows before the norm itself does.
+    fn total(&self, eta_cost: f64) -> f64 {
+        if self.eta_unit == 1.0 {
+            (self.w_cost + eta_cost).max(0.0).sqrt()
+        } else {
+            (self.eta_unit * eta_cost.max(0.0).sqrt()).hypot(self.w_cost.max(0.0).sqrt())
+        }
     }
 
     /// γ%,imp = 100·√(Σ_{j<n} d_j / Tr{Ŝ'ΓŜ}) (eq. 4.49 with the radical, docs/formulation.md):
@@ -120,7 +147,8 @@ impl PreviewAnalysis {
     }
 
     fn percent(&self, reduction: f64) -> f64 {
-        let scale = self.zero_preview_cost.abs() + self.w_cost.abs();
+        // The costs in the problem's unit of η_r, where the reductions are.
+        let scale = self.zero_preview_cost.abs() + self.w_cost.abs() / self.eta_unit / self.eta_unit;
         if self.max_reduction <= 1e-14 * scale {
             100.0
         } else {

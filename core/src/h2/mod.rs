@@ -93,7 +93,7 @@ impl PlantSolution {
                 (Some(est), cost)
             }
         };
-        let analysis = PreviewAnalysis::new(&control, &parts, &wr, w_cost)?;
+        let analysis = PreviewAnalysis::new(&control, &parts, &wr, w_cost, problem.eta_unit)?;
         Ok(PlantSolution { parts, wr, control, estimator, analysis, domain: problem.g.domain })
     }
 

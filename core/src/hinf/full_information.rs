@@ -121,8 +121,10 @@ pub struct PreviewData {
 impl PreviewData {
     /// The partitions of `problem`, after checking the full-information assumptions
     /// (A1)–(A3) on G (equivalent to them on the augmented plant, since the delay line
-    /// and Wr are stable and not driven by u).
+    /// and Wr are stable and not driven by u). η_r must be in the design's unit
+    /// ([`PreviewProblem::require_unit_eta`]).
     pub fn new(problem: &PreviewProblem) -> Result<Self> {
+        problem.require_unit_eta("the H∞ synthesis")?;
         let original = problem.partitions();
         check_assumptions(&plant_with_previewable_disturbance(&original, problem)?, &FULL_INFORMATION_ASSUMPTIONS)?;
         let (parts, scaling) = balance(&original);

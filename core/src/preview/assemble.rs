@@ -180,8 +180,10 @@ impl PreviewProblem {
     }
 
     /// The augmented generalised plant P of docs/formulation.md (N = 0 included). Refuses orders
-    /// above [`MAX_BRUTE_FORCE_ORDER`] with [`Error::TooLarge`].
+    /// above [`MAX_BRUTE_FORCE_ORDER`] with [`Error::TooLarge`], and η_r in a unit other
+    /// than the design's ([`PreviewProblem::require_unit_eta`]).
     pub fn augmented(&self) -> Result<AugmentedPlant> {
+        self.require_unit_eta("the brute-force synthesis")?;
         let order = self.augmented_order();
         if order > MAX_BRUTE_FORCE_ORDER {
             return Err(Error::TooLarge {

@@ -76,6 +76,12 @@ pub struct PreviewProblem {
     pub wr: StateSpace,
     /// The preview length N ≥ 0.
     pub preview: usize,
+    /// The unit the design counts η_r in, a power of two: the design's Wr is
+    /// `eta_unit`·[`PreviewProblem::wr`], so its closed loop from η_r is `eta_unit` times
+    /// this problem's. 1 unless the design's Wr lay outside the range the syntheses
+    /// multiply in (docs/numerics.md); only the efficient H2 synthesis takes another
+    /// unit ([`PreviewProblem::require_unit_eta`]).
+    pub eta_unit: f64,
 }
 
 /// The partitions of G named as in eq. (3.1).
@@ -122,7 +128,25 @@ impl PreviewProblem {
     pub fn new(g: StateSpace, channels: Channels, wr: StateSpace, preview: usize) -> Result<Self> {
         check_plant(&g, channels)?;
         check_outer(&wr, channels.r, g.domain)?;
-        Ok(PreviewProblem { g, channels, wr, preview })
+        Ok(PreviewProblem { g, channels, wr, preview, eta_unit: 1.0 })
+    }
+
+    /// An error naming `weights.Wr` when η_r is counted in another unit than the
+    /// design's, for the syntheses (`what`) whose answer does not separate into an r
+    /// part and a w part: the H∞ worst case weighs r against w, and the brute force
+    /// carries Wr in its augmented plant.
+    pub fn require_unit_eta(&self, what: &str) -> Result<()> {
+        if self.eta_unit == 1.0 {
+            return Ok(());
+        }
+        Err(Error::input(
+            "weights.Wr",
+            format!(
+                "its largest entry is about 2^{} in size, outside the range {what} multiplies in (1e-75 to 1e75): only the efficient H2 synthesis rescales Wr exactly, because its cost separates into an r part and a w part",
+                self.eta_unit.log2()
+            ),
+            "express r in units that keep Wr's entries between 1e-75 and 1e75, or design for \"norm\": \"h2\" with \"method\": \"efficient\"",
+        ))
     }
 
     /// A preview problem from the unweighted plant and its [`Weights`]: Wz and Ww are

@@ -81,7 +81,7 @@ pub fn random_problem(rng: &mut SplitMix64, s: Shape, n: usize) -> PreviewProble
         }
     }
     let g = StateSpace::new(a, b, c, d, disc()).unwrap();
-    PreviewProblem { g, channels: s.ch, wr: random_outer(rng, r, s.nr), preview: n }
+    PreviewProblem { g, channels: s.ch, wr: random_outer(rng, r, s.nr), preview: n, eta_unit: 1.0 }
 }
 
 /// A random outer (stable, minimum-phase, invertible D) lr × lr weight of order nr.
