@@ -171,16 +171,67 @@ fn an_extreme_wr_is_a_gain_that_the_h2_synthesis_scales_out_exactly() {
     }
 }
 
-/// Where the cost does not separate — the H∞ worst case weighs r against w, and the
-/// brute force carries Wr in its augmented plant — an extreme Wr is refused by name,
-/// with the H2 route as the fix; so is an H2 norm that would itself overflow.
+/// The H∞ worst case weighs r against w, so an extreme Wr is solved with w counted in
+/// Wr's unit too: the closed loop of any controller is then the design's divided by the
+/// unit, exactly. Without w (full information) the levels are those of Wr = 1 times
+/// Wr's size (to the γ search's tolerance, 1e-4, which brackets both; γ_low, a closed
+/// form, to 1e-12); with w they are those of the design written in that unit, which is
+/// in range (Wr = 1e200 is 2^664 times 1.306…, w 2^-664 times its own). Where w in
+/// Wr's unit leaves the doubles (Wr = 1e308, 1e-300 against w ~ 0.3), it is refused by
+/// name.
+#[test]
+fn an_extreme_wr_scales_the_hinf_levels_exactly() {
+    let no_w = |wr: f64| {
+        let d = small_with(json!([[wr]]), "hinf", "full", "efficient");
+        let d =
+            with(with(d, "/plant/B", json!([[0.0, 1.0]])), "/plant/D", json!([[1.0, -1.0], [0.0, 0.1], [0.0, 0.0]]));
+        with(d, "/plant/inputs/w", json!(0))
+    };
+    let one = assert_finite_answer(&synth(&no_w(1.0)));
+    for alpha in [1e308, 1e200, 1e-200, 1e-300] {
+        let v = assert_finite_answer(&synth(&no_w(alpha)));
+        let (g, g1) = (number(&v, "/hinf/gamma") / alpha, number(&one, "/hinf/gamma"));
+        assert!((g / g1 - 1.0).abs() <= 1e-4, "Wr {alpha}: γ/α {g} vs {g1}");
+        let (low, low1) = (number(&v, "/hinf/gamma_low") / alpha, number(&one, "/hinf/gamma_low"));
+        assert!((low / low1 - 1.0).abs() <= 1e-12, "Wr {alpha}: γ_low/α {low} vs {low1}");
+    }
+    let unit = 2f64.powi(664);
+    let with_w = |wr: f64, w_scale: f64| {
+        let d = small_with(json!([[wr]]), "hinf", "full", "efficient");
+        let d = with(with(d, "/plant/B/0/1", json!(0.3 * w_scale)), "/plant/D/0/1", json!(0.2 * w_scale));
+        with(d, "/plant/D/2/1", json!(0.5 * w_scale))
+    };
+    let (v, in_unit) = (
+        assert_finite_answer(&synth(&with_w(1e200, 1.0))),
+        assert_finite_answer(&synth(&with_w(1e200 / unit, 1.0 / unit))),
+    );
+    for key in ["/hinf/gamma", "/hinf/gamma_low", "/hinf/lower"] {
+        let (x, x1) = (number(&v, key), unit * number(&in_unit, key));
+        assert!((x / x1 - 1.0).abs() <= 1e-12, "{key}: {x} vs {x1}");
+    }
+    let (k, k1) = (matrix(&v["controller"]["D"]), matrix(&in_unit["controller"]["D"]));
+    // [x_g; x_p (3); η_r; w]: the η_r and w columns times the unit.
+    for (j, (x, x1)) in k[0].iter().zip(&k1[0]).enumerate() {
+        let expected = if j >= 4 { unit * x1 } else { *x1 };
+        assert!((x - expected).abs() <= 1e-12 * expected.abs().max(1e-300), "gain column {j}: {x} vs {expected}");
+    }
+    for wr in [1e308, 1e-300] {
+        let err = assert_refused(
+            &synth(&small_with(json!([[wr]]), "hinf", "output", "efficient")),
+            &["weights.Wr", "\"norm\": \"h2\""],
+        );
+        assert!(err.contains("worst case"), "{err}");
+    }
+}
+
+/// The brute force carries Wr in its augmented plant: an extreme Wr is refused by name,
+/// with the efficient route as the fix; so is an H2 norm that would itself overflow.
 #[test]
 fn an_extreme_wr_is_refused_by_name_where_it_cannot_be_scaled_out() {
-    for (norm, method) in [("hinf", "efficient"), ("hinf", "brute-force"), ("h2", "brute-force")] {
+    for norm in ["hinf", "h2"] {
         for wr in [1e308, 1e-300, 5e-324] {
-            let d = small_with(json!([[wr]]), norm, "output", method);
-            let err = assert_refused(&synth(&d), &["weights.Wr", "\"norm\": \"h2\""]);
-            assert!(err.contains(if method == "efficient" { "H∞" } else { "brute-force" }), "{err}");
+            let d = small_with(json!([[wr]]), norm, "output", "brute-force");
+            assert_refused(&synth(&d), &["weights.Wr", "brute-force", "\"method\": \"efficient\""]);
         }
     }
     // ‖T‖₂ ≈ 1.7e308 · 0.29 · 100 with the error weighted a hundredfold: beyond the doubles.

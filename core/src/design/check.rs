@@ -16,10 +16,11 @@
 //!   γ_opt is only known to lie in [γ_low, γ].
 //!
 //! The checks cost O(n³) in the augmented order n, so they run up to
-//! [`CHECK_MAX_ORDER`]; above it a note says that they did not.
+//! [`CHECK_MAX_ORDER`]; above it, and for a Wr the brute force cannot carry
+//! ([`PreviewProblem::eta_unit`]), a note says that they did not.
 
 use super::pipeline::HinfLevels;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, short};
 use crate::linalg::{Matrix, eye, sub, vstack, zeros};
 use crate::lti::{StateSpace, append, series};
 use crate::preview::{Information, PreviewProblem, shift_register};
@@ -54,12 +55,24 @@ pub fn check_hinf(
     levels: &HinfLevels,
     law: &ControlLaw<'_>,
 ) -> Result<HinfCheck> {
+    if problem.eta_unit != 1.0 {
+        return Ok(HinfCheck {
+            notes: vec![format!(
+                "hinf.checked_norm and hinf.lower_confirmed are null: Wr's entries lie outside the range the brute-force checks multiply in, so the existence conditions of thesis Lemma 6.9 decided alone, on the problem with r and w counted in the unit 2^{} (whose levels are the design's divided by it, exactly)",
+                problem.eta_unit.log2()
+            )],
+            ..HinfCheck::default()
+        });
+    }
     let order = problem.augmented_order();
     if order > CHECK_MAX_ORDER {
         let bracket = levels.optimum.map_or(String::new(), |o| {
             format!(
                 ", so the optimum lies in [{}, {}] only as far as they are right, and certainly in [{}, {}]",
-                o.lower, levels.gamma, levels.gamma_low, levels.gamma
+                short(o.lower),
+                short(levels.gamma),
+                short(levels.gamma_low),
+                short(levels.gamma)
             )
         });
         return Ok(HinfCheck {
@@ -74,7 +87,8 @@ pub fn check_hinf(
     let mut check = HinfCheck { closed_loop_norm: Some(norm), ..HinfCheck::default() };
     if norm > levels.gamma * (1.0 + CERTIFICATE_TOLERANCE) {
         check.notes.push(format!(
-            "hinf.checked_norm {norm} is above gamma by a relative {:.1e}: the controller achieves checked_norm, not gamma",
+            "hinf.checked_norm {} is above gamma by a relative {:.1e}: the controller achieves checked_norm, not gamma",
+            short(norm),
             norm / levels.gamma - 1.0
         ));
     }
@@ -150,8 +164,10 @@ fn confirm_lower(
         None => (true, None),
         Some(why) => {
             let note = format!(
-                "hinf.lower_confirmed is false: the search's lower end {lower} was not confirmed, {why}; the optimum is only known to lie in [{}, {}]",
-                levels.gamma_low, levels.gamma
+                "hinf.lower_confirmed is false: the search's lower end {} was not confirmed, {why}; the optimum is only known to lie in [{}, {}]",
+                short(lower),
+                short(levels.gamma_low),
+                short(levels.gamma)
             );
             (false, Some(note))
         }
@@ -294,6 +310,7 @@ mod tests {
         assert!(check.notes[0].contains(&format!("order {} is above {CHECK_MAX_ORDER}", CHECK_MAX_ORDER + 1)));
         let levels = s.hinf.as_ref().unwrap();
         let (lower, gamma, low) = (levels.optimum.unwrap().lower, levels.gamma, levels.gamma_low);
+        let (lower, gamma, low) = (short(lower), short(gamma), short(low));
         let bracket =
             format!("lies in [{lower}, {gamma}] only as far as they are right, and certainly in [{low}, {gamma}]");
         assert!(check.notes[0].contains(&bracket), "{}", check.notes[0]);

@@ -220,7 +220,7 @@ impl Design {
             "output" => Information::Output,
             _ => Information::Full,
         };
-        let gamma = top.optional("gamma").map(|g| read_gamma(g, norm)).transpose()?;
+        let gamma = top.optional("gamma").map(|g| read_gamma(g, norm, range::wr_unit(&weights.wr))).transpose()?;
         let given = top
             .optional("method")
             .map(|m| {
@@ -386,7 +386,9 @@ fn read_weight(v: &Value, path: &str) -> Result<Weight> {
     Ok(Weight::Gain(matrix(v, path, true)?))
 }
 
-fn read_gamma(v: &Value, norm: Norm) -> Result<f64> {
+/// γ, checked to be positive and at most [`LARGEST_GAMMA`] in the unit `eta_unit` of η_r
+/// ([`range::wr_unit`]), where the synthesis runs.
+fn read_gamma(v: &Value, norm: Norm, eta_unit: f64) -> Result<f64> {
     let gamma = number(v, "gamma")?;
     if norm == Norm::H2 {
         return Err(Error::input(
@@ -402,7 +404,7 @@ fn read_gamma(v: &Value, norm: Norm) -> Result<f64> {
             "give a positive H∞ level, or null for the optimum",
         ));
     }
-    if gamma > LARGEST_GAMMA {
+    if gamma / eta_unit > LARGEST_GAMMA {
         return Err(Error::input(
             "gamma",
             format!(
@@ -411,7 +413,7 @@ fn read_gamma(v: &Value, norm: Norm) -> Result<f64> {
             ),
             format!(
                 "give a level of at most {} (the central controller at so high a level is practically the H2 one: \"norm\": \"h2\")",
-                short(LARGEST_GAMMA)
+                short(LARGEST_GAMMA * eta_unit)
             ),
         ));
     }

@@ -17,7 +17,7 @@
 
 use super::units::IoScaling;
 use super::{Design, Norm};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::h2::{OuterWeight, PlantSolution, PreviewAnalysis, PreviewController};
 use crate::hinf::{self, PointSetFailure};
 use crate::linalg::{Matrix, hstack, sub, zeros};
@@ -75,6 +75,22 @@ pub struct HinfLevels {
     pub stepped_around: Vec<PointSetFailure>,
 }
 
+impl HinfLevels {
+    /// Every level times `factor` (a power of two: exact).
+    fn times(self, factor: f64) -> Self {
+        HinfLevels {
+            gamma: self.gamma * factor,
+            gamma_low: self.gamma_low * factor,
+            optimum: self.optimum.map(|o| Optimum { gamma_opt: o.gamma_opt * factor, lower: o.lower * factor }),
+            stepped_around: self
+                .stepped_around
+                .into_iter()
+                .map(|f| PointSetFailure { gamma: f.gamma * factor, ..f })
+                .collect(),
+        }
+    }
+}
+
 /// The optimal H∞ level found by the search of §7.3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Optimum {
@@ -105,8 +121,18 @@ impl Synthesis {
         match design.norm {
             Norm::H2 => Self::h2(&H2Plant::solve(problem, design.information)?, problem.preview),
             Norm::Hinf => {
-                let units = IoScaling::of(problem);
-                Ok(Self::hinf(design, &units.apply(problem), levels)?.in_units_of_the_user(&units))
+                // Every exogenous input in the unit of η_r: levels divide by it exactly.
+                let unit = problem.eta_unit;
+                let common = problem.in_one_exogenous_unit(super::range::LARGEST)?;
+                let units = IoScaling::of(&common);
+                let gamma = design.gamma.map(|g| g / unit);
+                let s = Self::hinf(design.information, gamma, &units.apply(&common), levels).map_err(|e| match e {
+                    Error::GammaTooLow { gamma, achievable, detail } => {
+                        Error::GammaTooLow { gamma: gamma * unit, achievable: achievable.map(|a| a * unit), detail }
+                    }
+                    other => other,
+                })?;
+                Ok(s.in_units_of_the_user(&units).per_exogenous_unit(unit, problem))
             }
         }
     }
@@ -122,6 +148,25 @@ impl Synthesis {
         Synthesis {
             controller: units.restore_preview_controller(&self.controller),
             full_information_gain: self.full_information_gain.as_ref().map(|g| units.restore_gain(g)),
+            ..self
+        }
+    }
+
+    /// An H∞ synthesis of the problem with every exogenous input counted in `unit`
+    /// ([`PreviewProblem::in_one_exogenous_unit`]) as one of the design's: its levels
+    /// times the unit, and a full-information gain's columns on η_r and w times it (K̄
+    /// acts on y and r, which are the design's). Unchanged when the unit is 1.
+    fn per_exogenous_unit(self, unit: f64, problem: &PreviewProblem) -> Self {
+        if unit == 1.0 {
+            return self;
+        }
+        let ch = problem.channels;
+        let first = problem.augmented_order();
+        let exogenous = first..first + ch.r + ch.w;
+        Synthesis {
+            full_information_gain: self.full_information_gain.map(|g| columns_times(g, exogenous, unit)),
+            closed_loop_norm: self.closed_loop_norm * unit,
+            hinf: self.hinf.map(|h| h.times(unit)),
             ..self
         }
     }
@@ -176,16 +221,16 @@ impl Synthesis {
     /// The efficient H∞ synthesis (chapters 6–7): at the design's γ, the central
     /// controller of Algorithm 6.1 or 6.2, or [`crate::error::Error::GammaTooLow`]
     /// naming the optimum; with `"gamma": null`, the optimum bracketed from γ_low.
-    fn hinf(design: &Design, problem: &PreviewProblem, levels: Levels) -> Result<Self> {
+    fn hinf(information: Information, gamma: Option<f64>, problem: &PreviewProblem, levels: Levels) -> Result<Self> {
         let p = problem.partitions();
         let domain = problem.g.domain;
         let (q, lr, n) = (problem.channels.y, problem.channels.r, problem.preview);
         let with_optimum = levels == Levels::WithOptimum;
         let gamma_low = || -> Result<f64> { Ok(hinf::gamma_low(&hinf::PreviewData::new(problem)?)?.gamma) };
         // The optimum first (when asked for), so that a level below it is refused with it.
-        let (controller, gain, gamma, stepped_around, optimum, low, riccati) = match design.information {
+        let (controller, gain, gamma, stepped_around, optimum, low, riccati) = match information {
             Information::Full => {
-                let (chosen, opt) = match design.gamma {
+                let (chosen, opt) = match gamma {
                     None => {
                         let o = hinf::optimal_hinf_full_information(problem)?;
                         (o.design.clone(), Some(o))
@@ -202,7 +247,7 @@ impl Synthesis {
                 (k, Some(gain), chosen.gamma, chosen.stepped_around, optimum, low, chosen.riccati)
             }
             Information::Output => {
-                let (chosen, opt) = match design.gamma {
+                let (chosen, opt) = match gamma {
                     None => {
                         let o = hinf::optimal_hinf_output_feedback(problem)?;
                         (o.design.clone(), Some(o))
@@ -238,13 +283,12 @@ impl Synthesis {
 /// η_r in the problem's unit, as one on the design's η_r: its η_r columns times the unit
 /// ([`crate::preview::PreviewProblem::eta_unit`]; the same gain when it is 1).
 fn on_the_designs_eta(gain: Matrix, plant: &PlantSolution, n: usize) -> Matrix {
-    let unit = plant.analysis.eta_unit;
     let lr = plant.wr.dr.nrows();
     let first = plant.parts.ag.nrows() + n * lr + plant.wr.order();
-    let eta = first..first + lr;
-    Matrix::from_fn(
-        gain.nrows(),
-        gain.ncols(),
-        |i, j| if eta.contains(&j) { gain[(i, j)] * unit } else { gain[(i, j)] },
-    )
+    columns_times(gain, first..first + lr, plant.analysis.eta_unit)
+}
+
+/// `m` with its columns `columns` times `factor`.
+fn columns_times(m: Matrix, columns: std::ops::Range<usize>, factor: f64) -> Matrix {
+    Matrix::from_fn(m.nrows(), m.ncols(), |i, j| if columns.contains(&j) { m[(i, j)] * factor } else { m[(i, j)] })
 }

@@ -12,7 +12,8 @@
 //! Wr alone is a gain on the previewed signal whose size the H2 cost separates out
 //! (docs/numerics.md): when its B and D entries lie outside the range, η_r is counted in
 //! the power of two nearest below their largest ([`wr_unit`]), Wr's entries are checked
-//! relative to it, and the efficient H2 synthesis solves the problem in that unit.
+//! relative to it, and the efficient syntheses solve the problem in that unit (H2 by the
+//! separation of its cost, H∞ with w in the same unit; the brute force refuses it).
 
 use super::{Design, Rows, Weight, join};
 use crate::error::{Error, Result, short};

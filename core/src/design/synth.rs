@@ -19,7 +19,7 @@ use super::{
     Controller, Design, H2Summary, HinfSummary, Method, Norm, PointSetLevel, RiccatiSummary, SignalBlock,
     SynthesisResult,
 };
-use crate::error::Result;
+use crate::error::{Result, short};
 use crate::hinf;
 use crate::linalg::Matrix;
 use crate::lti::StateSpace;
@@ -143,14 +143,17 @@ fn hinf_result(
     let mut notes = Vec::new();
     if let Some(opt) = levels.optimum.filter(|_| design.gamma.is_none()) {
         notes.push(format!(
-            "gamma is the smallest level found feasible by bisection up from gamma_low (thesis Lemma 7.5), to a relative {:e}: the optimum lies in [{}, {gamma}]; the controller achieves gamma",
+            "gamma is the smallest level found feasible by bisection up from gamma_low (thesis Lemma 7.5), to a relative {:e}: the optimum lies in [{}, {}]; the controller achieves gamma",
             hinf::GAMMA_RELATIVE_TOLERANCE,
-            opt.lower,
+            short(opt.lower),
+            short(gamma),
         ));
     }
     if let Some(asked) = design.gamma.filter(|&g| g != gamma) {
         notes.push(format!(
-            "gamma = {asked} is a point-set failure of the reduction (thesis §7.3); the controller is the central one at the level {gamma} beside it"
+            "gamma = {} is a point-set failure of the reduction (thesis §7.3); the controller is the central one at the level {} beside it",
+            short(asked),
+            short(gamma)
         ));
     }
     if !levels.stepped_around.is_empty() {

@@ -13,7 +13,7 @@ pub(crate) use assemble::shift_register;
 pub use assemble::{AugmentedDims, AugmentedPlant, MAX_BRUTE_FORCE_ORDER};
 pub use weights::{Weights, absorb, check_outer};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, short};
 use crate::linalg::{Matrix, ensure_finite, eye, sub};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::regulator::GeneralisedPlant;
@@ -79,8 +79,10 @@ pub struct PreviewProblem {
     /// The unit the design counts η_r in, a power of two: the design's Wr is
     /// `eta_unit`·[`PreviewProblem::wr`], so its closed loop from η_r is `eta_unit` times
     /// this problem's. 1 unless the design's Wr lay outside the range the syntheses
-    /// multiply in (docs/numerics.md); only the efficient H2 synthesis takes another
-    /// unit ([`PreviewProblem::require_unit_eta`]).
+    /// multiply in (docs/robustness.md): the efficient H2 synthesis separates its cost
+    /// by it, the efficient H∞ synthesis counts w in it too
+    /// ([`PreviewProblem::in_one_exogenous_unit`]), the brute force refuses it
+    /// ([`PreviewProblem::require_unit_eta`]).
     pub eta_unit: f64,
 }
 
@@ -132,9 +134,9 @@ impl PreviewProblem {
     }
 
     /// An error naming `weights.Wr` when η_r is counted in another unit than the
-    /// design's, for the syntheses (`what`) whose answer does not separate into an r
-    /// part and a w part: the H∞ worst case weighs r against w, and the brute force
-    /// carries Wr in its augmented plant.
+    /// design's, for the syntheses (`what`) that cannot take it: the brute force carries
+    /// Wr in its augmented plant, and the H∞ synthesis takes w in the same unit
+    /// ([`PreviewProblem::in_one_exogenous_unit`]).
     pub fn require_unit_eta(&self, what: &str) -> Result<()> {
         if self.eta_unit == 1.0 {
             return Ok(());
@@ -142,11 +144,46 @@ impl PreviewProblem {
         Err(Error::input(
             "weights.Wr",
             format!(
-                "its largest entry is about 2^{} in size, outside the range {what} multiplies in (1e-75 to 1e75): only the efficient H2 synthesis rescales Wr exactly, because its cost separates into an r part and a w part",
+                "its largest entry is about 2^{} in size, outside the range {what} multiplies in (1e-75 to 1e75): only the efficient syntheses rescale Wr exactly",
                 self.eta_unit.log2()
             ),
-            "express r in units that keep Wr's entries between 1e-75 and 1e75, or design for \"norm\": \"h2\" with \"method\": \"efficient\"",
+            "express r in units that keep Wr's entries between 1e-75 and 1e75, or use \"method\": \"efficient\"",
         ))
+    }
+
+    /// The problem with w counted in the unit of η_r as well: G's w columns divided by
+    /// [`PreviewProblem::eta_unit`], which becomes 1. With every exogenous input in one
+    /// unit, the closed loop of any controller is the design's divided by it, so H∞
+    /// levels scale exactly (the H∞ worst case weighs r against w, so η_r alone cannot be
+    /// rescaled as in the H2 cost). The same problem when the unit is 1; an error naming
+    /// `weights.Wr` when a w entry would fall below the normal doubles (2.2e-308) or
+    /// above `largest`, the largest entry the synthesis multiplies.
+    pub fn in_one_exogenous_unit(&self, largest: f64) -> Result<Self> {
+        let unit = self.eta_unit;
+        if unit == 1.0 {
+            return Ok(self.clone());
+        }
+        let w = self.channels.r..self.channels.r + self.channels.w;
+        let per_unit = |m: &Matrix| {
+            Matrix::from_fn(m.nrows(), m.ncols(), |i, j| if w.contains(&j) { m[(i, j)] / unit } else { m[(i, j)] })
+        };
+        let lost = [&self.g.b, &self.g.d].into_iter().any(|m| {
+            let outside = |x: f64| x != 0.0 && !(x.is_normal() && x.abs() <= largest);
+            w.clone().any(|j| (0..m.nrows()).any(|i| outside(m[(i, j)] / unit)))
+        });
+        if lost {
+            return Err(Error::input(
+                "weights.Wr",
+                format!(
+                    "its largest entry is about 2^{} in size: the H∞ worst case weighs r against w, so w is counted in Wr's unit too, and there w's entries would lie outside the range the synthesis multiplies in (2.2e-308 to {})",
+                    unit.log2(),
+                    short(largest)
+                ),
+                "express r and w in units closer to each other, or design for \"norm\": \"h2\", whose cost separates r from w",
+            ));
+        }
+        let g = StateSpace { b: per_unit(&self.g.b), d: per_unit(&self.g.d), ..self.g.clone() };
+        Ok(PreviewProblem { g, eta_unit: 1.0, ..self.clone() })
     }
 
     /// A preview problem from the unweighted plant and its [`Weights`]: Wz and Ww are
