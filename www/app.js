@@ -23,7 +23,7 @@ import { Requirements, showSpecs } from './bench.js';
 import { Compare } from './compare.js';
 import { setUpHistory } from './history.js';
 import { PlantMap } from './plant-map.js';
-import { showNoisy } from './noisy.js';
+import { showBenefit, showNoisy } from './noisy.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -421,6 +421,7 @@ const synthesis = new LatestOnly(
       return;
     }
     good = { design: job.design, view };
+    if (view.noisyPreview?.benefitShown) noisyBenefit.submit({ design: job.design });
     simulation.designChanged(job.design, currentPlayback());
     job.synthesisMs = view.synthesisMs;
     recordLatency(job, performance.now() - job.started, value.workerMs, drawMs);
@@ -672,6 +673,18 @@ ui.preset.addEventListener('change', () => choosePreset(ui.preset.value));
 // both computed by a second worker, whose session the page's edits do not disturb.
 
 const benchWorker = new WorkerClient(new URL('./worker.js', import.meta.url));
+/**
+ * A noisy-preview design's benefit table, asked for once its view is drawn (its
+ * brute-force solves would hold up the edit), in the bench's worker; shown only while
+ * that design is still the one drawn.
+ */
+const noisyBenefit = new LatestOnly(
+  (job) => benchWorker.call('noisyBenefit', { design: job.design }),
+  (job, { value, error }) => {
+    if (good?.design !== job.design) return;
+    showBenefit($('noisy-preview'), error ?? value.value, good.view, fmt);
+  },
+);
 const redrawBench = () => {
   if (!good) return;
   drawCharts(good.view, true);

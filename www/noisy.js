@@ -1,8 +1,9 @@
 // The noisy-preview block of the results (core/src/view/noisy.rs): for a design with
 // "preview_noise": σ > 0 it states that the controller is the brute-force H2 one of the
-// full augmented order, measuring [y; r(k) + σ·n(k)], and tabulates the benefit of
-// preview J(0) − J(N) at the design's N for multiples of σ, with a bar for the share of
-// J(0) it removes. Hidden for any other design.
+// full augmented order, measuring [y; r(k) + σ·n(k)], and, once the view is drawn and
+// the table has come from its worker (`noisyBenefit`), tabulates the benefit of preview
+// J(0) − J(N) at the design's N for multiples of σ, with a bar for the share of J(0) it
+// removes. Hidden for any other design.
 
 /** Shows `view.noisyPreview` in `section` (hidden when the view has none); `fmt` formats numbers. */
 export function showNoisy(section, view, fmt) {
@@ -14,13 +15,27 @@ export function showNoisy(section, view, fmt) {
     + ` brute-force H₂ output-feedback design, a controller of order ${noisy.controllerOrder} (ng + N·lr + nr)`
     + ' with no shift register.';
   const table = section.querySelector('#noisy-benefit');
-  table.hidden = noisy.benefit.length === 0;
-  table.caption.textContent = `The benefit of preview at N = ${view.preview} as the preview noise grows`
-    + ` (${noisy.benefitMs.toFixed(0)} ms to compute)`;
-  const largest = Math.max(...noisy.benefit.map((p) => p.percent), 1e-12);
-  table.tBodies[0].replaceChildren(...noisy.benefit.map((p) => {
+  table.hidden = !noisy.benefitShown;
+  table.caption.textContent = `The benefit of preview at N = ${view.preview} as the preview noise grows (computing…)`;
+  table.tBodies[0].replaceChildren();
+}
+
+/**
+ * Fills the benefit table of `section` with `benefit` (a `noisyBenefit` result) for the
+ * drawn `view`, or states `benefit`'s message when it is an Error.
+ */
+export function showBenefit(section, benefit, view, fmt) {
+  const table = section.querySelector('#noisy-benefit');
+  const heading = `The benefit of preview at N = ${view.preview} as the preview noise grows`;
+  if (benefit instanceof Error) {
+    table.caption.textContent = `${heading}: not computed (${benefit.message})`;
+    return;
+  }
+  table.caption.textContent = `${heading} (${benefit.ms.toFixed(0)} ms to compute)`;
+  const largest = Math.max(...benefit.points.map((p) => p.percent), 1e-12);
+  table.tBodies[0].replaceChildren(...benefit.points.map((p) => {
     const row = document.createElement('tr');
-    row.classList.toggle('own', p.sigma === noisy.sigma);
+    row.classList.toggle('own', p.sigma === view.noisyPreview.sigma);
     const bar = document.createElement('span');
     bar.className = 'bar';
     bar.style.width = `${Math.max(0, (4 * p.percent) / largest).toFixed(2)}rem`;

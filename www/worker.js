@@ -4,7 +4,7 @@
 //
 // Messages in: { id, type, args }; out: { id, value } or { id, error: { message, field } }.
 import init, {
-  compute, computeJson, controllerJson, designJson, exportController, smallestPreview, Simulator,
+  compute, computeJson, controllerJson, designJson, exportController, noisyBenefit, smallestPreview, Simulator,
 } from './pkg/preview_wasm.js';
 
 const ready = init();
@@ -27,6 +27,7 @@ const handlers = {
   controllerJson: ({ design }) => controllerJson(design),
   designJson: ({ design }) => designJson(design),
   exportController: ({ design, language, name }) => exportController(design, language, name),
+  noisyBenefit: ({ design }) => noisyBenefit(design),
   smallestPreview: ({ design, requirements, limit }) => smallestPreview(design, requirements, limit),
   simulate: ({ design, simulation }) => {
     simulator?.free();

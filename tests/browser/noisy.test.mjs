@@ -3,8 +3,9 @@
 //   PREVIEW_URL=http://127.0.0.1:PORT/ node --test noisy.test.mjs
 //
 // On the uncertain-preview preset the σ box appears (and on no other preset); with
-// σ > 0 the results state the brute-force design and its controller order and tabulate
-// the benefit of preview J(0) − J(N), falling as σ grows; with σ = 0 the block is
+// σ > 0 the results state the brute-force design and its controller order and, once the
+// table has come from its worker, tabulate the benefit of preview J(0) − J(N), falling as
+// σ grows; with σ = 0 the block is
 // hidden again; a negative σ shows the message at the σ box. Prints the worker's time
 // for the view at the preset's N; saves tests/browser/artifacts/noisy-preview.png.
 import { test, before, after } from 'node:test';
@@ -54,6 +55,8 @@ test('σ > 0 shows the brute-force design and the benefit of preview falling; σ
   const message = await page.locator('#noisy-message').textContent();
   assert.match(message, /brute-force H₂ output-feedback design, a controller of order 11/);
   assert.equal(await page.locator('#controller-order').textContent(), '11');
+  // The table comes after the view, from its own worker.
+  await page.waitForFunction(() => document.querySelectorAll('#noisy-benefit tbody tr').length > 0);
   const rows = await page.$$eval('#noisy-benefit tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
   assert.equal(rows.length, 5, JSON.stringify(rows));
   const benefit = rows.map((r) => Number(r[3]));

@@ -21,6 +21,8 @@
 //!   plant map's roots of one channel of G, and G rebuilt from moved roots ([`plant_roots`]).
 //! - `drawCompared`, `smallestPreview`: the tuning bench's overlays and requirement
 //!   search ([`tuning`]).
+//! - `noisyBenefit(design)`: a noisy-preview design's benefit of preview against σ,
+//!   asked for after its view is drawn ([`noisy`]).
 //! - `drawBicycle(canvas, recording, t)`: a frame of the bicycle preset's recorded run;
 //!   `bicycleEigenvalues(parameters)`, `drawBicycleEigenvalues(canvas, sweep, speeds)`:
 //!   the bicycle's eigenvalues against speed ([`bicycle_eigenvalues`]).
@@ -37,6 +39,7 @@ pub mod bicycle_eigenvalues;
 pub mod canvas;
 pub mod charts;
 pub mod export;
+pub mod noisy;
 pub mod plant_roots;
 pub mod tuning;
 

@@ -147,8 +147,8 @@ pub struct View {
     /// The design's gains on the reference j samples ahead (none for noisy preview,
     /// whose controller has no window).
     pub preview_gains: preview_gains::PreviewGains,
-    /// Noisy preview only (`setup.preview_noise` > 0): the full-order design and the
-    /// benefit of preview against σ.
+    /// Noisy preview only (`setup.preview_noise` > 0): the full-order design (its
+    /// benefit of preview against σ is [`noisy::benefit`], computed apart).
     pub noisy_preview: Option<noisy::NoisyPreview>,
     /// Remarks to show with the numbers.
     pub notes: Vec<String>,
@@ -208,7 +208,7 @@ impl Session {
         } else {
             pole_zero::pole_zero(&main.controller)?
         };
-        let noisy_preview = noisy::noisy_preview(design, &main, &mut notes, clock_ms)?;
+        let noisy_preview = noisy::noisy_preview(design, &main, &mut notes);
         if !zeros_computed && !noisy {
             notes.push(format!(
                 "zeros of the preview path are not shown: they are found for a square r → u path up to order {} (nk + N·lr), where they take a few milliseconds; their cost grows as the order squared",

@@ -1,8 +1,8 @@
 //! The noisy-preview block of the view (`setup.preview_noise` σ > 0,
 //! [`crate::design::noisy`]): what the design is (the brute-force full-order H2
-//! controller on `[y; r(k) + σ·n(k)]`, thesis §4.3.1, §11.2) and how the benefit of
-//! preview, J(0) − J(N), falls as the noise grows, on a grid of multiples of the design's
-//! σ at the design's N.
+//! controller on `[y; r(k) + σ·n(k)]`, thesis §4.3.1, §11.2), and apart from the view
+//! how the benefit of preview, J(0) − J(N), falls as the noise grows, on a grid of
+//! multiples of the design's σ at the design's N.
 
 use crate::design::{Design, Levels, Method, Synthesis, noisy};
 use crate::error::{Error, Result};
@@ -12,11 +12,11 @@ use serde::{Deserialize, Serialize};
 pub const SIGMA_MULTIPLES: [f64; 5] = [0.0, 0.1, 0.3, 1.0, 3.0];
 
 /// The largest augmented order ng + N·lr + nr for which the benefit is computed. Of
-/// the ten costs, J(0) is of order ng + nr, σ = 0 is the efficient design and J(N) at
-/// the design's own σ is the design: three brute-force solves of this order remain,
-/// each about 3 ms at the preset's order 11 and 12 ms at order 21 natively on the dev
-/// build, the table 20–40 ms in the page at order 11 (docs/setups.md), so larger orders
-/// would hold up every edit.
+/// the ten costs, J(0) is of order ng + nr and σ = 0 is the efficient design: four
+/// brute-force solves of this order remain, each about 3 ms at the preset's order 11 and
+/// 12 ms at order 21 natively on the dev build (docs/setups.md). The page computes the
+/// table after it has drawn the view, in a worker of its own, so it holds up no edit;
+/// the limit keeps it within a fraction of a second.
 pub const MAX_BENEFIT_ORDER: usize = 24;
 
 /// The benefit of preview at one σ.
@@ -34,50 +34,77 @@ pub struct BenefitPoint {
     pub percent: f64,
 }
 
-/// What the page shows for a noisy-preview design.
+/// What the page shows for a noisy-preview design with its view. The benefit table is
+/// computed apart ([`benefit`]): its brute-force solves would hold up every edit, so the
+/// page asks for it once the view is drawn.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct NoisyPreview {
     pub sigma: f64,
     /// The order of the full-order controller, ng + N·lr + nr.
     pub controller_order: usize,
-    /// The benefit of preview at [`SIGMA_MULTIPLES`] of σ; empty when the order is above
-    /// [`MAX_BENEFIT_ORDER`].
-    pub benefit: Vec<BenefitPoint>,
-    /// The time computing `benefit` took, ms.
-    pub benefit_ms: f64,
+    /// Whether [`benefit`] computes the table for this design (the order is at most
+    /// [`MAX_BENEFIT_ORDER`]).
+    pub benefit_shown: bool,
 }
 
-/// The block of `design` whose synthesis `main` has the norm J(N) at its own σ, `None`
-/// without preview noise; a note joins `notes` when the benefit is too costly to
-/// compute on every edit. `clock_ms` reads a clock in milliseconds.
-pub fn noisy_preview(
-    design: &Design,
-    main: &Synthesis,
-    notes: &mut Vec<String>,
-    clock_ms: &dyn Fn() -> f64,
-) -> Result<Option<NoisyPreview>> {
+/// The benefit of preview at [`SIGMA_MULTIPLES`] of a design's σ.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Benefit {
+    pub points: Vec<BenefitPoint>,
+    /// The time computing it took, ms.
+    pub ms: f64,
+}
+
+/// The block of `design` whose synthesis `main` is the full-order controller, `None`
+/// without preview noise; a note joins `notes` when the benefit is too costly to compute.
+pub fn noisy_preview(design: &Design, main: &Synthesis, notes: &mut Vec<String>) -> Option<NoisyPreview> {
     if !design.noisy_preview() {
-        return Ok(None);
+        return None;
     }
     let (sigma, order) = (design.preview_noise, main.controller.order());
     notes.push(noisy::describe(sigma, order));
     notes.push("its poles are all the full-order controller's, and the step responses and Play run it with n = 0; the zeros and the preview gains are not shown: it reads no window of preview taps, its preview acts through its state".into());
-    let start = clock_ms();
-    let benefit = if order <= MAX_BENEFIT_ORDER {
-        SIGMA_MULTIPLES.iter().map(|&f| point(design, main, f * sigma)).collect::<Result<_>>()?
-    } else {
-        notes.push(format!(
-            "the benefit of preview against σ is not shown: it takes brute-force solves of order {order} on every edit, shown up to order {MAX_BENEFIT_ORDER}"
-        ));
-        Vec::new()
-    };
-    Ok(Some(NoisyPreview { sigma, controller_order: order, benefit, benefit_ms: clock_ms() - start }))
+    let benefit_shown = order <= MAX_BENEFIT_ORDER;
+    if !benefit_shown {
+        notes.push(too_costly(order));
+    }
+    Some(NoisyPreview { sigma, controller_order: order, benefit_shown })
 }
 
-/// J(0) and J(N) of `design` with preview noise `sigma`: without noise both from the
-/// efficient design (its §4.5 analysis gives J(0)), at the design's σ J(N) from `main`.
-fn point(design: &Design, main: &Synthesis, sigma: f64) -> Result<BenefitPoint> {
+/// Why the benefit is not computed at augmented order `order`.
+fn too_costly(order: usize) -> String {
+    format!(
+        "the benefit of preview against σ is not shown: it takes brute-force solves of order {order}, shown up to order {MAX_BENEFIT_ORDER}"
+    )
+}
+
+/// The benefit of preview J(0) − J(N) of a noisy-preview `design` at its N for
+/// [`SIGMA_MULTIPLES`] of its σ: four brute-force solves at the augmented order and five
+/// at ng + nr, and the efficient design for σ = 0. `clock_ms` reads a clock in
+/// milliseconds. An error naming `setup.preview_noise` without preview noise, and naming
+/// `preview` above [`MAX_BENEFIT_ORDER`].
+pub fn benefit(design: &Design, clock_ms: &dyn Fn() -> f64) -> Result<Benefit> {
+    if !design.noisy_preview() {
+        return Err(Error::input(
+            noisy::FIELD,
+            "is 0 or absent, so the design has exact preview and no benefit table against σ",
+            "give σ > 0 on the uncertain-preview setup",
+        ));
+    }
+    let order = design.to_problem()?.augmented_order();
+    if order > MAX_BENEFIT_ORDER {
+        return Err(Error::input("preview", too_costly(order), "lower N"));
+    }
+    let start = clock_ms();
+    let points = SIGMA_MULTIPLES.iter().map(|&f| point(design, f * design.preview_noise)).collect::<Result<_>>()?;
+    Ok(Benefit { points, ms: clock_ms() - start })
+}
+
+/// J(0) and J(N) of `design` with preview noise `sigma`; without noise both from the
+/// efficient design (its §4.5 analysis gives J(0)).
+fn point(design: &Design, sigma: f64) -> Result<BenefitPoint> {
     let (zero_preview_norm, norm) = if sigma == 0.0 {
         let exact = Design { preview_noise: 0.0, method: Method::Efficient, ..design.clone() };
         let s = Synthesis::of(&exact, Levels::AsAsked)?;
@@ -86,12 +113,7 @@ fn point(design: &Design, main: &Synthesis, sigma: f64) -> Result<BenefitPoint> 
         })?;
         (analysis.zero_preview_norm(), s.closed_loop_norm)
     } else {
-        let norm = if sigma == design.preview_noise {
-            main.closed_loop_norm
-        } else {
-            noisy::cost(design, design.preview, sigma)?
-        };
-        (noisy::cost(design, 0, sigma)?, norm)
+        (noisy::cost(design, 0, sigma)?, noisy::cost(design, design.preview, sigma)?)
     };
     Ok(BenefitPoint {
         sigma,

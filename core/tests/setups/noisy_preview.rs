@@ -67,19 +67,32 @@ fn vanishing_noise_gives_the_efficient_design() {
 
 #[test]
 fn the_benefit_of_preview_falls_as_the_noise_grows_on_the_preset() {
-    let v = view::compute(&design(&preset(0.3)), &[0, 10], &|| 0.0).unwrap();
+    let d = design(&preset(0.3));
+    let v = view::compute(&d, &[0, 10], &|| 0.0).unwrap();
     let noisy = v.noisy_preview.unwrap();
-    assert_eq!(noisy.controller_order, 11);
-    let sigmas: Vec<f64> = noisy.benefit.iter().map(|p| p.sigma).collect();
+    assert_eq!((noisy.controller_order, noisy.benefit_shown), (11, true));
+    let table = view::noisy::benefit(&d, &|| 0.0).unwrap().points;
+    let sigmas: Vec<f64> = table.iter().map(|p| p.sigma).collect();
     let expected = [0.0, 0.03, 0.09, 0.3, 0.9];
     assert!(sigmas.iter().zip(expected).all(|(s, e)| (s - e).abs() < 1e-15) && sigmas.len() == 5, "{sigmas:?}");
-    let benefit: Vec<f64> = noisy.benefit.iter().map(|p| p.benefit).collect();
+    let benefit: Vec<f64> = table.iter().map(|p| p.benefit).collect();
     assert!(benefit[0] > 0.0, "{benefit:?}");
     assert!(benefit.windows(2).all(|b| b[1] < b[0]), "not falling: {benefit:?}");
-    // At the design's own σ the table's J(N) is the design's norm.
-    assert!(rel(noisy.benefit[3].norm, v.closed_loop_norm) < 1e-12);
-    // Without noise the view has no noisy block.
-    assert!(view::compute(&design(&preset(0.0)), &[0, 10], &|| 0.0).unwrap().noisy_preview.is_none());
+    // At the design's own σ the table's J(N) is the design's norm; at σ = 0 the efficient one.
+    assert!(rel(table[3].norm, v.closed_loop_norm) < 1e-12);
+    let exact = view::compute(&design(&preset(0.0)), &[0, 10], &|| 0.0).unwrap();
+    assert!(rel(table[0].norm, exact.closed_loop_norm) < 1e-12);
+    // Without noise the view has no noisy block, and there is no table to ask for.
+    assert!(exact.noisy_preview.is_none());
+    let e = view::noisy::benefit(&design(&preset(0.0)), &|| 0.0).unwrap_err().to_string();
+    assert!(e.starts_with("setup.preview_noise: is 0 or absent"), "{e}");
+    // Above the order limit the view says so and the table is refused by its N.
+    let long = design(&with_top(preset(0.3), "preview", json!(30)));
+    let v = view::compute(&long, &[0, 30], &|| 0.0).unwrap();
+    assert!(!v.noisy_preview.unwrap().benefit_shown);
+    assert!(v.notes.iter().any(|n| n.contains("benefit of preview against σ is not shown")), "{:?}", v.notes);
+    let e = view::noisy::benefit(&long, &|| 0.0).unwrap_err().to_string();
+    assert!(e.starts_with("preview: the benefit of preview against σ is not shown"), "{e}");
 }
 
 #[test]
