@@ -474,3 +474,35 @@ fn a_plant_with_entries_at_the_smallest_normal_double_has_finite_poles() {
             "previewed_inputs": 1}});
     assert!(!finite_view(design).poles.is_empty());
 }
+
+/// A found case: the test design made strongly unstable (A[0][1] = 7) under full
+/// information, whose step responses leave the doubles; a response that diverged has
+/// no final value, so its rise time, overshoot and settling time are absent, not NaN.
+#[test]
+fn a_step_response_that_diverges_has_no_figures_relative_to_a_final_value() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/designs/h2_of_ng4_lr3_n100.json");
+    let mut design: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    design["plant"]["A"][0][1] = json!(7);
+    design["information"] = json!("full");
+    design["method"] = json!("efficient");
+    let view = finite_view(design);
+    let diverged: Vec<_> = view.notes.iter().filter(|n| n.contains("grows beyond the range of doubles")).collect();
+    assert_eq!(diverged.len(), view.steps.len(), "{:?}", view.notes);
+    for s in &view.steps {
+        let f = s.figures;
+        assert_eq!((f.rise_time, f.overshoot_percent, f.settling_time), (None, None, None), "N = {}", s.preview);
+    }
+}
+
+/// A found case: an extreme Wr (1e308) whose H2 norm, which grows with it, exceeds the
+/// largest double: the page's view is refused naming `weights.Wr`, as `preview synth` is.
+#[test]
+fn an_h2_norm_beyond_the_doubles_is_refused_by_wr_on_the_page() {
+    let design = json!({"Ts": 1.0, "preview": 3, "norm": "h2", "information": "output", "weights": {"Wr": [[1.7e308]]},
+        "plant": {"A": [[0.5]], "B": [[0.0, 0.3, 1.0]], "C": [[55.0], [0.0], [1.0]],
+                  "D": [[100.0, 20.0, -100.0], [0.0, 0.0, 0.1], [0.0, 0.5, 0.0]],
+                  "inputs": {"r": 1, "w": 1, "u": 1}, "outputs": {"z": 2, "y": 1}}});
+    let design = Design::from_json(&design.to_string()).unwrap();
+    let e = view::compute(&design, &default_steps(3), &|| 0.0).unwrap_err().to_string();
+    assert!(e.starts_with("weights.Wr: ") && e.contains("largest double"), "{e}");
+}

@@ -137,8 +137,28 @@ impl Synthesis {
         }
     }
 
-    /// The H2 design at preview length `n` from the plant-sized solutions (O(N)).
+    /// The H2 design at preview length `n` from the plant-sized solutions (O(N)). An
+    /// error when its costs leave the doubles: the norm without preview is the largest
+    /// of them (preview only removes cost, eq. 4.48).
     pub fn h2(plant: &H2Plant, n: usize) -> Result<Self> {
+        let analysis = &plant.solution.analysis;
+        let largest = analysis.zero_preview_norm();
+        if !largest.is_finite() {
+            return Err(match analysis.eta_unit {
+                1.0 => Error::numerical(
+                    "the H2 synthesis",
+                    "its closed-loop norm came out infinite or NaN: an intermediate product overflowed or a near-singular matrix was inverted; rescale the plant and weights so that their entries and the achievable norm are closer to 1",
+                ),
+                unit => Error::input(
+                    "weights.Wr",
+                    format!(
+                        "its largest entry is about 2^{} in size, and the closed-loop H2 norm, which grows with it, would exceed the largest double (1.8e308)",
+                        unit.log2()
+                    ),
+                    "express r, or the regulated outputs z, in smaller units",
+                ),
+            });
+        }
         Ok(Self::h2_in_working_units(&plant.solution, n)?.in_units_of_the_user(&plant.units))
     }
 

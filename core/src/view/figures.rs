@@ -69,9 +69,11 @@ fn first_crossing(t: &[f64], y: &[f64], level: f64) -> Option<f64> {
     Some(interpolate(t[i - 1], t[i], y[i - 1], y[i], level))
 }
 
-/// The time between (t0, y0) and (t1, y1) at which the line through them has value `level`.
+/// The time between (t0, y0) and (t1, y1) at which the line through them has value
+/// `level`. The differences are taken of halves (exact), so that samples near the
+/// largest doubles, of opposite signs, do not overflow to ∞/∞.
 fn interpolate(t0: f64, t1: f64, y0: f64, y1: f64, level: f64) -> f64 {
-    if y1 == y0 { t1 } else { t0 + (t1 - t0) * (level - y0) / (y1 - y0) }
+    if y1 == y0 { t1 } else { t0 + (t1 - t0) * (level / 2.0 - y0 / 2.0) / (y1 / 2.0 - y0 / 2.0) }
 }
 
 /// max over the samples of (y − y_final)/y_final, in %, at least 0.
@@ -103,6 +105,13 @@ fn anticipation(t: &[f64], u: &[f64], peak: f64) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_crossing_between_samples_near_the_largest_doubles_is_finite() {
+        // y − y0 of ±1.6e308 would overflow to ∞/∞.
+        let t = interpolate(1.0, 2.0, -1.6e308, 1.6e308, 0.0);
+        assert_eq!(t, 1.5);
+    }
 
     /// Samples k·ts from −lead·ts to `end`, and a unit reference from t = 0.
     fn grid(ts: f64, lead: usize, end: f64) -> (Vec<f64>, Vec<f64>) {

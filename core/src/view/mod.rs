@@ -367,7 +367,7 @@ impl Session {
                 reference: thin(&r.reference),
                 output: thin(&r.output),
                 control: thin(&r.control),
-                figures: figures::step_figures(&r.t, &r.reference, &r.output, &r.control),
+                figures: r.figures(),
             })
             .collect())
     }

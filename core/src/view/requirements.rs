@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Session;
 use super::closed_loop::OutputSignal;
-use super::figures::{StepFigures, step_figures};
+use super::figures::StepFigures;
 use super::step::step_runs;
 use crate::design::Design;
 use crate::error::{Error, Result};
@@ -104,7 +104,7 @@ impl Session {
         for n in 0..=limit {
             let k = self.synthesis_for_step(design, n)?;
             let run = step_runs(design, &[&*k], output)?.remove(0);
-            let figures = step_figures(&run.t, &run.reference, &run.output, &run.control);
+            let figures = run.figures();
             if requirements.met_by(&figures) {
                 return Ok(RequirementSearch { preview: Some(n), limit, figures: Some(figures) });
             }

@@ -4,6 +4,7 @@
 //! the IIR part's products only, independent of N.
 
 use super::closed_loop::{LoopCore, OutputSignal};
+use super::figures::{StepFigures, step_figures};
 use crate::design::{Design, Synthesis};
 use crate::error::Result;
 
@@ -23,6 +24,18 @@ pub struct StepRun {
     /// Whether the response stops early because its next sample was not finite (an
     /// unstable loop, or rounding errors an unstable plant amplifies).
     pub diverged: bool,
+}
+
+impl StepRun {
+    /// The response's figures ([`step_figures`]); a response that diverged never settles,
+    /// so it has no final value and no figures relative to one.
+    pub fn figures(&self) -> StepFigures {
+        let figures = step_figures(&self.t, &self.reference, &self.output, &self.control);
+        if !self.diverged {
+            return figures;
+        }
+        StepFigures { rise_time: None, overshoot_percent: None, settling_time: None, ..figures }
+    }
 }
 
 /// The response to r₁ = 1 from sample `lead` on (as the plant sees it) of one design,
