@@ -120,45 +120,33 @@ impl Synthesis {
         }
         match design.norm {
             Norm::H2 => Self::h2(&H2Plant::solve(problem, design.information)?, problem.preview),
-            Norm::Hinf => {
-                // Every exogenous input in the unit of η_r: levels divide by it exactly.
-                let unit = problem.eta_unit;
-                let common = problem.in_one_exogenous_unit(super::range::LARGEST)?;
-                let units = IoScaling::of(&common);
-                let gamma = design.gamma.map(|g| g / unit);
-                let s = Self::hinf(design.information, gamma, &units.apply(&common), levels).map_err(|e| match e {
-                    Error::GammaTooLow { gamma, achievable, detail } => {
-                        Error::GammaTooLow { gamma: gamma * unit, achievable: achievable.map(|a| a * unit), detail }
-                    }
-                    other => other,
-                })?;
-                Ok(s.in_units_of_the_user(&units).per_exogenous_unit(unit, problem))
-            }
+            Norm::Hinf => Self::hinf_in_one_exogenous_unit(design, problem, levels),
         }
+    }
+
+    /// The efficient H∞ synthesis of the design's `problem` with every exogenous input
+    /// in the unit of η_r ([`PreviewProblem::in_one_exogenous_unit`]), where levels divide
+    /// by it exactly, and with u and y in their working units ([`IoScaling`]); brought
+    /// back to the design's units, a refusal's levels with it.
+    fn hinf_in_one_exogenous_unit(design: &Design, problem: &PreviewProblem, levels: Levels) -> Result<Self> {
+        let unit = problem.eta_unit;
+        let common = problem.in_one_exogenous_unit(super::range::LARGEST)?;
+        let units = IoScaling::of(&common);
+        let gamma = design.gamma.map(|g| g / unit);
+        let s = Self::hinf(design.information, gamma, &units.apply(&common), levels).map_err(|e| match e {
+            Error::GammaTooLow { gamma, achievable, detail } => {
+                Error::GammaTooLow { gamma: gamma * unit, achievable: achievable.map(|a| a * unit), detail }
+            }
+            other => other,
+        })?;
+        Ok(s.in_units_of_the_user(&units).per_exogenous_unit(unit, problem))
     }
 
     /// The H2 design at preview length `n` from the plant-sized solutions (O(N)). An
     /// error when its costs leave the doubles: the norm without preview is the largest
     /// of them (preview only removes cost, eq. 4.48).
     pub fn h2(plant: &H2Plant, n: usize) -> Result<Self> {
-        let analysis = &plant.solution.analysis;
-        let largest = analysis.zero_preview_norm();
-        if !largest.is_finite() {
-            return Err(match analysis.eta_unit {
-                1.0 => Error::numerical(
-                    "the H2 synthesis",
-                    "its closed-loop norm came out infinite or NaN: an intermediate product overflowed or a near-singular matrix was inverted; rescale the plant and weights so that their entries and the achievable norm are closer to 1",
-                ),
-                unit => Error::input(
-                    "weights.Wr",
-                    format!(
-                        "its largest entry is about 2^{} in size, and the closed-loop H2 norm, which grows with it, would exceed the largest double (1.8e308)",
-                        unit.log2()
-                    ),
-                    "express r, or the regulated outputs z, in smaller units",
-                ),
-            });
-        }
+        costs_in_range(&plant.solution.analysis)?;
         Ok(Self::h2_in_working_units(&plant.solution, n)?.in_units_of_the_user(&plant.units))
     }
 
@@ -297,6 +285,28 @@ impl Synthesis {
     pub fn preview(&self) -> usize {
         self.controller.preview
     }
+}
+
+/// An error when the H2 norm without preview, the largest of the design's costs, is not
+/// finite; it names `weights.Wr` when an extreme Wr's size is what makes it so.
+fn costs_in_range(analysis: &PreviewAnalysis) -> Result<()> {
+    if analysis.zero_preview_norm().is_finite() {
+        return Ok(());
+    }
+    Err(match analysis.eta_unit {
+        1.0 => Error::numerical(
+            "the H2 synthesis",
+            "its closed-loop norm came out infinite or NaN: an intermediate product overflowed or a near-singular matrix was inverted; rescale the plant and weights so that their entries and the achievable norm are closer to 1",
+        ),
+        unit => Error::input(
+            "weights.Wr",
+            format!(
+                "its largest entry is about 2^{} in size, and the closed-loop H2 norm, which grows with it, would exceed the largest double (1.8e308)",
+                unit.log2()
+            ),
+            "express r, or the regulated outputs z, in smaller units",
+        ),
+    })
 }
 
 /// A full-information gain on `[x_g; x_p; x_r; η_r; w]` of `plant` at preview `n`, with
