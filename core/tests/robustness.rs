@@ -225,7 +225,8 @@ fn an_extreme_wr_scales_the_hinf_levels_exactly() {
 }
 
 /// The brute force carries Wr in its augmented plant: an extreme Wr is refused by name,
-/// with the efficient route as the fix; so is an H2 norm that would itself overflow.
+/// with the efficient route as the fix; so, by Wr, is an H2 norm that would itself
+/// overflow.
 #[test]
 fn an_extreme_wr_is_refused_by_name_where_it_cannot_be_scaled_out() {
     for norm in ["hinf", "h2"] {
@@ -240,7 +241,7 @@ fn an_extreme_wr_is_refused_by_name_where_it_cannot_be_scaled_out() {
         "/plant/D/0",
         json!([100.0, 20.0, -100.0]),
     );
-    assert_refused(&synth(&d), &["closed_loop_norm", "infinite"]);
+    assert_refused(&synth(&d), &["weights.Wr", "largest double"]);
 }
 
 #[test]
