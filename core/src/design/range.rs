@@ -151,3 +151,31 @@ pub(super) fn check_design(design: &Design) -> Result<()> {
         other => other,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eta_is_counted_in_another_unit_only_outside_the_range() {
+        let gain = |x: f64| Some(Weight::Gain(vec![vec![x, 0.0], vec![0.0, 0.5 * x]]));
+        for x in [1.0, 3.0, -7.5, LARGEST, SMALLEST_GAIN, 1e-70] {
+            assert_eq!(wr_unit(&gain(x)), 1.0, "Wr {x}");
+        }
+        assert_eq!((wr_unit(&None), wr_unit(&gain(0.0))), (1.0, 1.0));
+        // Outside: the power of two at or below the largest entry, so Wr/unit is in [1, 2).
+        for (x, unit) in
+            [(1e308, 2f64.powi(1023)), (-3e80, 2f64.powi(267)), (1e-300, 2f64.powi(-997)), (5e-324, 5e-324)]
+        {
+            assert_eq!(wr_unit(&gain(x)), unit, "Wr {x}");
+            assert!((1.0..2.0).contains(&(x.abs() / unit)), "Wr {x}");
+        }
+        // A state-space Wr: its B and D count, its C does not (C is checked as it is).
+        let ss = |b: f64, c: f64, d: f64| {
+            Some(Weight::StateSpace { a: vec![vec![0.5]], b: vec![vec![b]], c: vec![vec![c]], d: vec![vec![d]] })
+        };
+        assert_eq!(wr_unit(&ss(1e300, 1.0, 1.0)), 2f64.powi(996));
+        assert_eq!(wr_unit(&ss(1.0, 1e300, 1.0)), 1.0);
+        assert_eq!(wr_unit(&ss(1.0, 1.0, 1e-100)), 1.0);
+    }
+}
