@@ -157,6 +157,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_range_includes_its_limits() {
+        let why = "is too small";
+        for x in [LARGEST, -LARGEST, SMALLEST_GAIN, -SMALLEST_GAIN, 0.0] {
+            assert!(check_entry(x, "e", SMALLEST_GAIN, why).is_ok(), "{x}");
+        }
+        for x in [1.01e75, -1.01e75, 9.9e-76, -9.9e-76] {
+            assert!(check_entry(x, "e", SMALLEST_GAIN, why).is_err(), "{x}");
+        }
+    }
+
+    #[test]
     fn eta_is_counted_in_another_unit_only_outside_the_range() {
         let gain = |x: f64| Some(Weight::Gain(vec![vec![x, 0.0], vec![0.0, 0.5 * x]]));
         for x in [1.0, 3.0, -7.5, LARGEST, SMALLEST_GAIN, 1e-70] {
