@@ -168,6 +168,49 @@ mod tests {
     }
 
     #[test]
+    fn a_refusal_says_why_and_relative_to_what() {
+        let message = |e: Error| e.to_string();
+        // A subnormal plant entry; a Wr entry whose inverse would overflow, in the
+        // design's unit and relative to Wr's largest entry.
+        let subnormal = message(check(&vec![vec![5e-324]], "plant.A", f64::MIN_POSITIVE).unwrap_err());
+        assert!(subnormal.starts_with("plant.A[0][0]: 5e-324 is below the normal range"), "{subnormal}");
+        let tiny = message(check_in_unit(&vec![vec![1e-80]], "weights.Wr", SMALLEST_GAIN, 1.0).unwrap_err());
+        assert!(tiny.starts_with("weights.Wr[0][0]: 1e-80 is so small that its inverse"), "{tiny}");
+        let wr = vec![vec![1e300, 0.0], vec![0.0, 1e200]];
+        let unit = wr_unit(&Some(Weight::Gain(wr.clone())));
+        let relative = message(check_in_unit(&wr, "weights.Wr", SMALLEST_GAIN, unit).unwrap_err());
+        assert!(relative.starts_with("weights.Wr[1][1]: 1e200 is "), "{relative}");
+        assert!(relative.contains("times Wr's largest entry") && relative.contains("its inverse"), "{relative}");
+    }
+
+    /// A small plain design (no setup) with `weights`.
+    fn plain(weights: serde_json::Value) -> Result<Design> {
+        Design::from_value(&serde_json::json!({
+            "Ts": 1.0, "preview": 2, "norm": "h2", "information": "full", "weights": weights,
+            "plant": {"A": [[0.5]], "B": [[0.0, 1.0]], "C": [[1.0], [0.0]], "D": [[-1.0, 0.0], [0.0, 1.0]],
+                      "inputs": {"r": 1, "w": 0, "u": 1}, "outputs": {"z": 2, "y": 0}}
+        }))
+    }
+
+    #[test]
+    fn every_weight_is_checked_and_named_as_the_design_gives_it() {
+        let field = |weights| match check_design(&plain(weights).unwrap()) {
+            Err(Error::Input { field, .. }) => field,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(field(serde_json::json!({"Wz": [[1.0, 0.0], [0.0, 1e300]]})), "weights.Wz[1][1]");
+        assert_eq!(
+            field(serde_json::json!({"Wr": {"A": [[5e-324]], "B": [[1.0]], "C": [[1.0]], "D": [[1.0]]}})),
+            "weights.Wr.A[0][0]"
+        );
+        assert_eq!(
+            field(serde_json::json!({"Wr": {"A": [[0.5]], "B": [[1.0]], "C": [[1e300]], "D": [[1.0]]}})),
+            "weights.Wr.C[0][0]"
+        );
+        assert!(check_design(&plain(serde_json::json!({"Wz": [[2.0, 0.0], [0.0, 1.0]]})).unwrap()).is_ok());
+    }
+
+    #[test]
     fn eta_is_counted_in_another_unit_only_outside_the_range() {
         let gain = |x: f64| Some(Weight::Gain(vec![vec![x, 0.0], vec![0.0, 0.5 * x]]));
         for x in [1.0, 3.0, -7.5, LARGEST, SMALLEST_GAIN, 1e-70] {
