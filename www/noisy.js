@@ -5,6 +5,9 @@
 // J(0) − J(N) at the design's N for multiples of σ, with a bar for the share of J(0) it
 // removes. Hidden for any other design.
 
+/** The benefit table's caption for `view`, before its state. */
+const benefitHeading = (view) => `The benefit of preview at N = ${view.preview} as the preview noise grows`;
+
 /** Shows `view.noisyPreview` in `section` (hidden when the view has none); `fmt` formats numbers. */
 export function showNoisy(section, view, fmt) {
   const noisy = view.noisyPreview;
@@ -16,7 +19,7 @@ export function showNoisy(section, view, fmt) {
     + ' with no shift register.';
   const table = section.querySelector('#noisy-benefit');
   table.hidden = !noisy.benefitShown;
-  table.caption.textContent = `The benefit of preview at N = ${view.preview} as the preview noise grows (computing…)`;
+  table.caption.textContent = `${benefitHeading(view)} (computing…)`;
   table.tBodies[0].replaceChildren();
 }
 
@@ -26,7 +29,7 @@ export function showNoisy(section, view, fmt) {
  */
 export function showBenefit(section, benefit, view, fmt) {
   const table = section.querySelector('#noisy-benefit');
-  const heading = `The benefit of preview at N = ${view.preview} as the preview noise grows`;
+  const heading = benefitHeading(view);
   if (benefit instanceof Error) {
     table.caption.textContent = `${heading}: not computed (${benefit.message})`;
     return;

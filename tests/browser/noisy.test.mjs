@@ -55,7 +55,7 @@ test('σ > 0 shows the brute-force design and the benefit of preview falling; σ
   const message = await page.locator('#noisy-message').textContent();
   assert.match(message, /brute-force H₂ output-feedback design, a controller of order 11/);
   assert.equal(await page.locator('#controller-order').textContent(), '11');
-  // The table comes after the view, from its own worker.
+  // The table comes after the view, from the bench's worker.
   await page.waitForFunction(() => document.querySelectorAll('#noisy-benefit tbody tr').length > 0);
   const rows = await page.$$eval('#noisy-benefit tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
   assert.equal(rows.length, 5, JSON.stringify(rows));

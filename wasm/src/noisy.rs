@@ -1,7 +1,7 @@
 //! The binding of the noisy-preview benefit table (www/noisy.js):
 //! `noisyBenefit(design) → {points: [{sigma, zeroPreviewNorm, norm, benefit, percent}], ms}`,
 //! the benefit of preview J(0) − J(N) against σ ([`preview_core::view::noisy::benefit`]).
-//! The page asks for it after it has drawn the view, in a worker of its own, since its
+//! The page asks for it after it has drawn the view, in the bench's worker, since its
 //! brute-force solves would hold up the edit.
 
 use preview_core::view::noisy;

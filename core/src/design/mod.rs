@@ -33,6 +33,7 @@ pub use synth::{full_information_blocks, synthesise};
 pub use units::IoScaling;
 
 use crate::error::{Error, Result, short};
+use crate::linalg::balance::unscale_columns;
 use crate::linalg::{Matrix, zeros};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::preview::{Channels, Information, PreviewProblem, Weights};
@@ -295,7 +296,7 @@ impl Design {
         // Wr divided by the unit of η_r on its input side (B and D), so that r and Wr's
         // state are the design's.
         let eta_unit = range::wr_unit(&self.weights.wr);
-        let per_unit = |m: &Matrix| Matrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] / eta_unit);
+        let per_unit = |m: &Matrix| unscale_columns(m, &vec![eta_unit; m.ncols()]);
         let wr = weight(&self.weights.wr, "weights.Wr", ch.r)?.map(|wr| StateSpace {
             b: per_unit(&wr.b),
             d: per_unit(&wr.d),

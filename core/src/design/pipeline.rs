@@ -20,6 +20,7 @@ use super::{Design, Norm};
 use crate::error::{Error, Result};
 use crate::h2::{OuterWeight, PlantSolution, PreviewAnalysis, PreviewController};
 use crate::hinf::{self, PointSetFailure};
+use crate::linalg::balance::scale_columns;
 use crate::linalg::{Matrix, hstack, sub, zeros};
 use crate::lti::StateSpace;
 use crate::preview::Information;
@@ -318,7 +319,8 @@ fn on_the_designs_eta(gain: Matrix, plant: &PlantSolution, n: usize) -> Matrix {
     columns_times(gain, first..first + lr, plant.analysis.eta_unit)
 }
 
-/// `m` with its columns `columns` times `factor`.
+/// `m` with its columns `columns` times `factor` (M·D, D diagonal).
 fn columns_times(m: Matrix, columns: std::ops::Range<usize>, factor: f64) -> Matrix {
-    Matrix::from_fn(m.nrows(), m.ncols(), |i, j| if columns.contains(&j) { m[(i, j)] * factor } else { m[(i, j)] })
+    let d: Vec<f64> = (0..m.ncols()).map(|j| if columns.contains(&j) { factor } else { 1.0 }).collect();
+    scale_columns(&m, &d)
 }

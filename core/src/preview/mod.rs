@@ -14,6 +14,7 @@ pub use assemble::{AugmentedDims, AugmentedPlant, MAX_BRUTE_FORCE_ORDER};
 pub use weights::{Weights, absorb, check_outer};
 
 use crate::error::{Error, Result, short};
+use crate::linalg::balance::unscale_columns;
 use crate::linalg::{Matrix, ensure_finite, eye, sub};
 use crate::lti::{StateSpace, TimeDomain};
 use crate::regulator::GeneralisedPlant;
@@ -164,9 +165,7 @@ impl PreviewProblem {
             return Ok(self.clone());
         }
         let w = self.channels.r..self.channels.r + self.channels.w;
-        let per_unit = |m: &Matrix| {
-            Matrix::from_fn(m.nrows(), m.ncols(), |i, j| if w.contains(&j) { m[(i, j)] / unit } else { m[(i, j)] })
-        };
+        let units: Vec<f64> = (0..self.g.b.ncols()).map(|j| if w.contains(&j) { unit } else { 1.0 }).collect();
         let lost = [&self.g.b, &self.g.d].into_iter().any(|m| {
             let outside = |x: f64| x != 0.0 && !(x.is_normal() && x.abs() <= largest);
             w.clone().any(|j| (0..m.nrows()).any(|i| outside(m[(i, j)] / unit)))
@@ -182,7 +181,11 @@ impl PreviewProblem {
                 "express r and w in units closer to each other, or design for \"norm\": \"h2\", whose cost separates r from w",
             ));
         }
-        let g = StateSpace { b: per_unit(&self.g.b), d: per_unit(&self.g.d), ..self.g.clone() };
+        let g = StateSpace {
+            b: unscale_columns(&self.g.b, &units),
+            d: unscale_columns(&self.g.d, &units),
+            ..self.g.clone()
+        };
         Ok(PreviewProblem { g, eta_unit: 1.0, ..self.clone() })
     }
 

@@ -15,7 +15,7 @@ pub const SIGMA_MULTIPLES: [f64; 5] = [0.0, 0.1, 0.3, 1.0, 3.0];
 /// the ten costs, J(0) is of order ng + nr and σ = 0 is the efficient design: four
 /// brute-force solves of this order remain, each about 3 ms at the preset's order 11 and
 /// 12 ms at order 21 natively on the dev build (docs/setups.md). The page computes the
-/// table after it has drawn the view, in a worker of its own, so it holds up no edit;
+/// table after it has drawn the view, in the bench's worker, so it holds up no edit;
 /// the limit keeps it within a fraction of a second.
 pub const MAX_BENEFIT_ORDER: usize = 24;
 
